@@ -1,0 +1,95 @@
+"""The `exmor` command line: one entry point, one subcommand per job."""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import signal
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from exmor import __version__
+
+
+def _cmd_ports(args: argparse.Namespace) -> int:
+    from exmor.khepera.ports import list_ports
+
+    ports = list_ports()
+    if not ports:
+        print("no serial ports found on this machine")
+    for p in ports:
+        print(f"{p.device}\t{p.description}\t{p.hardware_id}")
+    print("ksim://\tthe built-in Khepera twin (always available)")
+    return 0
+
+
+def _cmd_twin(args: argparse.Namespace) -> int:
+    from exmor.body import KHEPERA_I
+    from exmor.clock import WallClock
+    from exmor.khepera.twin.device import TwinDevice
+    from exmor.khepera.twin.port import DEFAULT_WORLD_TOML
+    from exmor.khepera.twin.pty_server import PtyTwinServer
+    from exmor.khepera.twin.robot import SimRobot
+    from exmor.khepera.twin.world import WorldError, load_world, parse_world
+
+    try:
+        world = (load_world(args.world) if args.world
+                 else parse_world(DEFAULT_WORLD_TOML, source="<built-in empty box>"))
+    except (WorldError, OSError) as exc:
+        print(f"exmor twin: {exc}", file=sys.stderr)
+        return 2
+    noise = not args.no_noise
+    robot = SimRobot(world, KHEPERA_I, seed=args.seed, wheel_noise=0.05 if noise else 0.0,
+                     ir_noise=noise, ambient_noise=0.05 if noise else 0.0)
+    device = TwinDevice(robot, baud=args.baud, seed=args.seed)
+    server = PtyTwinServer(device, WallClock())
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda *_: server.stop())
+    print(server.path, flush=True)
+    logging.getLogger(__name__).info(
+        "serving the twin of world %r on %s at %d baud; stop with Ctrl-C",
+        world.name, server.path, args.baud)
+    if args.banner:
+        server.send_banner()
+    try:
+        server.serve_forever()
+    finally:
+        server.close()
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="exmor",
+        description="ExmoR: test control algorithms on a Khepera I robot or on its twin.",
+    )
+    parser.add_argument("--version", action="version", version=f"exmor {__version__}")
+    parser.add_argument("-v", "--verbose", action="store_true", help="log more detail to stderr")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    p = sub.add_parser("ports", help="list the serial ports found on this machine")
+    p.set_defaults(func=_cmd_ports)
+
+    p = sub.add_parser("twin", help="serve the Khepera twin on a pseudo-terminal")
+    p.add_argument("--pty", action="store_true", required=True,
+                   help="serve on a new pseudo-terminal; its path is printed first")
+    p.add_argument("--world", type=Path, help="world TOML file (default: an empty box)")
+    p.add_argument("--seed", type=int, default=0, help="seed of all randomness (default 0)")
+    p.add_argument("--baud", type=int, default=9600,
+                   help="emulated cable rate for reply timing; 0 answers at once (default 9600)")
+    p.add_argument("--no-noise", action="store_true", help="switch wheel and sensor noise off")
+    p.add_argument("--banner", action="store_true", help="print the reset banner at start")
+    p.set_defaults(func=_cmd_twin)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
+                        format="exmor: %(message)s", stream=sys.stderr)
+    if args.command is None:
+        parser.print_help()
+        return 0
+    return args.func(args)

@@ -1,0 +1,33 @@
+"""Typed failures of the link, so callers can tell a slow robot from a broken cable."""
+
+from __future__ import annotations
+
+
+class KheperaError(Exception):
+    """Anything that went wrong talking to the robot."""
+
+
+class LinkTimeout(KheperaError):
+    """No complete reply arrived within the timeout (after the allowed retries)."""
+
+    def __init__(self, command: bytes, timeout: float, attempts: int) -> None:
+        self.command = command
+        self.timeout = timeout
+        self.attempts = attempts
+        shown = command.decode("ascii", "replace").strip()
+        super().__init__(
+            f"no reply to {shown!r} within {timeout:g} s ({attempts} attempt"
+            f"{'s' if attempts != 1 else ''}); is the robot switched on and the baud rate right?"
+        )
+
+
+class ProtocolError(KheperaError):
+    """A reply that is not what the protocol allows; `raw` is the line as received."""
+
+    def __init__(self, message: str, raw: bytes = b"") -> None:
+        self.raw = raw
+        super().__init__(f"{message} (received {raw!r})" if raw else message)
+
+
+class ConnectionLost(KheperaError):
+    """The port went away: cable pulled, adapter unplugged, or closed under us."""

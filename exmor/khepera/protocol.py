@@ -1,0 +1,162 @@
+"""The Khepera I serial protocol as data: encode commands, parse replies. No I/O.
+
+A command is one upper-case letter, optional comma-separated decimal integers, and a
+terminator. The reply is the letter in lower case, comma-separated values, CR LF. Both
+the driver (client side) and the twin (server side) use this table, so the literal
+transcripts in the tests pin it from outside.
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+from exmor.khepera.errors import ProtocolError
+
+INT32 = (-(2**31), 2**31 - 1)
+UINT16 = (0, 65535)
+
+
+@dataclass(frozen=True)
+class CommandSpec:
+    """One command letter: its arguments and the shape of its reply."""
+
+    letter: str
+    meaning: str
+    args: tuple[str, ...] = ()
+    ranges: tuple[tuple[int, int], ...] = ()
+    reply_fields: int = 0
+    reply_is_text: bool = False  # `b` answers version strings, all others integers
+
+    def check_args(self, values: tuple[int, ...]) -> None:
+        """Raise ValueError unless `values` fit this command's arguments."""
+        if len(values) != len(self.args):
+            raise ValueError(
+                f"{self.letter} takes {len(self.args)} argument(s) "
+                f"({', '.join(self.args) or 'none'}), got {len(values)}"
+            )
+        for name, (lo, hi), v in zip(self.args, self.ranges, values):
+            if isinstance(v, bool) or not isinstance(v, int):
+                raise ValueError(f"{self.letter}: {name} must be an integer, got {v!r}")
+            if not lo <= v <= hi:
+                raise ValueError(f"{self.letter}: {name}={v} is outside {lo}..{hi}")
+
+
+def _spec(letter: str, meaning: str, args: str = "", ranges=(), reply_fields: int = 0,
+          text: bool = False) -> CommandSpec:
+    names = tuple(a for a in args.split(",") if a)
+    return CommandSpec(letter, meaning, names, tuple(ranges), reply_fields, text)
+
+
+COMMANDS: dict[str, CommandSpec] = {
+    s.letter: s
+    for s in (
+        _spec("A", "set the speed PID gains", "kp,ki,kd", (UINT16,) * 3),
+        _spec("B", "read the BIOS and protocol versions", reply_fields=2, text=True),
+        _spec("C", "move the wheels to absolute positions (pulses)", "left,right", (INT32,) * 2),
+        _spec("D", "set the wheel speeds (pulses per 10 ms)", "left,right", ((-127, 127),) * 2),
+        _spec("E", "read the wheel speeds (pulses per 10 ms)", reply_fields=2),
+        _spec("F", "set the position PID gains", "kp,ki,kd", (UINT16,) * 3),
+        _spec("G", "preset the position counters (pulses)", "left,right", (INT32,) * 2),
+        _spec("H", "read the position counters (pulses)", reply_fields=2),
+        _spec("I", "read an A/D channel (0..1023)", "channel", ((0, 15),), reply_fields=1),
+        _spec("J", "set the position-mode speed and acceleration profile",
+              "max_left,acc_left,max_right,acc_right", ((0, 127), (0, 255)) * 2),
+        _spec("K", "read the motion controller status", reply_fields=6),
+        _spec("L", "switch an LED (0 off, 1 on, 2 toggle)", "led,action", ((0, 1), (0, 2))),
+        _spec("N", "read the eight proximity values (0..1023)", reply_fields=8),
+        _spec("O", "read the eight ambient light values (0..1023)", reply_fields=8),
+    )
+}
+
+REPLY_TERMINATOR = b"\r\n"
+
+_DECIMAL = re.compile(r"-?[0-9]+\Z")
+
+
+def _decimal(text: str) -> int:
+    """A strict decimal integer: Python's int() would also take ' 5', '+5' and '5_0'."""
+    if not _DECIMAL.match(text):
+        raise ValueError(text)
+    return int(text)
+
+
+def encode_command(letter: str, *args: int, terminator: bytes = b"\n") -> bytes:
+    """The bytes to send for one command, e.g. `encode_command("D", 5, -5)` -> b"D,5,-5\\n"."""
+    spec = COMMANDS.get(letter)
+    if spec is None:
+        raise ValueError(f"unknown Khepera command {letter!r}; known: {''.join(COMMANDS)}")
+    spec.check_args(tuple(args))
+    body = ",".join((letter, *(str(a) for a in args)))
+    return body.encode("ascii") + terminator
+
+
+def parse_reply(letter: str, line: bytes) -> tuple:
+    """The values of the reply to command `letter`, from one received line.
+
+    Raises ProtocolError (carrying the raw line) when the line is not a well-formed reply
+    to that command: a caller must never take an unexpected line as data.
+    """
+    spec = COMMANDS[letter]
+    text = line.rstrip(b"\r\n")
+    try:
+        decoded = text.decode("ascii")
+    except UnicodeDecodeError:
+        raise ProtocolError(f"reply to {letter} is not ASCII", line) from None
+    fields = decoded.split(",")
+    if fields[0] != letter.lower():
+        raise ProtocolError(f"expected a reply starting with {letter.lower()!r}", line)
+    values = fields[1:]
+    if len(values) != spec.reply_fields:
+        raise ProtocolError(
+            f"reply to {letter} should carry {spec.reply_fields} value(s), got {len(values)}", line
+        )
+    if spec.reply_is_text:
+        if any(not v.strip() for v in values):
+            raise ProtocolError(f"reply to {letter} has an empty field", line)
+        return tuple(v.strip() for v in values)
+    try:
+        return tuple(_decimal(v) for v in values)
+    except ValueError:
+        raise ProtocolError(f"reply to {letter} should carry integers", line) from None
+
+
+def reply_letter_matches(letter: str, line: bytes) -> bool:
+    """Whether `line` starts as a reply to `letter` does (used to spot stale lines)."""
+    lower = letter.lower().encode("ascii")
+    return line[:1] == lower and (len(line) == 1 or line[1:2] in (b",", b"\r", b"\n"))
+
+
+# --- server side: what the twin needs ------------------------------------------------
+
+
+class CommandError(ValueError):
+    """A received command line that the robot would refuse."""
+
+
+def parse_command(line: bytes) -> tuple[str, tuple[int, ...]]:
+    """Split one received command line (terminator removed) into letter and arguments."""
+    try:
+        text = line.decode("ascii")
+    except UnicodeDecodeError:
+        raise CommandError("command is not ASCII") from None
+    fields = text.split(",")
+    letter = fields[0]
+    spec = COMMANDS.get(letter)
+    if spec is None:
+        raise CommandError(f"unknown command {letter!r}")
+    try:
+        args = tuple(_decimal(f) for f in fields[1:])
+    except ValueError:
+        raise CommandError(f"{letter}: arguments must be decimal integers") from None
+    try:
+        spec.check_args(args)
+    except ValueError as exc:
+        raise CommandError(str(exc)) from None
+    return letter, args
+
+
+def encode_reply(letter: str, values: tuple = ()) -> bytes:
+    """The reply line the robot sends for `letter`, e.g. b"d\\r\\n" or b"h,12,-3\\r\\n"."""
+    parts = [letter.lower(), *(str(v) for v in values)]
+    return ",".join(parts).encode("ascii") + REPLY_TERMINATOR

@@ -1,0 +1,48 @@
+"""The Khepera's units and the conversions between them and SI-ish units.
+
+Encoder: one pulse is 1/12 mm of wheel travel. Speed: one unit is one pulse per 10 ms,
+so 8.33 mm/s. Acceleration (the `J` profile): about 3.125 mm/s^2 per unit.
+"""
+
+from __future__ import annotations
+
+MM_PER_PULSE: float = 1.0 / 12.0
+"""Wheel travel of one encoder pulse, mm."""
+
+SPEED_UNIT_MM_S: float = 100.0 * MM_PER_PULSE
+"""One speed unit (pulse per 10 ms) in mm/s: 8.333..."""
+
+ACCEL_UNIT_MM_S2: float = 3.125
+"""One acceleration unit of the `J` command in mm/s^2."""
+
+MAX_SPEED_UNITS: int = 127
+"""Largest wheel speed the protocol accepts, in pulses per 10 ms (about 1 m/s)."""
+
+BITS_PER_CHAR: int = 11
+"""Start bit, 8 data bits, 2 stop bits (8N2)."""
+
+KHEPERA_BAUD_RATES: tuple[int, ...] = (9600, 19200, 38400)
+"""Rates a Khepera I supports (jumpers); a Khepera II adds 57600 and 115200."""
+
+
+def pulses_to_mm(pulses: float) -> float:
+    return pulses * MM_PER_PULSE
+
+
+def mm_to_pulses(mm: float) -> float:
+    return mm / MM_PER_PULSE
+
+
+def speed_units_to_mm_s(units: float) -> float:
+    return units * SPEED_UNIT_MM_S
+
+
+def mm_s_to_speed_units(mm_s: float) -> float:
+    return mm_s / SPEED_UNIT_MM_S
+
+
+def wire_seconds(n_chars: int, baud: int) -> float:
+    """Time that `n_chars` characters take on the cable at `baud` (8N2 framing)."""
+    if baud <= 0:
+        return 0.0
+    return n_chars * BITS_PER_CHAR / baud
