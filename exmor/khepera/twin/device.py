@@ -1,0 +1,213 @@
+"""The twin's device side: bytes in, bytes out, as the robot's serial interface behaves.
+
+The device frames incoming bytes into command lines (CR, LF or CRLF; empty lines ignored;
+NUL bytes skipped), executes each on the `SimRobot`, and answers exactly one reply line
+per command. It also keeps the link's timing: every exchange costs the time its bytes take
+on the wire at the robot's baud rate (11 bits a character) plus a processing delay, so a
+control cycle costs the same time on the twin as on the cable. Replies carry the time at
+which their last byte has arrived; the port or the pty server delivers them then.
+"""
+
+from __future__ import annotations
+
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from exmor.khepera import protocol
+from exmor.khepera.twin.faults import FaultKind, FaultPlan
+from exmor.units import wire_seconds
+
+DEFAULT_ERROR_REPLY = b"z,Protocol error"
+DEFAULT_BANNER = b"\r\nExmoR Khepera twin\r\nBIOS version 5.02, protocol 5.01\r\n"
+_GARBLE_BYTES = b"!#$%&*+/:;<=>?@[]^_{|}~"
+MAX_LINE = 128  # a longer line without terminator is refused and dropped
+
+
+@dataclass(frozen=True)
+class Exchange:
+    """One command as the device saw it, for transcripts and tests."""
+
+    time: float  # when the command was executed
+    command: bytes  # without its terminator
+    reply: bytes | None  # the line sent (with CR LF), None when a fault swallowed it
+
+
+class TwinDevice:
+    """The robot's serial interface, in front of a `SimRobot`."""
+
+    def __init__(
+        self,
+        robot,
+        *,
+        baud: int = 9600,
+        processing_delay: float = 0.001,
+        error_reply: bytes = DEFAULT_ERROR_REPLY,
+        banner: bytes = DEFAULT_BANNER,
+        versions: tuple[str, str] = ("5.02", "5.01"),
+        faults: FaultPlan | None = None,
+        seed: int | None = 0,
+        transcript_size: int = 1000,
+    ) -> None:
+        if baud < 0 or processing_delay < 0:
+            raise ValueError("baud and processing delay must not be negative")
+        self.robot = robot
+        self.baud = baud  # 0: no wire time at all (an instant link)
+        self.processing_delay = processing_delay
+        self.error_reply = error_reply.rstrip(b"\r\n") + protocol.REPLY_TERMINATOR
+        self.banner = banner
+        self.versions = versions
+        self.faults = faults if faults is not None else FaultPlan()
+        self.transcript: deque[Exchange] = deque(maxlen=transcript_size)
+        self.disconnected = False
+        self._fault_rng = np.random.default_rng(seed)
+        self._line = bytearray()
+        self._line_too_long = False
+        self._rx_free = 0.0  # when the host-to-robot wire is free again
+        self._busy_until = 0.0  # when the robot has finished sending its last reply
+
+    # -- bytes in, replies out -------------------------------------------------------
+
+    def banner_output(self, t: float) -> list[tuple[float, bytes]]:
+        """The reset banner as sent at time `t` (on power-up or reset)."""
+        ready = max(t, self._busy_until) + self._wire(len(self.banner))
+        self._busy_until = ready
+        return [(ready, self.banner)]
+
+    def receive(self, data: bytes, t: float, host_baud: int | None = None) -> list[tuple[float, bytes]]:
+        """Feed bytes written by the host at time `t`; return (ready time, bytes) to send.
+
+        `host_baud` is the rate the host's port is set to; when it is not the robot's, the
+        robot understands nothing and what comes back is noise, as on a real cable.
+        """
+        if self.disconnected:
+            return []
+        start = max(t, self._rx_free)
+        self._rx_free = start + self._wire(len(data))
+        if host_baud is not None and self.baud and host_baud != self.baud:
+            noise = self._noise(max(1, len(data) * host_baud // self.baud))
+            ready = max(self._rx_free, self._busy_until) + self._wire(len(noise))
+            self._busy_until = ready
+            return [(ready, noise)]
+        out: list[tuple[float, bytes]] = []
+        for i, byte in enumerate(data):
+            if byte in (0x0A, 0x0D):
+                line, too_long = bytes(self._line), self._line_too_long
+                self._line.clear()
+                self._line_too_long = False
+                if line or too_long:
+                    out.extend(self._execute(line, too_long, start + self._wire(i + 1)))
+                    if self.disconnected:
+                        break
+            elif byte == 0x00:
+                continue
+            elif len(self._line) < MAX_LINE:
+                self._line.append(byte)
+            else:
+                self._line_too_long = True
+        return out
+
+    # -- one command ----------------------------------------------------------------
+
+    def _execute(self, line: bytes, too_long: bool, arrived: float) -> list[tuple[float, bytes]]:
+        faults = self.faults.take()
+        t_exec = max(arrived, self._busy_until) + self.processing_delay
+        self.robot.advance_to(t_exec)
+        kinds = {f.kind for f in faults}
+        if FaultKind.RESET in kinds:
+            self._reset_robot()
+            self.transcript.append(Exchange(t_exec, line, None))
+            return self._send(t_exec, self.banner)
+        reply = self.error_reply if too_long else self._answer(line)
+        self.transcript.append(Exchange(t_exec, line, reply))
+        sent = reply
+        extra = 0.0
+        for fault in faults:
+            if fault.kind is FaultKind.DROP:
+                sent = b""
+            elif fault.kind is FaultKind.GARBLE and sent:
+                sent = self._garble(sent)
+            elif fault.kind is FaultKind.LATE:
+                extra += fault.seconds
+            elif fault.kind is FaultKind.NOISE:
+                sent = self._noise(fault.size) + sent
+        out = self._send(t_exec, sent, extra) if sent else []
+        if FaultKind.DISCONNECT in kinds:
+            self.disconnected = True
+        return out
+
+    def _send(self, t: float, data: bytes, extra: float = 0.0) -> list[tuple[float, bytes]]:
+        ready = t + self._wire(len(data))
+        self._busy_until = ready
+        return [(ready + extra, data)]
+
+    def _answer(self, line: bytes) -> bytes:
+        try:
+            letter, args = protocol.parse_command(line)
+        except protocol.CommandError:
+            return self.error_reply
+        return protocol.encode_reply(letter, self._dispatch(letter, args))
+
+    def _dispatch(self, letter: str, args: tuple[int, ...]) -> tuple:
+        r = self.robot
+        if letter == "A":
+            r.set_speed_pid(*args)
+        elif letter == "B":
+            return self.versions
+        elif letter == "C":
+            r.set_position_target(*args)
+        elif letter == "D":
+            r.set_speed(*args)
+        elif letter == "E":
+            return r.speeds()
+        elif letter == "F":
+            r.set_position_pid(*args)
+        elif letter == "G":
+            r.set_counters(*args)
+        elif letter == "H":
+            return r.counters()
+        elif letter == "I":
+            return (r.analog(args[0]),)
+        elif letter == "J":
+            r.set_profile(*args)
+        elif letter == "K":
+            return r.motion_status()
+        elif letter == "L":
+            r.set_led(*args)
+        elif letter == "N":
+            return r.proximity()
+        elif letter == "O":
+            return r.ambient()
+        return ()
+
+    # -- helpers --------------------------------------------------------------------
+
+    def _reset_robot(self) -> None:
+        """What a reset does to the robot: motors stop, counters and settings to defaults."""
+        r = self.robot
+        r.set_speed(0, 0)
+        r.set_counters(0, 0)
+        r.set_profile(20, 64, 20, 64)
+        r.set_speed_pid(3800, 800, 100)
+        r.set_position_pid(3000, 20, 4000)
+        for led in (0, 1):
+            r.set_led(led, 0)
+
+    def _garble(self, reply: bytes) -> bytes:
+        """Overwrite some bytes with punctuation the protocol never sends.
+
+        A garble that turns a digit into another digit cannot be detected without a
+        checksum, which the protocol lacks; the twin injects only detectable ones.
+        """
+        body = bytearray(reply[:-2])
+        for _ in range(max(1, len(body) // 8)):
+            i = int(self._fault_rng.integers(len(body)))
+            body[i] = _GARBLE_BYTES[int(self._fault_rng.integers(len(_GARBLE_BYTES)))]
+        return bytes(body) + protocol.REPLY_TERMINATOR
+
+    def _noise(self, size: int) -> bytes:
+        return self._fault_rng.integers(0, 256, size=size, dtype=np.uint8).tobytes()
+
+    def _wire(self, n_chars: int) -> float:
+        return wire_seconds(n_chars, self.baud)

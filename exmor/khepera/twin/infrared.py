@@ -1,0 +1,221 @@
+"""The twin's eight IR sensors: reflected-light proximity (`N`) and ambient light (`O`).
+
+Each sensor sees a cone, sampled by a few rays weighted toward its axis. A ray that hits
+a surface at distance d contributes curve(d) x reflectance x cos(incidence); the weighted
+sum is scaled by a per-sensor gain. The gains are not tuned by hand: they are computed
+once from the cone's response to a white wall 40 mm away, head-on, so that this setup
+reproduces the paper's Table 1 exactly (weak sensor 4 included) for either light
+condition. docs/twin.md explains the curve and what is not modelled.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from exmor.body import SENSOR_COUNT, Body
+from exmor.geometry import LocalView, Scene, box_polygon
+from exmor.khepera.twin.world import World
+
+TABLE_1: dict[str, tuple[int, ...]] = {
+    "darkness": (232, 579, 437, 250, 2, 748, 692, 705),
+    "daylight": (352, 689, 534, 352, 13, 848, 795, 799),
+}
+"""The paper's Table 1: sensors 0..7 at 40 mm from a white wall, head-on."""
+
+CALIBRATION_DISTANCE_MM = 40.0
+MAX_READING = 1023
+
+
+@dataclass(frozen=True)
+class ResponseCurve:
+    """Reflected signal against distance for a white wall seen head-on along one ray.
+
+    Log-linear between the table's points (a straight line in log(signal)), linear down
+    to zero on the last interval, zero beyond: strictly decreasing while above zero, so
+    that a calibration can invert it.
+    """
+
+    distances_mm: tuple[float, ...]
+    values: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        d, v = self.distances_mm, self.values
+        if len(d) != len(v) or len(d) < 3:
+            raise ValueError("a response curve needs matching distance and value lists")
+        if any(b <= a for a, b in zip(d, d[1:])) or any(b >= a for a, b in zip(v, v[1:])):
+            raise ValueError("distances must increase and values strictly decrease")
+        if v[-1] != 0 or v[-2] <= 0:
+            raise ValueError("the curve must end at zero, after positive values")
+        # Precomputed once: the curve is evaluated for every ray of every reading.
+        object.__setattr__(self, "_knots", np.array(d[:-1], dtype=float))
+        object.__setattr__(self, "_logs", np.log(np.array(v[:-1], dtype=float)))
+
+    @property
+    def range_mm(self) -> float:
+        return self.distances_mm[-1]
+
+    def __call__(self, distance: np.ndarray) -> np.ndarray:
+        d = np.asarray(distance, dtype=float)
+        end, last = self.distances_mm[-1], self.distances_mm[-2]
+        tail = np.clip((end - d) / (end - last), 0.0, 1.0)
+        return np.exp(np.interp(d, self._knots, self._logs)) * tail  # type: ignore[attr-defined]
+
+
+KHEPERA_I_CURVE = ResponseCurve(
+    (0, 5, 10, 20, 30, 40, 50, 60, 70, 80),
+    (3.0, 1.9, 1.25, 1.15, 1.07, 1.0, 0.5, 0.13, 0.015, 0.0),
+)
+"""Default curve: fits the facts sheet together with Table 1's high 40 mm values.
+
+With 748 at 40 mm (sensor 5, darkness), a curve that rises steeply toward the robot would
+saturate the strong sensors already at about 33 mm; the facts say they saturate below
+about 10 mm and are useful to 50-60 mm. So the signal rises gently from 40 mm in to
+10 mm, steeply below 10 mm (seen by the weaker sensors), and falls fast beyond 40 mm.
+"""
+
+STEEP_CURVE = ResponseCurve(
+    (0, 5, 10, 20, 30, 40, 50, 60, 70, 80),
+    (5.0, 4.0, 3.2, 2.1, 1.45, 1.0, 0.4, 0.08, 0.012, 0.0),
+)
+"""Alternative: steep near, like the published Khepera II curve; strong sensors then
+read 1023 from about 33 mm in."""
+
+
+@dataclass(frozen=True)
+class InfraredSettings:
+    """Everything the IR model can be tuned by; the defaults are documented in docs/twin.md."""
+
+    curve: ResponseCurve = KHEPERA_I_CURVE
+    rays_per_sensor: int = 7
+    cone_half_angle_deg: float = 30.0
+    cone_sigma_deg: float = 15.0  # Gaussian weight of a ray by its angle off the axis
+    relative_noise: float = 0.10  # proximity: uniform multiplicative, +-10 % (Michel)
+    noise_floor: int = 7  # with noise, values below this become random 0..floor-1
+    ambient_levels: tuple[tuple[str, float], ...] = (("darkness", 500.0), ("daylight", 200.0))
+    ambient_offsets: tuple[float, ...] = (6, -4, 3, -7, 9, -2, 4, -5)
+    ambient_floor: float = 50.0
+    table: tuple[tuple[str, tuple[int, ...]], ...] = field(
+        default=tuple(TABLE_1.items()))
+
+    def __post_init__(self) -> None:
+        if self.rays_per_sensor < 1:
+            raise ValueError("a sensor needs at least one ray")
+        if len(self.ambient_offsets) != SENSOR_COUNT:
+            raise ValueError(f"ambient_offsets needs {SENSOR_COUNT} values")
+
+    def ray_offsets(self) -> np.ndarray:
+        """Angles of the rays off the sensor axis, radians."""
+        if self.rays_per_sensor == 1:
+            return np.zeros(1)
+        return np.radians(np.linspace(-self.cone_half_angle_deg, self.cone_half_angle_deg,
+                                      self.rays_per_sensor))
+
+    def ray_weights(self) -> np.ndarray:
+        """Weights of the rays, summing to one, highest on the axis."""
+        sigma = math.radians(self.cone_sigma_deg)
+        w = np.exp(-0.5 * (self.ray_offsets() / sigma) ** 2)
+        return w / w.sum()
+
+
+def cone_response(settings: InfraredSettings, distances: np.ndarray, cosines: np.ndarray,
+                  reflectances: np.ndarray) -> np.ndarray:
+    """Weighted sum over each sensor's rays; inputs are (sensors * rays,) arrays."""
+    per_ray = settings.curve(distances) * cosines * reflectances
+    return per_ray.reshape(-1, settings.rays_per_sensor) @ settings.ray_weights()
+
+
+@lru_cache(maxsize=None)
+def flat_wall_response(settings: InfraredSettings) -> float:
+    """The cone's response to a white wall at 40 mm, head-on, from the mount point.
+
+    Computed by the same ray casting the sensors use, so the gains derived from it
+    reproduce Table 1 exactly: floating-point rounding stays far below half a count.
+    """
+    d = CALIBRATION_DISTANCE_MM
+    scene = Scene([box_polygon(d, -100 * d, 10 * d, 200 * d)])
+    offsets = settings.ray_offsets()
+    origins = np.zeros((offsets.size, 2))
+    directions = np.column_stack([np.cos(offsets), np.sin(offsets)])
+    hits = scene.cast_rays(origins, directions)
+    return float(cone_response(settings, hits.distance, hits.cosine, np.ones(offsets.size))[0])
+
+
+LOCAL_SLACK_MM = 40.0
+"""Rays are cast against the shapes near the robot only, refreshed after it moved this far."""
+
+
+class InfraredModel:
+    """The eight sensors of one body in one world (its shapes, surfaces and light)."""
+
+    def __init__(self, body: Body, world: World, settings: InfraredSettings = InfraredSettings()
+                 ) -> None:
+        table = dict(settings.table)
+        light = world.light
+        if light not in table:
+            raise ValueError(f"no Table 1 row for light {light!r}; known: {', '.join(table)}")
+        self.body = body
+        self.world = world
+        self.light = light
+        self.settings = settings
+        self._reflectances = world.reflectances
+        farthest_mount = max(math.hypot(s.x, s.y) for s in body.sensors)
+        self._view = LocalView(world.geometry,
+                               reach=farthest_mount + settings.curve.range_mm + LOCAL_SLACK_MM,
+                               slack=LOCAL_SLACK_MM)
+        self.gains = np.asarray(table[light], dtype=float) / flat_wall_response(settings)
+        levels = dict(settings.ambient_levels)
+        self._ambient = np.asarray(settings.ambient_offsets, dtype=float) + levels[light]
+        offsets = settings.ray_offsets()
+        rays = settings.rays_per_sensor
+        mount = np.array([[s.x, s.y] for s in body.sensors])
+        angles = (np.array([s.direction for s in body.sensors])[:, None] + offsets[None, :])
+        # Robot-frame ray origins and unit directions, (sensors * rays, 1) columns.
+        self._mx = np.repeat(mount[:, 0], rays)[:, None]
+        self._my = np.repeat(mount[:, 1], rays)[:, None]
+        self._ux = np.cos(angles).reshape(-1, 1)
+        self._uy = np.sin(angles).reshape(-1, 1)
+        self._weights = settings.ray_weights()
+
+    def reflected(self, pose: tuple[float, float, float]) -> np.ndarray:
+        """Noise-free proximity values (floats, not yet clipped) at a pose (x, y, rad)."""
+        x, y, heading = pose
+        scene = self._view.around(x, y)
+        c, s = math.cos(heading), math.sin(heading)
+        ox = x + c * self._mx - s * self._my
+        oy = y + s * self._mx + c * self._my
+        dx = c * self._ux - s * self._uy
+        dy = s * self._ux + c * self._uy
+        hits = scene.cast_rays_xy(ox, oy, dx, dy)
+        # A ray that hit nothing (index NO_HIT = -1) has infinite distance, so its curve
+        # value is 0 whatever reflectance index -1 happens to pick.
+        per_ray = self.settings.curve(hits.distance) * hits.cosine * self._reflectances[hits.index]
+        return self.gains * (per_ray.reshape(SENSOR_COUNT, -1) @ self._weights)
+
+    def proximity(self, pose: tuple[float, float, float],
+                  rng: np.random.Generator | None = None) -> tuple[int, ...]:
+        """What `N` answers. Without a generator: exact and deterministic."""
+        values = self.reflected(pose)
+        if rng is None:
+            return tuple(np.clip(np.floor(values + 0.5), 0, MAX_READING).astype(int).tolist())
+        # One draw for both: the first eight scale the values, the last eight pick the
+        # random value (0..floor-1) that replaces a reading below the noise floor.
+        u = rng.random(2 * SENSOR_COUNT)
+        noise = self.settings.relative_noise
+        values = values * (1.0 + noise * (2.0 * u[:SENSOR_COUNT] - 1.0))
+        counts = np.clip(np.floor(values + 0.5), 0, MAX_READING)
+        floor = self.settings.noise_floor
+        counts = np.where(counts < floor, np.floor(u[SENSOR_COUNT:] * floor), counts)
+        return tuple(counts.astype(int).tolist())
+
+    def ambient(self, rng: np.random.Generator | None = None,
+                relative_noise: float = 0.0) -> tuple[int, ...]:
+        """What `O` answers: a level per light condition plus small per-sensor offsets."""
+        values = self._ambient
+        if rng is not None and relative_noise > 0:
+            values = values * (1.0 + relative_noise * (2.0 * rng.random(SENSOR_COUNT) - 1.0))
+        values = np.clip(np.floor(values + 0.5), self.settings.ambient_floor, MAX_READING)
+        return tuple(values.astype(int).tolist())

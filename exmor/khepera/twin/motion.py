@@ -1,0 +1,363 @@
+"""Differential drive for the twin: wheel controllers, encoders, wheel noise, collisions.
+
+Physics runs on a fixed 10 ms tick on a global grid (tick k covers [k*0.01, (k+1)*0.01) s),
+like the robot's own 100 Hz motor controller: each wheel's speed is decided when a tick is
+entered and held through it (a `D` command changes it at once), so within a tick both
+wheels turn at constant speed and the body moves on an exact circular arc. Splitting a tick
+into pieces therefore changes nothing but rounding.
+
+The encoders count the wheel's commanded rotation; the body moves by the noisy wheel
+travel. That gap is the odometry drift that the paper names as the main limit of its maps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from exmor.body import Body
+from exmor.geometry import LocalView, Scene
+from exmor.units import ACCEL_UNIT_MM_S2, MAX_SPEED_UNITS, MM_PER_PULSE, SPEED_UNIT_MM_S
+
+TICK_S = 0.01
+"""Length of one physics tick, s (the unit of Khepera speeds)."""
+
+MAX_SUBSTEP_MM = 2.0
+"""Longest translation checked in one piece: far below the body's radius, so no tunnelling."""
+
+LONGEST_STEP_MM = 8.0
+"""Longer moves in one call (very fast wheels, large noise) are split into steps this long."""
+
+LOCAL_SLACK_MM = 20.0
+LOCAL_TRUST_MM = 60.0
+"""Collision checks look only at shapes near the body (see geometry.LocalView): those
+within TRUST + SLACK mm, refreshed after the body moved SLACK mm. TRUST exceeds the body's
+radius plus the longest step, so no contact can be missed."""
+
+_REFINE_SAMPLES = 32
+"""Fractions tried at once when narrowing down the point of contact."""
+
+CONTACT_TOLERANCE_MM = 0.01
+"""A blocked body stops within this distance of the contact point."""
+
+_BOUNDARY_TOLERANCE_TICKS = 1e-9
+_NOISE_BATCH_TICKS = 256
+
+DEFAULT_PROFILE = (20, 64)
+"""J defaults: max speed (pulses/10 ms) and acceleration (units of 3.125 mm/s^2)."""
+
+SPEED_MODE, POSITION_MODE = 1, 0
+"""Mode numbers as `K` reports them."""
+
+
+def _round_half_up(value: float) -> int:
+    """Nearest integer, halves upwards, the same rule for negative counts."""
+    return math.floor(value + 0.5)
+
+
+@dataclass
+class WheelController:
+    """One wheel: an ideal speed loop, or a trapezoidal position profile; its encoder.
+
+    Units are the robot's: pulses, ticks, pulses per tick. `position` is the encoder's
+    exact (float) count.
+    """
+
+    mode: int = SPEED_MODE
+    speed: float = 0.0  # held for the rest of the current tick
+    commanded_speed: float = 0.0
+    target: float = 0.0
+    position: float = 0.0
+    max_speed: float = DEFAULT_PROFILE[0]
+    acceleration: float = DEFAULT_PROFILE[1] * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
+    _arrives: bool = False  # this tick ends exactly on the target
+
+    def set_speed(self, speed: int) -> None:
+        self.mode = SPEED_MODE
+        self.commanded_speed = float(max(-MAX_SPEED_UNITS, min(MAX_SPEED_UNITS, speed)))
+        self.speed = self.commanded_speed
+        self._arrives = False
+
+    def set_target(self, target: int) -> None:
+        """Position mode: the profile takes over when the next tick starts."""
+        self.mode = POSITION_MODE
+        self.target = float(target)
+        self._arrives = False
+
+    def set_profile(self, max_speed: int, acceleration: int) -> None:
+        """J values; values below 1 are taken as 1 so that a wheel can always stop."""
+        self.max_speed = float(max(1, max_speed))
+        self.acceleration = max(1, acceleration) * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
+
+    def set_position(self, position: int) -> None:
+        self.position = float(position)
+        self._arrives = False
+
+    def start_tick(self) -> None:
+        """Choose the speed for the tick that begins now."""
+        self._arrives = False
+        if self.mode == SPEED_MODE:
+            self.speed = self.commanded_speed
+            return
+        remaining = self.target - self.position
+        a = self.acceleration
+        wanted = math.copysign(min(self.max_speed, _braking_speed(abs(remaining), a)),
+                               remaining)
+        self.speed = max(self.speed - a, min(self.speed + a, wanted))
+        self._arrives = remaining != 0.0 and self.speed == wanted == remaining
+
+    def run(self, ticks: float) -> None:
+        self.position += self.speed * ticks
+
+    def end_tick(self) -> None:
+        if self._arrives:
+            self.position = self.target  # no rounding drift: the profile ends on the target
+            self._arrives = False
+
+    @property
+    def on_target(self) -> bool:
+        if self.mode == SPEED_MODE:
+            return True  # the ideal speed loop is always at its set point
+        return self.position == self.target
+
+    @property
+    def error(self) -> int:
+        if self.mode == SPEED_MODE:
+            return 0
+        return _round_half_up(self.target - self.position)
+
+
+def _braking_speed(distance: float, a: float) -> float:
+    """Fastest speed (pulses/tick) from which ticks at v, v-a, v-2a... stop within `distance`.
+
+    With n such ticks the distance is n*v - a*n*(n-1)/2; n follows from the distance.
+    The last tick then covers exactly what is left, so the wheel stops on the target.
+    """
+    if distance <= 0.0:
+        return 0.0
+    n = max(1, math.ceil((math.sqrt(1.0 + 8.0 * distance / a) - 1.0) / 2.0 - 1e-12))
+    return distance / n + a * (n - 1) / 2.0
+
+
+def _sinc(x: np.ndarray) -> np.ndarray:
+    return np.where(np.abs(x) < 1e-6, 1.0 - x * x / 6.0, np.sin(x) / np.where(x == 0, 1.0, x))
+
+
+class DifferentialDrive:
+    """The robot's motors and body in one arena: commands in, counters and true pose out."""
+
+    def __init__(self, body: Body, scene: Scene, pose: tuple[float, float, float], *,
+                 rng: np.random.Generator | None = None, wheel_noise: float = 0.0) -> None:
+        if wheel_noise < 0:
+            raise ValueError(f"wheel_noise must be >= 0, got {wheel_noise}")
+        if wheel_noise > 0 and rng is None:
+            raise ValueError("wheel noise needs a random generator")
+        self.body = body
+        self.scene = scene
+        self._view = LocalView(scene, reach=LOCAL_TRUST_MM + LOCAL_SLACK_MM,
+                               slack=LOCAL_SLACK_MM)
+        self.wheels = (WheelController(), WheelController())
+        self.collisions = 0
+        self.in_contact = False
+        self._rng = rng
+        self._noise = float(wheel_noise)
+        self._factors = (1.0, 1.0)
+        self._pending_factors: list[tuple[float, float]] = []
+        self._time = 0.0
+        self._tick = 0  # index of the tick that `_offset` lies in
+        self._offset = 0.0  # seconds into that tick
+        self._entered = False  # its start-of-tick work (noise, profile) is done
+        self._last_blocked_tick = -1
+        self._margin = -math.inf  # free distance the centre may still travel unchecked
+        self.place(*pose)
+
+    # --- time ---------------------------------------------------------------------------
+
+    @property
+    def time(self) -> float:
+        return self._time
+
+    def advance_to(self, t: float) -> None:
+        """Integrate whole ticks and a final partial tick up to time t (s)."""
+        if not math.isfinite(t):
+            raise ValueError(f"time must be a finite number of seconds, got {t}")
+        if t < self._time:
+            raise ValueError(f"cannot go back in time: at {self._time} s, asked for {t} s")
+        q = t / TICK_S
+        nearest = round(q)
+        if abs(q - nearest) < _BOUNDARY_TOLERANCE_TICKS:
+            end_tick, end_offset = int(nearest), 0.0
+        else:
+            end_tick, end_offset = math.floor(q), t - math.floor(q) * TICK_S
+        while self._tick < end_tick:
+            self._run_until(TICK_S)
+            self._finish_tick()
+        if end_offset > self._offset:
+            self._run_until(end_offset)
+        self._time = float(t)
+
+    def _run_until(self, offset: float) -> None:
+        if not self._entered:
+            self._enter_tick()
+        duration = offset - self._offset
+        if duration > 0:
+            for wheel in self.wheels:
+                wheel.run(duration / TICK_S)
+            self._move_body(duration)
+        self._offset = offset
+
+    def _enter_tick(self) -> None:
+        if self._noise > 0:
+            if not self._pending_factors:
+                # Drawn for many ticks at once (numpy calls cost more than the numbers);
+                # the stream of factors per tick is the same for a seed either way.
+                sd = self._noise
+                draws = np.clip(self._rng.normal(0.0, sd, (_NOISE_BATCH_TICKS, 2)),
+                                -3 * sd, 3 * sd) + 1.0
+                self._pending_factors = [tuple(pair) for pair in draws.tolist()[::-1]]
+            self._factors = self._pending_factors.pop()
+        for wheel in self.wheels:
+            wheel.start_tick()
+        self._entered = True
+
+    def _finish_tick(self) -> None:
+        for wheel in self.wheels:
+            wheel.end_tick()
+        self._tick += 1
+        self._offset = 0.0
+        self._entered = False
+
+    # --- commands -----------------------------------------------------------------------
+
+    def set_speed(self, left: int, right: int) -> None:
+        self.wheels[0].set_speed(left)
+        self.wheels[1].set_speed(right)
+
+    def set_position_target(self, left: int, right: int) -> None:
+        self.wheels[0].set_target(left)
+        self.wheels[1].set_target(right)
+
+    def set_profile(self, max_left: int, acc_left: int, max_right: int, acc_right: int) -> None:
+        self.wheels[0].set_profile(max_left, acc_left)
+        self.wheels[1].set_profile(max_right, acc_right)
+
+    def set_counters(self, left: int, right: int) -> None:
+        self.wheels[0].set_position(left)
+        self.wheels[1].set_position(right)
+
+    def counters(self) -> tuple[int, int]:
+        return tuple(_round_half_up(w.position) for w in self.wheels)  # type: ignore[return-value]
+
+    def speeds(self) -> tuple[int, int]:
+        return tuple(_round_half_up(w.speed) for w in self.wheels)  # type: ignore[return-value]
+
+    def motion_status(self) -> tuple[int, int, int, int, int, int]:
+        left, right = self.wheels
+        return (int(left.on_target), left.mode, left.error,
+                int(right.on_target), right.mode, right.error)
+
+    # --- body ---------------------------------------------------------------------------
+
+    @property
+    def pose(self) -> tuple[float, float, float]:
+        """True pose: x mm, y mm, heading rad in (-pi, pi]."""
+        heading = math.remainder(self._heading, 2 * math.pi)
+        return self._x, self._y, heading
+
+    def place(self, x: float, y: float, heading: float) -> None:
+        """Teleport the body (heading in radians); ValueError if it would overlap."""
+        dist, _ = self.scene.clearance(x, y)
+        dist = np.minimum(dist, self._view.trusted)
+        if dist[0] < self.body.radius:
+            raise ValueError(f"a body of radius {self.body.radius} mm at ({x}, {y}) "
+                             "overlaps an obstacle or leaves the arena")
+        self._x, self._y, self._heading = float(x), float(y), float(heading)
+        self._margin = float(dist[0]) - self.body.radius
+        self.in_contact = False
+
+    def _move_body(self, duration: float) -> None:
+        left = self.wheels[0].speed * self._factors[0] * SPEED_UNIT_MM_S
+        right = self.wheels[1].speed * self._factors[1] * SPEED_UNIT_MM_S
+        v = (left + right) / 2.0
+        turn = (right - left) / self.body.wheel_base * duration  # heading change, rad
+        path = abs(v) * duration  # arc length: no point of the arc is farther than this
+        if path == 0.0:
+            self._heading += turn
+            self.in_contact = False
+            return
+        if path > LONGEST_STEP_MM:
+            # Speeds are constant, so n shorter arcs make up the same arc exactly; each
+            # then stays well inside the part of the scene that the local view trusts.
+            pieces = math.ceil(path / LONGEST_STEP_MM)
+            for _ in range(pieces):
+                self._move_body(duration / pieces)
+            return
+        if path <= self._margin:
+            half = turn / 2.0
+            sinc = 1.0 - half * half / 6.0 if abs(half) < 1e-6 else math.sin(half) / half
+            chord = v * duration * sinc
+            self._x += chord * math.cos(self._heading + half)
+            self._y += chord * math.sin(self._heading + half)
+            self._heading += turn
+            self._margin -= path
+            self.in_contact = False
+            return
+        self._move_checked(v * duration, turn, path)
+
+    def _clearance(self, xs: np.ndarray, ys: np.ndarray, spread: float) -> np.ndarray:
+        """Clearance of points within `spread` mm of the body, capped where the local view
+        stops being exact (so the free margin is never overestimated).
+
+        Outline distance is enough: every point checked lies within MAX_SUBSTEP_MM (far
+        less than the radius) of a point already known to be free.
+        """
+        local = self._view.around(self._x, self._y)
+        return np.minimum(local.outline_distance(xs, ys), self._view.trusted - spread)
+
+    def _arc_points(self, distance: float, turn: float, fractions: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+        """Positions after `fractions` of an arc of signed length `distance` turning `turn`."""
+        half = turn * fractions / 2.0
+        chord = distance * fractions * _sinc(half)
+        direction = self._heading + half
+        return self._x + chord * np.cos(direction), self._y + chord * np.sin(direction)
+
+    def _move_checked(self, distance: float, turn: float, path: float) -> None:
+        """Move along the arc in checked pieces; on contact stop where it is still free.
+
+        The first call tries the ends of all pieces and 32 points inside the first one
+        (where a body already touching a wall meets it); each further call narrows the
+        blocked interval 32-fold, until it is below CONTACT_TOLERANCE_MM.
+        """
+        radius = self.body.radius
+        pieces = max(1, math.ceil(path / MAX_SUBSTEP_MM))
+        steps = np.arange(1, _REFINE_SAMPLES + 1) / _REFINE_SAMPLES
+        fractions = np.concatenate([steps / pieces, np.arange(2, pieces + 1) / pieces])
+        lo, free_clearance = 0.0, None
+        while True:
+            xs, ys = self._arc_points(distance, turn, fractions)
+            clear = self._clearance(xs, ys, path)
+            blocked = clear < radius
+            if not blocked.any():
+                lo, free_clearance = float(fractions[-1]), float(clear[-1])
+                break
+            first = int(np.argmax(blocked))
+            if first > 0:
+                lo, free_clearance = float(fractions[first - 1]), float(clear[first - 1])
+            hi = float(fractions[first])
+            if (hi - lo) * path <= CONTACT_TOLERANCE_MM:
+                break
+            fractions = lo + (hi - lo) * steps
+        contact = lo < 1.0
+        if lo > 0.0:
+            xs, ys = self._arc_points(distance, turn, np.array([lo]))
+            self._x, self._y = float(xs[0]), float(ys[0])
+        self._heading += turn  # the body is round: turning on the spot is always free
+        # Without a fresh clearance, 0 is a safe margin: the next move gets checked.
+        self._margin = 0.0 if free_clearance is None else free_clearance - radius
+        self.in_contact = contact
+        if contact and self._last_blocked_tick != self._tick:
+            self._last_blocked_tick = self._tick
+            self.collisions += 1

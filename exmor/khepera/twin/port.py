@@ -1,0 +1,218 @@
+"""The twin behind pyserial's port API, so the real driver runs on it unchanged.
+
+`serial_for_url("ksim://?world=examples/worlds/empty.toml&seed=1")` returns one of these.
+Time comes from an injected clock: with a `SimClock` (the default) a read that waits for
+a reply advances simulated time to the moment the reply's last byte arrives, so runs are
+deterministic and as fast as the CPU allows; with a `WallClock` it really waits.
+
+What it does not model: modem lines (DTR/RTS are accepted and ignored), parity and
+framing errors other than a baud-rate mismatch (which returns noise), and output
+buffering (a write never blocks).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from urllib.parse import parse_qs, urlsplit
+
+from serial.serialutil import PortNotOpenError, SerialBase, SerialException
+
+from exmor.body import KHEPERA_I
+from exmor.clock import Clock, SimClock, WallClock
+from exmor.khepera.twin.device import DEFAULT_ERROR_REPLY, TwinDevice
+from exmor.khepera.twin.faults import FaultPlan
+from exmor.khepera.twin.outbox import Outbox
+
+DEFAULT_WORLD_TOML = """
+name = "empty box"
+width = 600
+height = 450
+light = "darkness"
+start = { x = 60, y = 60, heading = 90 }
+"""
+
+URL_OPTIONS = {
+    "world": "path of a world TOML file (default: the empty box)",
+    "seed": "integer seed of all randomness (default 0)",
+    "noise": "0 turns wheel, IR and ambient noise off (default 1)",
+    "wheel_noise": "wheel slip, standard deviation as a fraction (default 0.05)",
+    "robot_baud": "the rate the robot is jumpered to (default: the port's rate)",
+    "delay": "processing delay per command, ms (default 1)",
+    "error": "the error reply line (default 'z,Protocol error')",
+    "banner": "1 sends the reset banner on open (default 0)",
+    "clock": "'sim' (default) or 'wall' time",
+    "rate": "wall clock speed-up, e.g. 2 (default 1)",
+}
+
+
+def _parse_url(url: str) -> dict[str, str]:
+    parts = urlsplit(url)
+    if parts.scheme != "ksim":
+        raise SerialException(f"expected a ksim:// URL, got {url!r}")
+    options: dict[str, str] = {}
+    for key, values in parse_qs(parts.query, keep_blank_values=True).items():
+        if key not in URL_OPTIONS:
+            known = ", ".join(URL_OPTIONS)
+            raise SerialException(f"{url}: unknown option {key!r}; known options: {known}")
+        options[key] = values[-1]
+    return options
+
+
+class TwinPort(SerialBase):
+    """A pyserial port whose far end is the kinematic twin."""
+
+    def __init__(self, *args, clock: Clock | None = None, robot=None,
+                 faults: FaultPlan | None = None, **kwargs) -> None:
+        self.clock: Clock | None = clock
+        self.robot = robot
+        self.faults = faults if faults is not None else FaultPlan()
+        self.device: TwinDevice | None = None
+        self._rx = bytearray()
+        self._pending = Outbox()
+        super().__init__(*args, **kwargs)
+
+    # -- opening --------------------------------------------------------------------
+
+    def open(self) -> None:
+        if self.is_open:
+            raise SerialException("port is already open")
+        if self._port is None:
+            raise SerialException("port must be configured before it can be used")
+        opts = _parse_url(self._port)
+        try:
+            self._build(opts)
+        except (OSError, ValueError) as exc:
+            raise SerialException(str(exc)) from exc
+        self.is_open = True
+        if opts.get("banner", "0") == "1":
+            self._pending.put(self.device.banner_output(self.clock.now()))
+
+    def _build(self, opts: dict[str, str]) -> None:
+        from exmor.khepera.twin.robot import SimRobot
+        from exmor.khepera.twin.world import load_world, parse_world
+
+        seed = int(opts.get("seed", "0"))
+        if self.clock is None:
+            kind = opts.get("clock", "sim")
+            if kind == "sim":
+                self.clock = SimClock()
+            elif kind == "wall":
+                self.clock = WallClock(float(opts.get("rate", "1")))
+            else:
+                raise ValueError(f"clock must be 'sim' or 'wall', got {kind!r}")
+        if self.robot is None:
+            noise = opts.get("noise", "1") != "0"
+            wheel_noise = float(opts.get("wheel_noise", "0.05")) if noise else 0.0
+            if "world" in opts:
+                world = load_world(Path(opts["world"]))
+            else:
+                world = parse_world(DEFAULT_WORLD_TOML, source="<built-in empty box>")
+            self.robot = SimRobot(world, KHEPERA_I, seed=seed, wheel_noise=wheel_noise,
+                                  ir_noise=noise, ambient_noise=0.05 if noise else 0.0)
+        self.robot.advance_to(max(self.robot.time, self.clock.now()))
+        robot_baud = int(opts.get("robot_baud", str(self._baudrate)))
+        error = opts.get("error", DEFAULT_ERROR_REPLY.decode()).encode("ascii")
+        self.device = TwinDevice(
+            self.robot,
+            baud=robot_baud,
+            processing_delay=float(opts.get("delay", "1")) / 1000.0,
+            error_reply=error,
+            faults=self.faults,
+            seed=seed,
+        )
+
+    def close(self) -> None:
+        self.is_open = False
+        self._rx.clear()
+        self._pending.clear()
+
+    def _reconfigure_port(self) -> None:
+        """Settings are accepted; the baud rate matters (a mismatch gives noise)."""
+
+    # -- bytes ------------------------------------------------------------------------
+
+    def _check(self) -> None:
+        if not self.is_open:
+            raise PortNotOpenError()
+        if self.device.disconnected:
+            raise SerialException("device disconnected (the twin's link was cut)")
+
+    def write(self, data) -> int:
+        self._check()
+        data = bytes(data)
+        self._pending.put(self.device.receive(data, self.clock.now(), host_baud=self._baudrate))
+        return len(data)
+
+    def _deliver(self) -> None:
+        self._rx += self._pending.take_ready(self.clock.now())
+
+    def _wait(self, done) -> None:
+        """Let time pass until `done()` holds or the timeout runs out."""
+        deadline = None if self._timeout is None else self.clock.now() + self._timeout
+        while True:
+            self._deliver()
+            if done():
+                return
+            if not self._pending:
+                # Nothing more is on its way: with no timeout a real port would hang.
+                if deadline is not None:
+                    self.clock.sleep_until(deadline)
+                return
+            next_ready = self._pending.next_ready()
+            if deadline is not None and next_ready > deadline:
+                self.clock.sleep_until(deadline)
+                self._deliver()
+                return
+            self.clock.sleep_until(next_ready)
+
+    def read(self, size: int = 1) -> bytes:
+        self._check()
+        if size <= 0:
+            return b""
+        self._wait(lambda: len(self._rx) >= size)
+        out = bytes(self._rx[:size])
+        del self._rx[:size]
+        return out
+
+    def read_until(self, expected: bytes = b"\n", size: int | None = None) -> bytes:
+        self._check()
+
+        def found() -> bool:
+            return expected in self._rx or (size is not None and len(self._rx) >= size)
+
+        self._wait(found)
+        end = self._rx.find(expected)
+        end = len(self._rx) if end < 0 else end + len(expected)
+        if size is not None:
+            end = min(end, size)
+        out = bytes(self._rx[:end])
+        del self._rx[:end]
+        return out
+
+    @property
+    def in_waiting(self) -> int:
+        self._check()
+        self._deliver()
+        return len(self._rx)
+
+    def reset_input_buffer(self) -> None:
+        """Drop what has arrived; bytes still on the wire arrive later, as on a cable."""
+        self._check()
+        self._deliver()
+        self._rx.clear()
+
+    def reset_output_buffer(self) -> None:
+        self._check()
+
+    @property
+    def out_waiting(self) -> int:
+        return 0
+
+    def _update_dtr_state(self) -> None:
+        pass
+
+    def _update_rts_state(self) -> None:
+        pass
+
+    def _update_break_state(self) -> None:
+        pass

@@ -1,0 +1,1 @@
+"""URL handlers that pyserial finds through `serial.protocol_handler_packages`."""

@@ -1,0 +1,41 @@
+"""Shared fixtures: a seeded twin on simulated time, a driver on it, and `--robot=DEVICE`."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+WORLDS = ROOT / "examples" / "worlds"
+TEST_WORLDS = Path(__file__).parent / "khepera" / "worlds"
+
+
+def pytest_addoption(parser: pytest.Parser) -> None:
+    parser.addoption("--robot", metavar="DEVICE", default=None,
+                     help="also run the contract suite against a real Khepera on DEVICE")
+    parser.addoption("--robot-baud", type=int, default=9600, help="baud rate of --robot")
+
+
+@pytest.fixture
+def twin_url():
+    """Build a `ksim://` URL for a world file, noise off unless asked."""
+
+    def make(world: Path | str = TEST_WORLDS / "big_empty.toml", *, seed: int = 0,
+             noise: bool = False, **extra: object) -> str:
+        query = f"world={world}&seed={seed}&noise={int(noise)}"
+        for key, value in extra.items():
+            query += f"&{key}={value}"
+        return f"ksim://?{query}"
+
+    return make
+
+
+@pytest.fixture
+def twin(twin_url):
+    """A driver on the twin (big empty world, noise off, simulated time, 9600 baud)."""
+    from exmor.khepera.ports import connect
+
+    robot = connect(twin_url(), baud=9600, timeout=0.2)
+    yield robot
+    robot.close()

@@ -1,0 +1,213 @@
+"""The world file: every shape, defaults, exact error messages, round trip, the examples."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from exmor.body import KHEPERA_I
+from exmor.khepera.twin.world import (SURFACE_REFLECTANCE, Obstacle, World, WorldError,
+                                      load_world, parse_world)
+
+HERE = Path(__file__).parent
+EXAMPLES = Path(__file__).parents[3] / "examples" / "worlds"
+INVALID = sorted((HERE / "invalid_worlds").glob("*.toml"))
+
+ALL_SHAPES = """
+name = "all shapes"
+width = 800
+height = 500
+light = "daylight"
+start = { x = 60, y = 70, heading = -45.5 }
+
+[[obstacle]]
+shape = "box"
+x = 200
+y = 150
+w = 100
+h = 50
+
+[[obstacle]]
+shape = "circle"
+x = 500
+y = 300
+r = 40
+surface = "black"
+
+[[obstacle]]
+shape = "polygon"
+points = [[600, 50], [700, 80], [650, 150]]
+surface = 0.55
+
+[[obstacle]]
+shape = "wall"
+from = [100, 400]
+to = [300, 420.5]
+"""
+
+
+def test_every_shape_and_surface_is_read():
+    world = parse_world(ALL_SHAPES, "all.toml")
+    assert (world.name, world.width, world.height, world.light) == ("all shapes", 800, 500,
+                                                                   "daylight")
+    assert world.start == (60, 70, -45.5)
+    box, circle, polygon, wall = world.obstacles
+    assert (box.shape, dict(box.params), box.reflectance) == (
+        "box", {"x": 200, "y": 150, "w": 100, "h": 50}, 1.0)
+    assert (circle.shape, dict(circle.params)) == ("circle", {"x": 500, "y": 300, "r": 40})
+    assert circle.reflectance == SURFACE_REFLECTANCE["black"] == 0.3
+    assert polygon.params["points"] == ((600, 50), (700, 80), (650, 150))
+    assert polygon.reflectance == 0.55
+    assert dict(wall.params) == {"from": (100, 400), "to": (300, 420.5), "thickness": 10}
+
+
+def test_defaults_name_from_file_stem_darkness_and_lower_left_start(tmp_path):
+    path = tmp_path / "my_arena.toml"
+    path.write_text("width = 600\nheight = 450\n")
+    world = load_world(path)
+    assert world.name == "my_arena"
+    assert world.light == "darkness"
+    assert world.start == (60, 60, 90)
+    assert world.obstacles == ()
+    assert parse_world("width = 300\nheight = 300\nstart = { x = 100, y = 90 }\n").start == (
+        100, 90, 90)
+
+
+@pytest.mark.parametrize("path", INVALID, ids=lambda p: p.stem)
+def test_invalid_file_message_names_file_key_and_expected_form(path):
+    expected = path.read_text().splitlines()[0].removeprefix("# expect: ")
+    with pytest.raises(WorldError) as caught:
+        load_world(path)
+    assert str(caught.value) == expected.replace("{file}", str(path))
+
+
+def test_the_message_shape_from_the_brief():
+    circle = '[[obstacle]]\nshape = "circle"\nx = 1\ny = 1\nr = 1\n'
+    text = 'width = 600\nheight = 450\n' + circle * 2
+    text += '[[obstacle]]\nshape = "circle"\nx = 300\ny = 300\nr = "ten"\n'
+    with pytest.raises(WorldError, match=r'^worlds/bad\.toml: obstacle\[2\]\.r: expected a '
+                                         r'positive number \(mm\), got "ten"$'):
+        parse_world(text, "worlds/bad.toml")
+
+
+def test_world_error_is_a_value_error():
+    assert issubclass(WorldError, ValueError)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("width = 0\nheight = 10", 'x.toml: width: expected a positive number (mm), got 0'),
+    ("width = true\nheight = 10", 'x.toml: width: expected a positive number (mm), got true'),
+    ("width = inf\nheight = 10", 'x.toml: width: expected a positive number (mm), got inf'),
+    ("width = 600\nheight = 450\nname = 5", 'x.toml: name: expected a string, got 5'),
+    ("width = 600\nheight = 450\nstart = 5",
+     'x.toml: start: expected a table { x = ..., y = ..., heading = ... }, got 5'),
+    ("width = 600\nheight = 450\nstart = { x = 100, y = 100, angle = 3 }",
+     'x.toml: start.angle: unknown key; allowed in start: x, y, heading'),
+    ("width = 600\nheight = 450\nstart = { y = 100 }",
+     'x.toml: start.x: missing; expected a number (mm)'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nx = 1',
+     'x.toml: obstacle[0].shape: missing; expected one of "box", "circle", "polygon", "wall"'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nshape = "box"\nx = 1\ny = 1\nw = 5',
+     'x.toml: obstacle[0].h: missing; expected a positive number (mm)'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nshape = "wall"\nfrom = [1, 2]\nto = [5, 5]\n'
+     'thickness = -1', 'x.toml: obstacle[0].thickness: expected a positive number (mm), got -1'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nshape = "wall"\nfrom = [1, 2, 3]\nto = [5, 5]',
+     'x.toml: obstacle[0].from: expected [x, y] (mm), got [1, 2, 3]'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nshape = "polygon"\n'
+     'points = [[0, 0], [10, 0], [20, 0]]',
+     'x.toml: obstacle[0].points: the points enclose no area; expected a polygon with area'),
+    ('width = 600\nheight = 450\n[[obstacle]]\nshape = "circle"\nx = 1\ny = 1\nr = 1\n'
+     'surface = "grey"',
+     'x.toml: obstacle[0].surface: expected "white", "black" or a number from 0 to 1, '
+     'got "grey"'),
+])
+def test_more_error_messages(text, message):
+    with pytest.raises(WorldError) as caught:
+        parse_world(text, "x.toml")
+    assert str(caught.value) == message
+
+
+def test_syntax_error_at_end_of_document_still_has_line_and_column():
+    with pytest.raises(WorldError) as caught:
+        parse_world("width = 600\nheight = ", "end.toml")
+    assert str(caught.value) == "end.toml:2:10: Invalid value (TOML syntax)"
+
+
+def test_missing_file_names_the_file(tmp_path):
+    with pytest.raises(WorldError, match=r"nowhere\.toml: cannot read"):
+        load_world(tmp_path / "nowhere.toml")
+
+
+def test_start_check_uses_the_body_radius():
+    text = "width = 600\nheight = 450\nstart = { x = 20, y = 200 }"
+    with pytest.raises(WorldError):
+        parse_world(text)
+    assert parse_world(text, body_radius=15).start[:2] == (20, 200)
+
+
+def test_round_trip_through_to_toml():
+    world = parse_world(ALL_SHAPES, "all.toml")
+    again = parse_world(world.to_toml(), "again.toml")
+    assert again == world
+    assert hash(again) == hash(world)
+
+
+def test_round_trip_keeps_awkward_names_and_fractions():
+    world = World('a "quoted"\\ name\twith ünïcode\x7f', 333.25, 210.5, "darkness",
+                  (100.125, 105.5, 12.75),
+                  (Obstacle.box(200.5, 20, 30, 40, reflectance=0.123456789),
+                   Obstacle.wall((10, 190), (300, 190), thickness=2.5),
+                   Obstacle.polygon([(250, 100), (300, 120), (280, 160)], reflectance=0.3)))
+    assert parse_world(world.to_toml()) == world
+
+
+@pytest.mark.parametrize("path", sorted(EXAMPLES.glob("*.toml")), ids=lambda p: p.stem)
+def test_example_world_loads_round_trips_and_starts_clear(path):
+    world = load_world(path)
+    x, y, _ = world.start
+    assert world.body_overlap(x, y, KHEPERA_I.radius) is None
+    assert parse_world(world.to_toml()) == world
+    assert not world.occupied(np.array([x]), np.array([y]))[0]
+
+
+def test_the_five_example_worlds_are_there():
+    names = {p.stem for p in EXAMPLES.glob("*.toml")}
+    assert {"empty", "one_obstacle", "several_obstacles", "l_room", "labyrinth"} <= names
+
+
+def test_several_obstacles_has_a_circle_a_polygon_and_a_black_surface():
+    world = load_world(EXAMPLES / "several_obstacles.toml")
+    shapes = {o.shape for o in world.obstacles}
+    assert {"circle", "polygon"} <= shapes and len(world.obstacles) >= 3
+    assert any(o.reflectance == SURFACE_REFLECTANCE["black"] for o in world.obstacles)
+
+
+def test_labyrinth_is_built_from_walls():
+    world = load_world(EXAMPLES / "labyrinth.toml")
+    assert world.obstacles and all(o.shape == "wall" for o in world.obstacles)
+
+
+def test_occupied_and_geometry_of_a_world():
+    world = parse_world((EXAMPLES / "one_obstacle.toml").read_text())
+    xs, ys = np.array([300, 100, 650, 300]), np.array([225, 100, 100, 149])
+    assert world.occupied(xs, ys).tolist() == [True, False, True, False]
+    assert world.geometry is world.geometry  # built once
+    assert world.geometry.arena_index == len(world.obstacles)
+    assert world.reflectances.tolist() == [1.0, 1.0]
+    assert world.describe_index(0) == "obstacle[0] (box)"
+    assert world.describe_index(1) == "the arena wall"
+
+
+def test_an_obstacle_partly_outside_the_arena_is_allowed():
+    world = parse_world('width = 600\nheight = 450\n[[obstacle]]\nshape = "circle"\n'
+                        'x = 600\ny = 225\nr = 50\n')
+    assert len(world.obstacles) == 1
+
+
+def test_direct_construction_checks_light_and_size():
+    with pytest.raises(ValueError):
+        World("w", 100, 100, light="dusk")
+    with pytest.raises(ValueError):
+        World("w", -1, 100)
