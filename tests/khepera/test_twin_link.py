@@ -161,3 +161,17 @@ def test_a_shared_clock_and_a_banner_on_open(twin_url):
     robot = Khepera(port)
     assert robot.version() == ("5.02", "5.01")  # the banner is drained, not taken as a reply
     robot.close()
+
+
+def test_on_wall_time_the_twin_moves_in_real_time(twin_url):
+    import time
+
+    with connect(twin_url(clock="wall"), baud=38400) as robot:
+        robot.set_position(0, 0)
+        robot.set_speed(10, 10)
+        t0 = time.monotonic()
+        time.sleep(0.2)
+        left, _ = robot.position()
+        elapsed = time.monotonic() - t0
+        # at least the distance 0.2 s of real time gives; at most what the time taken allows
+        assert 10 * 100 * 0.2 <= left <= 10 * 100 * (elapsed + 0.05)
