@@ -21,6 +21,7 @@ import numpy as np
 from exmor.body import KHEPERA_I
 from exmor.geometry import (Circle, Polygon, Scene, Shape, box_polygon, polygon_area,
                             polygon_is_simple, thick_segment)
+from exmor.toml_positions import with_position
 
 LIGHT_CONDITIONS: tuple[str, ...] = ("darkness", "daylight")
 """The two rows of the paper's Table 1 that the IR model can follow."""
@@ -211,17 +212,19 @@ def parse_world(text: str, source: str = "<string>", *,
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise WorldError(_syntax_message(source, text, str(exc))) from None
-    return _Reader(source).world(data, body_radius)
+    return _Reader(source, text).world(data, body_radius)
 
 
 class _Reader:
     """Checks one decoded file, key by key, so each message can name its key."""
 
-    def __init__(self, source: str) -> None:
+    def __init__(self, source: str, text: str) -> None:
         self.source = source
+        self.text = text
 
-    def fail(self, key: str, message: str) -> WorldError:
-        return WorldError(f"{self.source}: {key}: {message}")
+    def fail(self, key: str, message: str, *, at_key: bool = False) -> WorldError:
+        where = with_position(self.source, self.text, key, at_key=at_key)
+        return WorldError(f"{where}: {key}: {message}")
 
     def expected(self, key: str, form: str, value: Any) -> WorldError:
         return self.fail(key, f"expected {form}, got {_show(value)}")
@@ -230,7 +233,8 @@ class _Reader:
                    what: str) -> None:
         for key in table:
             if key not in allowed:
-                raise self.fail(prefix + key, f"unknown key; allowed {what}: {', '.join(allowed)}")
+                raise self.fail(prefix + key, f"unknown key; allowed {what}: {', '.join(allowed)}",
+                                at_key=True)
 
     def number(self, table: Mapping[str, Any], key: str, path: str, form: str = _MM,
                positive: bool = False) -> float:

@@ -87,7 +87,7 @@ def test_the_message_shape_from_the_brief():
     circle = '[[obstacle]]\nshape = "circle"\nx = 1\ny = 1\nr = 1\n'
     text = 'width = 600\nheight = 450\n' + circle * 2
     text += '[[obstacle]]\nshape = "circle"\nx = 300\ny = 300\nr = "ten"\n'
-    with pytest.raises(WorldError, match=r'^worlds/bad\.toml: obstacle\[2\]\.r: expected a '
+    with pytest.raises(WorldError, match=r'^worlds/bad\.toml:17:5: obstacle\[2\]\.r: expected a '
                                          r'positive number \(mm\), got "ten"$'):
         parse_world(text, "worlds/bad.toml")
 
@@ -97,30 +97,30 @@ def test_world_error_is_a_value_error():
 
 
 @pytest.mark.parametrize("text, message", [
-    ("width = 0\nheight = 10", 'x.toml: width: expected a positive number (mm), got 0'),
-    ("width = true\nheight = 10", 'x.toml: width: expected a positive number (mm), got true'),
-    ("width = inf\nheight = 10", 'x.toml: width: expected a positive number (mm), got inf'),
-    ("width = 600\nheight = 450\nname = 5", 'x.toml: name: expected a string, got 5'),
+    ("width = 0\nheight = 10", 'x.toml:1:9: width: expected a positive number (mm), got 0'),
+    ("width = true\nheight = 10", 'x.toml:1:9: width: expected a positive number (mm), got true'),
+    ("width = inf\nheight = 10", 'x.toml:1:9: width: expected a positive number (mm), got inf'),
+    ("width = 600\nheight = 450\nname = 5", 'x.toml:3:8: name: expected a string, got 5'),
     ("width = 600\nheight = 450\nstart = 5",
-     'x.toml: start: expected a table { x = ..., y = ..., heading = ... }, got 5'),
+     'x.toml:3:9: start: expected a table { x = ..., y = ..., heading = ... }, got 5'),
     ("width = 600\nheight = 450\nstart = { x = 100, y = 100, angle = 3 }",
-     'x.toml: start.angle: unknown key; allowed in start: x, y, heading'),
+     'x.toml:3:29: start.angle: unknown key; allowed in start: x, y, heading'),
     ("width = 600\nheight = 450\nstart = { y = 100 }",
-     'x.toml: start.x: missing; expected a number (mm)'),
+     'x.toml:3:9: start.x: missing; expected a number (mm)'),
     ('width = 600\nheight = 450\n[[obstacle]]\nx = 1',
-     'x.toml: obstacle[0].shape: missing; expected one of "box", "circle", "polygon", "wall"'),
+     'x.toml:3:3: obstacle[0].shape: missing; expected one of "box", "circle", "polygon", "wall"'),
     ('width = 600\nheight = 450\n[[obstacle]]\nshape = "box"\nx = 1\ny = 1\nw = 5',
-     'x.toml: obstacle[0].h: missing; expected a positive number (mm)'),
+     'x.toml:3:3: obstacle[0].h: missing; expected a positive number (mm)'),
     ('width = 600\nheight = 450\n[[obstacle]]\nshape = "wall"\nfrom = [1, 2]\nto = [5, 5]\n'
-     'thickness = -1', 'x.toml: obstacle[0].thickness: expected a positive number (mm), got -1'),
+     'thickness = -1', 'x.toml:7:13: obstacle[0].thickness: expected a positive number (mm), got -1'),
     ('width = 600\nheight = 450\n[[obstacle]]\nshape = "wall"\nfrom = [1, 2, 3]\nto = [5, 5]',
-     'x.toml: obstacle[0].from: expected [x, y] (mm), got [1, 2, 3]'),
+     'x.toml:5:8: obstacle[0].from: expected [x, y] (mm), got [1, 2, 3]'),
     ('width = 600\nheight = 450\n[[obstacle]]\nshape = "polygon"\n'
      'points = [[0, 0], [10, 0], [20, 0]]',
-     'x.toml: obstacle[0].points: the points enclose no area; expected a polygon with area'),
+     'x.toml:5:10: obstacle[0].points: the points enclose no area; expected a polygon with area'),
     ('width = 600\nheight = 450\n[[obstacle]]\nshape = "circle"\nx = 1\ny = 1\nr = 1\n'
      'surface = "grey"',
-     'x.toml: obstacle[0].surface: expected "white", "black" or a number from 0 to 1, '
+     'x.toml:8:11: obstacle[0].surface: expected "white", "black" or a number from 0 to 1, '
      'got "grey"'),
 ])
 def test_more_error_messages(text, message):
