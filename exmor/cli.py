@@ -71,6 +71,10 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("ports", help="list the serial ports found on this machine")
     p.set_defaults(func=_cmd_ports)
 
+    from exmor.rules.check_command import add_check_parser
+
+    add_check_parser(sub)
+
     p = sub.add_parser("twin", help="serve the Khepera twin on a pseudo-terminal")
     p.add_argument("--pty", action="store_true", required=True,
                    help="serve on a new pseudo-terminal; its path is printed first")

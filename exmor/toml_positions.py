@@ -10,13 +10,15 @@ from __future__ import annotations
 
 import re
 
+_SYNTAX_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
+_SYNTAX_AT_END = re.compile(r"\s*\(at end of document\)$")
 _HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]+?)\s*\]\]?")
 _KEY = re.compile(r'^\s*("[^"]*"|[A-Za-z0-9_.-]+)\s*=\s*')
-_SEGMENT = re.compile(r"([^.\[\]]+)(?:\[(\d+)\])?")
+_SEGMENT = re.compile(r'("[^"]*"|[^."\[\]]+)(?:\[(\d+)\])?')
 
 
 def _segments(path: str) -> list[tuple[str, int | None]]:
-    return [(m.group(1), int(m.group(2)) if m.group(2) else None)
+    return [(m.group(1).strip('"'), int(m.group(2)) if m.group(2) else None)
             for m in _SEGMENT.finditer(path)]
 
 
@@ -90,3 +92,26 @@ def with_position(source: str, text: str, path: str, *, at_key: bool = False) ->
     """`source:LINE:COL` when the key can be located, else just `source`."""
     where = locate(text, path, at_key=at_key)
     return f"{source}:{where[0]}:{where[1]}" if where else source
+
+
+def value_end(text: str, line: int, column: int) -> int:
+    """The column just past the value that starts at (line, column), comments excluded."""
+    lines = text.splitlines()
+    if not 1 <= line <= len(lines):
+        return column + 1
+    rest = lines[line - 1][column - 1:].split("#")[0].rstrip()
+    return column + max(1, len(rest))
+
+
+def syntax_error_position(text: str, message: str) -> tuple[int, int, str]:
+    """(line, column, reason) from a `tomllib.TOMLDecodeError` message.
+
+    tomllib appends "(at line L, column C)", or "(at end of document)" for errors at the
+    very end, where the position is then the end of the text.
+    """
+    found = _SYNTAX_POSITION.search(message)
+    if found:
+        return int(found.group(1)), int(found.group(2)), message[: found.start()]
+    line = text.count("\n") + 1
+    column = len(text) - text.rfind("\n")
+    return line, column, _SYNTAX_AT_END.sub("", message)

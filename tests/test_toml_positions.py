@@ -64,3 +64,8 @@ def test_a_table_itself_and_a_key_position():
 
 def test_an_unknown_key_inside_an_inline_table():
     assert locate(TEXT, "start.heading", at_key=True) == (3, 27)
+
+
+def test_a_quoted_key():
+    text = '[names.v]\nv = 1\n"very fast" = 200\n'
+    assert locate(text, 'names.v."very fast"') == (3, 15)

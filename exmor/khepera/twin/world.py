@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import tomllib
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -21,7 +20,7 @@ import numpy as np
 from exmor.body import KHEPERA_I
 from exmor.geometry import (Circle, Polygon, Scene, Shape, box_polygon, polygon_area,
                             polygon_is_simple, thick_segment)
-from exmor.toml_positions import with_position
+from exmor.toml_positions import syntax_error_position, with_position
 
 LIGHT_CONDITIONS: tuple[str, ...] = ("darkness", "daylight")
 """The two rows of the paper's Table 1 that the IR model can follow."""
@@ -367,20 +366,9 @@ class _Reader:
         raise self.expected(path, _SURFACE_FORM, value)
 
 
-_SYNTAX_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
-_SYNTAX_AT_END = re.compile(r"\s*\(at end of document\)$")
-
-
 def _syntax_message(source: str, text: str, message: str) -> str:
-    """tomllib's message as FILE:LINE:COL: reason (it puts the position in parentheses)."""
-    found = _SYNTAX_POSITION.search(message)
-    if found:
-        line, column = int(found.group(1)), int(found.group(2))
-        reason = message[: found.start()]
-    else:
-        line = text.count("\n") + 1
-        column = len(text) - text.rfind("\n")
-        reason = _SYNTAX_AT_END.sub("", message)
+    """tomllib's message as FILE:LINE:COL: reason."""
+    line, column, reason = syntax_error_position(text, message)
     return f"{source}:{line}:{column}: {reason} (TOML syntax)"
 
 

@@ -1,0 +1,223 @@
+"""What a parsed rule file means: variables, named values, jumps, reachability.
+
+The checker reports every problem it finds, in the student's words: a sensor that does not
+exist, a named value of the wrong kind (`fast` is a speed, `ir0` a distance), a jump that
+goes backwards (a decision tree cannot loop), a rule no path reaches. It is given the
+variables the level offers, so a goal variable in a level without a goal is an error here,
+before the program runs, and never a missing input at tick time.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+from collections.abc import Collection, Iterable
+
+from exmor.rules.diagnostics import ERROR, WARNING, Diagnostic, show
+from exmor.rules.names import NamedValues
+from exmor.rules.parser import FLIPPED
+from exmor.rules.syntax import Act, Jump, NameRef, Rule, RulesFile, Span, Value
+from exmor.rules.vocabulary import (CATEGORIES, GOAL_VARIABLES, LEVELS_WITH_GOAL, OUTPUTS,
+                                    SENSOR_COUNT, SENSOR_FAMILIES, VARIABLES)
+
+_NUMBERED = re.compile(r"(ir|amb|raw)([0-9]+)\Z")
+_GOAL_LEVELS = [name for name, goal in LEVELS_WITH_GOAL.items() if goal]
+_LEVELS_WITH_A_GOAL = ", ".join(_GOAL_LEVELS[:-1]) + " and " + _GOAL_LEVELS[-1]
+
+
+def check(syntax: RulesFile, names: NamedValues, *, available: Collection[str] | None = None,
+          level: str | None = None) -> list[Diagnostic]:
+    """Every problem of meaning in `syntax`. `available`: the variables the level offers
+    (None: all); `level`: its name, for the messages."""
+    return _Checker(syntax, names, available, level).run()
+
+
+def _suggest(word: str, candidates: Iterable[str]) -> str | None:
+    """`did you mean …?` from the closest candidates, or None."""
+    pool = list(dict.fromkeys(candidates))
+    lowered = [c for c in pool if c.lower() == word.lower()]
+    close = lowered or difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
+    if not close:
+        return None
+    return "did you mean " + " or ".join(f"`{c}`" for c in close) + "?"
+
+
+def _a(noun: str) -> str:
+    return ("an " if noun[:1] in "aeiou" else "a ") + noun
+
+
+class _Checker:
+    def __init__(self, syntax: RulesFile, names: NamedValues,
+                 available: Collection[str] | None, level: str | None) -> None:
+        self.syntax = syntax
+        self.names = names
+        self.available = frozenset(VARIABLES) if available is None else frozenset(available)
+        self.level = level
+        self.found: list[Diagnostic] = []
+
+    def problem(self, span: Span, code: str, message: str, hint: str | None = None,
+                severity: str = ERROR) -> None:
+        self.found.append(Diagnostic(self.syntax.source, span.line, span.col, span.end_col,
+                                     severity, message, hint, code))
+
+    def run(self) -> list[Diagnostic]:
+        rules = self.syntax.rules
+        if not rules and not self.syntax.broken_lines:
+            self.problem(Span(1, 1, 2), "no-rules", "the file contains no rules",
+                         "a rule looks like `0: ir0<close; v=0, phi=r_slow`")
+            return self.found
+        first_of: dict[int, Rule] = {}
+        for rule in rules:
+            if rule.number in first_of:
+                self.problem(rule.number_span, "duplicate-rule",
+                             f"rule {rule.number} is defined twice",
+                             f"first on line {first_of[rule.number].span.line}; "
+                             "give each rule its own number")
+            else:
+                first_of[rule.number] = rule
+        numbers = set(first_of) | set(self.syntax.broken_numbers)
+        for rule in rules:
+            self.check_rule(rule, numbers)
+        if first_of and not self.syntax.broken_lines:
+            self.check_reachable(first_of)
+        return self.found
+
+    # -- one rule ------------------------------------------------------------------------
+
+    def check_rule(self, rule: Rule, numbers: set[int]) -> None:
+        for test in rule.tests:
+            if self.value_first(test.variable, test.op, test.value, test.variable_span):
+                continue
+            category = self.readable(test.variable, test.variable_span)
+            self.check_value(test.value, category, test.variable)
+        for outcome in rule.outcomes():
+            if isinstance(outcome, Jump):
+                self.check_jump(rule, outcome, numbers)
+            elif isinstance(outcome, Act):
+                self.check_act(outcome)
+
+    def value_first(self, word: str, op: str, value: Value, span: Span) -> bool:
+        """`far>ir0`: a named value on the left and a variable on the right."""
+        if (word not in VARIABLES and self.names.categories_of(word)
+                and isinstance(value, NameRef) and value.word in VARIABLES):
+            self.problem(span, "value-first", "a test starts with the variable",
+                         f"write `{value.word}{FLIPPED[op]}{word}`")
+            return True
+        return False
+
+    def readable(self, name: str, span: Span) -> str | None:
+        """The category of variable `name`, after reporting if it cannot be read here."""
+        variable = VARIABLES.get(name)
+        if variable is None:
+            self.unknown_variable(name, span)
+            return None
+        if name not in self.available:
+            where = f"level `{self.level}`" if self.level else "this level"
+            if name in GOAL_VARIABLES:
+                self.problem(span, "goal-variable",
+                             f"`{name}` is {variable.meaning}, but {where} has no goal",
+                             f"goal variables work in the levels {_LEVELS_WITH_A_GOAL}")
+            else:
+                self.problem(span, "not-available", f"{where} does not offer `{name}`")
+        return variable.category
+
+    def unknown_variable(self, name: str, span: Span) -> None:
+        numbered = _NUMBERED.match(name)
+        if numbered and (len(numbered.group(2)) > 2 or int(numbered.group(2)) >= SENSOR_COUNT):
+            prefix = numbered.group(1)
+            family = SENSOR_FAMILIES[prefix]
+            self.problem(span, "no-such-sensor", f"there is no sensor `{name}`",
+                         f"{family} are `{prefix}0`..`{prefix}{SENSOR_COUNT - 1}`")
+            return
+        if self.names.categories_of(name):
+            self.problem(span, "unknown-variable",
+                         f"`{name}` is a named value, but a test starts with a variable",
+                         "a test looks like `ir0<close`")
+            return
+        self.problem(span, "unknown-variable", f"unknown variable {show(name)}",
+                     _suggest(name, VARIABLES)
+                     or "the variables are ir0..ir7, amb0..amb7, raw0..raw7, "
+                        "rho, alpha, beta, v and phi")
+
+    def check_value(self, value: Value, category: str | None, variable: str,
+                    setting: bool = False) -> None:
+        """A named value must exist in the category of the variable it meets."""
+        if not isinstance(value, NameRef):
+            return
+        word, span = value.word, value.span
+        if word in VARIABLES:
+            verb = "set to" if setting else "compared with"
+            self.problem(span, "variable-as-value", f"`{variable}` is {verb} the variable "
+                         f"`{word}`", "use a number or a named value here")
+            return
+        if category is None:  # the variable is unknown: only say if the word means nothing
+            if not self.names.categories_of(word):
+                self.problem(span, "unknown-name", f"unknown named value {show(word)}",
+                             _suggest(word, self.names.all_names()))
+            return
+        if self.names.get(category, word) is not None:
+            return
+        wanted = CATEGORIES[category]
+        elsewhere = self.names.categories_of(word)
+        examples = ", ".join(self.names.names(category)) or "none defined"
+        if elsewhere:
+            this = CATEGORIES[elsewhere[0]].noun
+            self.problem(span, "category-mismatch",
+                         f"`{word}` is {_a(this)}, but `{variable}` is {_a(wanted.noun)}",
+                         f"{wanted.plural} are: {examples}")
+            return
+        self.problem(span, "unknown-name", f"unknown named value {show(word)}",
+                     _suggest(word, self.names.names(category))
+                     or f"{wanted.plural} are: {examples}")
+
+    def check_act(self, act: Act) -> None:
+        seen: set[str] = set()
+        for assignment in act.assignments:
+            output, span = assignment.output, assignment.output_span
+            if output not in OUTPUTS:
+                if output in VARIABLES:
+                    message = f"`{output}` can only be read, not set"
+                else:
+                    message = f"{show(output)} cannot be set"
+                hint = _suggest(output, OUTPUTS) if output not in VARIABLES else None
+                self.problem(span, "not-an-output", message,
+                             hint or "an outcome sets only `v`, the speed in mm/s, "
+                                     "and `phi`, the turn rate in deg/s")
+                self.check_value(assignment.value, None, output, setting=True)
+                continue
+            if output in seen:
+                self.problem(span, "set-twice", f"`{output}` is set twice in this outcome")
+            seen.add(output)
+            self.check_value(assignment.value, output, output, setting=True)
+
+    def check_jump(self, rule: Rule, jump: Jump, numbers: set[int]) -> None:
+        target = jump.target
+        if target not in numbers:
+            known = ", ".join(str(n) for n in sorted(numbers)[:12])
+            known += ", …" if len(numbers) > 12 else ""
+            self.problem(jump.span, "missing-rule", f"there is no rule {target} to jump to",
+                         f"the rules are {known}")
+        elif target == rule.number:
+            self.problem(jump.span, "jump-back", f"rule {target} jumps to itself",
+                         "a decision tree cannot loop: jump to a higher rule number")
+        elif target < rule.number:
+            self.problem(jump.span, "jump-back",
+                         f"rule {rule.number} jumps back to rule {target}",
+                         "a decision tree cannot loop: jump to a higher rule number")
+
+    # -- the whole tree ------------------------------------------------------------------
+
+    def check_reachable(self, rules: dict[int, Rule]) -> None:
+        start = min(rules)
+        reached, todo = {start}, [start]
+        while todo:
+            for outcome in rules[todo.pop()].outcomes():
+                if (isinstance(outcome, Jump) and outcome.target in rules
+                        and outcome.target not in reached):
+                    reached.add(outcome.target)
+                    todo.append(outcome.target)
+        for number in sorted(set(rules) - reached):
+            rule = rules[number]
+            self.problem(rule.number_span, "unreachable", f"no path reaches rule {number}",
+                         f"evaluation starts at rule {start} and only jumps lead on",
+                         severity=WARNING)
