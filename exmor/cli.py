@@ -59,6 +59,15 @@ def _cmd_twin(args: argparse.Namespace) -> int:
     return 0
 
 
+def add_session_parsers(sub: argparse._SubParsersAction) -> None:
+    """`exmor run` and `exmor compare`."""
+    from exmor.session.compare_command import add_compare_parser
+    from exmor.session.run_command import add_run_parser
+
+    add_run_parser(sub)
+    add_compare_parser(sub)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="exmor",
@@ -74,6 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
     from exmor.rules.check_command import add_check_parser
 
     add_check_parser(sub)
+    add_session_parsers(sub)
 
     p = sub.add_parser("twin", help="serve the Khepera twin on a pseudo-terminal")
     p.add_argument("--pty", action="store_true", required=True,

@@ -42,6 +42,7 @@ URL_OPTIONS = {
     "banner": "1 sends the reset banner on open (default 0)",
     "clock": "'sim' (default) or 'wall' time",
     "rate": "wall clock speed-up, e.g. 2 (default 1)",
+    "disconnect": "cut the link after N commands (fault injection)",
 }
 
 
@@ -84,6 +85,8 @@ class TwinPort(SerialBase):
         except (OSError, ValueError) as exc:
             raise SerialException(str(exc)) from exc
         self.is_open = True
+        if "disconnect" in opts:
+            self.faults.disconnect_after(int(opts["disconnect"]))
         if opts.get("banner", "0") == "1":
             self._pending.put(self.device.banner_output(self.clock.now()))
 

@@ -177,11 +177,11 @@ def test_the_five_example_worlds_are_there():
     assert {"empty", "one_obstacle", "several_obstacles", "l_room", "labyrinth"} <= names
 
 
-def test_several_obstacles_has_a_circle_a_polygon_and_a_black_surface():
+def test_several_obstacles_has_a_circle_a_polygon_and_darker_surfaces():
     world = load_world(EXAMPLES / "several_obstacles.toml")
     shapes = {o.shape for o in world.obstacles}
     assert {"circle", "polygon"} <= shapes and len(world.obstacles) >= 3
-    assert any(o.reflectance == SURFACE_REFLECTANCE["black"] for o in world.obstacles)
+    assert sum(o.reflectance < 1.0 for o in world.obstacles) >= 2
 
 
 def test_labyrinth_is_built_from_walls():

@@ -1,0 +1,147 @@
+"""What every level sees on one tick: sensor readings, the odometry pose, the goal.
+
+Two frames meet here. Poses and goals live in the START frame, the mathematicians' way:
+x ahead of the start, y to its left, headings counter-clockwise. The rules speak the
+student's way: alpha, beta and phi are positive to the RIGHT. `goal_geometry` is the one
+place that turns the first into the second.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+from functools import cached_property
+
+from exmor.behaviours.command import MotionCommand
+from exmor.body import SENSOR_COUNT
+
+
+@dataclass(frozen=True)
+class Pose:
+    """The odometry's belief, in the start frame."""
+
+    x: float = 0.0  # mm ahead of the start
+    y: float = 0.0  # mm to the left of the start
+    heading: float = 0.0  # rad, counter-clockwise from the start heading
+
+
+@dataclass(frozen=True)
+class Goal:
+    """Where the goal level should bring the robot, relative to the start pose."""
+
+    x: float  # mm ahead of the start
+    y: float  # mm to the left of the start
+    heading: float | None = None  # deg counter-clockwise from the start heading; None: any
+
+    def __post_init__(self) -> None:
+        for name in ("x", "y") + (("heading",) if self.heading is not None else ()):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, numbers.Real) \
+                    or not math.isfinite(value):
+                raise ValueError(f"the goal's {name} must be a finite number, got {value!r}")
+
+    @staticmethod
+    def parse(text: str) -> Goal:
+        """Read "X,Y" or "X,Y,HEADING" (mm ahead, mm to the left, degrees counter-clockwise),
+        as a student types it on the command line or in the GUI."""
+        form = ('a goal is "X,Y" or "X,Y,HEADING": mm ahead of the start, mm to its left, '
+                'and the heading at the goal in degrees counter-clockwise, e.g. "300,-100,90"')
+        parts = [part.strip() for part in str(text).split(",")]
+        if len(parts) not in (2, 3):
+            raise ValueError(f"{form}; got {text!r} ({len(parts)} part"
+                             f"{'s' if len(parts) != 1 else ''})")
+        numbers: list[float] = []
+        for label, part in zip(("X", "Y", "HEADING"), parts):
+            try:
+                number = float(part)
+            except ValueError:
+                raise ValueError(f"{form}; {label} {part!r} in {text!r} is not a number") \
+                    from None
+            if not math.isfinite(number):
+                raise ValueError(f"{form}; {label} in {text!r} must be finite, got {part!r}")
+            numbers.append(number)
+        return Goal(*numbers)
+
+
+@dataclass(frozen=True)
+class GoalGeometry:
+    """The goal as the rules see it (variables rho, alpha, beta)."""
+
+    rho: float  # mm to the goal
+    alpha: float  # deg, bearing of the goal from the heading, positive when it is to the right
+    beta: float | None  # deg still to turn right to face the goal heading; None without one
+
+
+def wrap_degrees(angle: float) -> float:
+    """The same angle in (-180, 180]."""
+    wrapped = math.remainder(angle, 360.0)  # exact, in [-180, 180]
+    return 180.0 if wrapped == -180.0 else wrapped
+
+
+def wrap_radians(angle: float) -> float:
+    """The same angle in (-pi, pi]."""
+    wrapped = math.remainder(angle, math.tau)
+    return math.pi if wrapped == -math.pi else wrapped
+
+
+def goal_geometry(pose: Pose, goal: Goal) -> GoalGeometry:
+    """rho, alpha and beta of `goal` seen from `pose`. alpha is 0 when the robot stands
+    exactly on the goal (there is no direction left to turn to)."""
+    dx, dy = goal.x - pose.x, goal.y - pose.y
+    rho = math.hypot(dx, dy)
+    if rho == 0.0:
+        alpha = 0.0
+    else:
+        bearing_ccw = math.atan2(dy, dx) - pose.heading
+        alpha = wrap_degrees(-math.degrees(bearing_ccw))
+    beta = None
+    if goal.heading is not None:
+        beta = wrap_degrees(-(goal.heading - math.degrees(pose.heading)))
+    return GoalGeometry(rho, alpha, beta)
+
+
+@dataclass(frozen=True)
+class Percept:
+    """One tick's view of the world, shared by all levels (each reads what it needs)."""
+
+    time: float  # s, the run's clock
+    raw: tuple[int, ...]  # 8 proximity values 0..1023, larger is nearer
+    ambient: tuple[int, ...]  # 8 ambient values 0..1023, larger is darker
+    distances: tuple[float, ...]  # 8 distances in mm, math.inf when nothing is seen
+    pose: Pose  # odometry
+    command: MotionCommand  # the command applied now (decided on the last tick)
+    goal: Goal | None = None
+
+    def __post_init__(self) -> None:
+        for name in ("raw", "ambient", "distances"):
+            values = tuple(getattr(self, name))
+            if len(values) != SENSOR_COUNT:
+                raise ValueError(f"a percept needs {SENSOR_COUNT} {name} values, "
+                                 f"got {len(values)}")
+            object.__setattr__(self, name, values)
+
+    @cached_property
+    def geometry(self) -> GoalGeometry | None:
+        """rho, alpha, beta of the goal; None without a goal."""
+        return None if self.goal is None else goal_geometry(self.pose, self.goal)
+
+    def inputs(self) -> dict[str, float]:
+        """The rule variables: ir0..ir7 (mm, inf = nothing seen), amb0..amb7, raw0..raw7,
+        v, phi, and, with a goal, rho, alpha and beta (beta is 0.0 for a goal without a
+        heading: any heading is right, so no turn is needed)."""
+        values: dict[str, float] = {}
+        for i in range(SENSOR_COUNT):
+            values[f"ir{i}"] = float(self.distances[i])
+        for i in range(SENSOR_COUNT):
+            values[f"amb{i}"] = float(self.ambient[i])
+        for i in range(SENSOR_COUNT):
+            values[f"raw{i}"] = float(self.raw[i])
+        values["v"] = float(self.command.v)
+        values["phi"] = float(self.command.phi)
+        geometry = self.geometry
+        if geometry is not None:
+            values["rho"] = geometry.rho
+            values["alpha"] = geometry.alpha
+            values["beta"] = 0.0 if geometry.beta is None else geometry.beta
+        return values

@@ -1,0 +1,142 @@
+"""Measuring calibration profiles on the twin, the way the paper's authors did on the robot.
+
+One long white wall; for each sensor in turn and each distance, the robot is placed so
+that this sensor's axis meets the wall at right angles, `distance` mm from the sensor's
+mount point, and the mean of a number of readings is kept. The shipped profiles in
+exmor/data/calibration/ are made by `write_shipped_profiles()` (docs/calibration.md).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Sequence
+
+from exmor.body import KHEPERA_I, SENSOR_COUNT, Body
+from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, SensorTable, save_profile
+from exmor.khepera.twin.robot import SimRobot
+from exmor.khepera.twin.world import LIGHT_CONDITIONS, Obstacle, World
+
+DEFAULT_DISTANCES: tuple[float, ...] = tuple(float(d) for d in range(5, 75, 5))
+"""5 to 70 mm: a sensor's mount point can come within 2.5 mm of a wall (mount 25 mm from
+the centre, body radius 27.5 mm), and the twin's IR reaches about 75 mm."""
+
+SHIPPED_SAMPLES = 100
+SHIPPED_SEED = 1
+"""The shipped profiles average 100 noisy readings per point: with the twin's +-10 %
+noise the mean is then good to about 0.6 %, under a millimetre on the flat part."""
+
+WALL_FACE_Y = 695.0
+"""The lower face of the calibration wall (from (100, 700) to (900, 700), 10 mm thick)."""
+
+MEASURING_X = 500.0
+"""Where along the wall each sensor's axis meets it: 400 mm from either end."""
+
+FAR_AWAY = (500.0, 300.0, 90.0)
+"""A pose from which no sensor sees anything: the noise floor is read here."""
+
+
+def calibration_world(light: str) -> World:
+    """A 1 m x 1 m arena with one long white wall across it."""
+    if light not in LIGHT_CONDITIONS:
+        raise ValueError(f"the twin knows the lights {', '.join(LIGHT_CONDITIONS)}, "
+                         f"not {light!r}")
+    wall = Obstacle.wall((100.0, WALL_FACE_Y + 5.0), (900.0, WALL_FACE_Y + 5.0), 10.0)
+    return World(f"calibration wall, {light}", 1000.0, 1000.0, light, FAR_AWAY, (wall,))
+
+
+def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
+                wall_y: float = WALL_FACE_Y, x: float = MEASURING_X
+                ) -> tuple[float, float, float]:
+    """Robot pose (x, y, heading in degrees) putting `sensor` square to the wall y = wall_y.
+
+    The sensor then points straight up (+y) from (x, wall_y - distance).
+    """
+    pose = body.sensors[sensor]
+    heading = math.pi / 2 - pose.direction
+    c, s = math.cos(heading), math.sin(heading)
+    centre_x = x - (c * pose.x - s * pose.y)
+    centre_y = wall_y - distance - (s * pose.x + c * pose.y)
+    return centre_x, centre_y, math.degrees(heading)
+
+
+def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, *,
+                    samples: int = 20, seed: int = 0, noise: bool = True,
+                    detection_threshold: int | None = None,
+                    body: Body = KHEPERA_I) -> CalibrationProfile:
+    """A profile measured sensor by sensor in front of a white wall.
+
+    Each point is the mean of `samples` readings (one reading when `noise` is off: they
+    would all be equal), rounded to 0.1, then the table is made non-increasing by pooling
+    neighbours that rise (noise on the floor can do that). `detection_threshold` defaults
+    to the highest reading seen with nothing in range: the noise floor.
+    """
+    dists = tuple(float(d) for d in distances)
+    if len(dists) < 2 or any(b <= a for a, b in zip(dists, dists[1:])) or dists[0] <= 0:
+        raise ValueError(f"distances must be at least 2 increasing positive numbers (mm), "
+                         f"got {list(distances)}")
+    if samples < 1:
+        raise ValueError(f"samples must be at least 1, got {samples}")
+    robot = SimRobot(calibration_world(light), body, seed=seed, wheel_noise=0.0,
+                     ir_noise=noise, ambient_noise=0.0)
+    reads = samples if noise else 1
+    if detection_threshold is None:
+        robot.place(*FAR_AWAY)
+        detection_threshold = max(max(robot.proximity()) for _ in range(reads))
+    tables = []
+    for sensor in range(SENSOR_COUNT):
+        means = []
+        for distance in dists:
+            try:
+                robot.place(*facing_pose(sensor, distance, body))
+            except ValueError:
+                raise ValueError(f"sensor {sensor} cannot get {distance:g} mm from the wall: "
+                                 "the body would touch it; start the distances farther out"
+                                 ) from None
+            total = sum(robot.proximity()[sensor] for _ in range(reads))
+            means.append(round(total / reads, 1))
+        cleaned = [round(v, 1) for v in monotone_non_increasing(means)]
+        tables.append(SensorTable(dists, tuple(cleaned)))
+    how = (f"on the twin: measure_on_twin({light!r}, samples={samples}, seed={seed}, "
+           f"noise={noise})")
+    return CalibrationProfile(f"twin, {light}", light, tuple(tables), int(detection_threshold),
+                              dists[-1], how)
+
+
+def monotone_non_increasing(values: Sequence[float]) -> list[float]:
+    """The closest non-increasing sequence in least squares (pool adjacent violators).
+
+    A run that rises is replaced by its mean, so a noisy floor becomes flat instead of
+    being rejected; values that already fall are returned unchanged.
+    """
+    blocks: list[list[float]] = []  # [sum, count]
+    for value in values:
+        blocks.append([float(value), 1.0])
+        while len(blocks) > 1 and (blocks[-1][0] / blocks[-1][1]
+                                   > blocks[-2][0] / blocks[-2][1]):
+            total, count = blocks.pop()
+            blocks[-1][0] += total
+            blocks[-1][1] += count
+    out: list[float] = []
+    for total, count in blocks:
+        out += [total / count] * int(count)
+    return out
+
+
+def shipped_profile(light: str) -> CalibrationProfile:
+    """The measurement that the profile shipped for `light` holds (deterministic)."""
+    return measure_on_twin(light, DEFAULT_DISTANCES, samples=SHIPPED_SAMPLES,
+                           seed=SHIPPED_SEED, noise=True)
+
+
+def write_shipped_profiles(folder: str | Path | None = None) -> list[Path]:
+    """Measure and write darkness.toml and daylight.toml (default: into the package)."""
+    target = Path(folder) if folder is not None else (
+        Path(__file__).resolve().parent / "data" / "calibration")
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    for light in BUILTIN_LIGHTS:
+        path = target / f"{light}.toml"
+        save_profile(path, shipped_profile(light))
+        written.append(path)
+    return written

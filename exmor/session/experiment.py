@@ -1,0 +1,133 @@
+"""One experiment's settings, and turning them into a ready session.
+
+Shared by `exmor run`, `exmor compare` and the window, so that an experiment means the
+same thing wherever it is started.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from exmor.behaviours.controllers import DecisionTreeController
+from exmor.behaviours.levels import LEVEL_ORDER
+from exmor.behaviours.arbitration import build_stack
+from exmor.behaviours.percept import Goal
+from exmor.clock import Clock
+from exmor.session.link import Link, open_target, open_twin
+from exmor.session.options import Options, resolve_profile
+from exmor.session.runlog import RunLog
+from exmor.session.session import Session
+
+DEFAULT_MAX_TIME = 60.0
+
+
+class ExperimentError(ValueError):
+    """Settings or files that cannot make a run; the message says which and why."""
+
+
+def default_rules(name: str) -> Path:
+    """A rule file shipped with the program (`avoid.rules`, `goal.rules`)."""
+    return Path(str(resources.files("exmor") / "data" / "rules" / name))
+
+
+@dataclass(frozen=True)
+class Experiment:
+    level: str = "forward"
+    world: Path | None = None  # None with no port: the built-in empty box
+    port: str | None = None  # a device path or URL instead of a world
+    seed: int = 0
+    ideal: bool = False
+    avoid_file: Path | None = None  # None: the shipped avoid rules
+    goal_file: Path | None = None  # None: the shipped goal rules
+    goal: Goal | None = None
+    max_time: float | None = DEFAULT_MAX_TIME
+    mapping: bool = False
+    options: Options = field(default_factory=Options)
+    options_path: Path | None = None
+    log_path: Path | None = None
+
+    def with_(self, **changes: Any) -> Experiment:
+        return replace(self, **changes)
+
+    def settings(self) -> dict[str, Any]:
+        """What the run log records about how the run was made."""
+        return {
+            "level": self.level,
+            "world": str(self.world) if self.world else (None if self.port else "<built-in empty box>"),
+            "port": self.port,
+            "seed": self.seed,
+            "ideal": self.ideal,
+            "avoid": str(self.avoid_file or default_rules("avoid.rules")),
+            "goal_controller": str(self.goal_file or default_rules("goal.rules"))
+            if self.level in ("goal", "explore") else None,
+            "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
+            "max_time": self.max_time,
+            "options": str(self.options_path) if self.options_path else None,
+        }
+
+
+def _controller(path: Path, level: str, options: Options) -> DecisionTreeController:
+    from exmor.rules import RulesError
+
+    if path.suffix.lower() == ".fcl":
+        raise ExperimentError(f"{path}: fuzzy controllers (.fcl) are not supported yet; "
+                              "use a rule file (.rules)")
+    try:
+        return DecisionTreeController.from_file(path, level=level, names=options.names)
+    except RulesError as exc:
+        text = "\n".join(d.render() for d in exc.diagnostics)
+        raise ExperimentError(text) from None
+    except OSError as exc:
+        raise ExperimentError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
+    """Open the link and stack the levels; ExperimentError for anything the user set wrong."""
+    if exp.level not in LEVEL_ORDER:
+        raise ExperimentError(f"unknown level {exp.level!r}; levels are {', '.join(LEVEL_ORDER)}")
+    if exp.level == "explore":
+        raise ExperimentError("the explore level is not available yet")
+    if exp.level == "goal" and exp.goal is None:
+        raise ExperimentError("the goal level needs a goal: --goal X,Y[,HEADING]")
+    if exp.world is not None and exp.port is not None:
+        raise ExperimentError("give a world (the twin) or a port (a robot), not both")
+    options = exp.options
+    try:
+        profile = resolve_profile(options, exp.options_path)
+    except (OSError, ValueError) as exc:
+        raise ExperimentError(str(exc)) from None
+    avoid = _controller(exp.avoid_file or default_rules("avoid.rules"), "avoid", options)
+    controllers = {"avoid": {"file": avoid.name, "rules": avoid.rule_count}}
+    goal_controller = None
+    if exp.level == "goal":
+        goal_controller = _controller(exp.goal_file or default_rules("goal.rules"), "goal", options)
+        controllers["goal"] = {"file": goal_controller.name, "rules": goal_controller.rule_count}
+    try:
+        forward_speed = options.forward_speed_mm_s()
+    except ValueError as exc:
+        raise ExperimentError(str(exc)) from None
+    levels = build_stack(
+        exp.level, avoid=avoid, forward_speed=forward_speed, goal_controller=goal_controller,
+        goal=exp.goal, mapping=exp.mapping,
+        distance_tolerance=options.goal.distance_tolerance,
+        heading_tolerance=options.goal.heading_tolerance)
+    link = _open_link(exp, clock)
+    runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
+    return Session(link, levels, options=options, profile=profile, max_time=exp.max_time,
+                   runlog=runlog, controllers=controllers)
+
+
+def _open_link(exp: Experiment, clock: Clock | None) -> Link:
+    from exmor.khepera.errors import KheperaError
+    from exmor.khepera.twin.world import WorldError
+
+    try:
+        if exp.port is not None:
+            return open_target(exp.port, options=exp.options)
+        return open_twin(exp.world, seed=exp.seed, ideal=exp.ideal, options=exp.options,
+                         clock=clock)
+    except (WorldError, KheperaError, OSError) as exc:
+        raise ExperimentError(str(exc)) from None

@@ -1,0 +1,115 @@
+"""`exmor run`: one experiment, headless, with an optional log and a JSON summary."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+from pathlib import Path
+from typing import TextIO
+
+from exmor.behaviours.levels import LEVEL_ORDER
+from exmor.behaviours.percept import Goal
+from exmor.session.experiment import DEFAULT_MAX_TIME, Experiment, ExperimentError, build_session
+from exmor.session.options import OptionsError, Options, default_options_path, load_options
+from exmor.session.records import Outcome, RunResult, pose_json
+
+EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "run", help="run one experiment headless, on the twin or on a robot",
+        description="Run one experiment without the window. Exit status: 0 when the run "
+                    "completed (whatever its outcome), 1 when it failed (link lost, a "
+                    "controller error), 2 for bad arguments or files.")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--world", type=Path, help="world TOML file: run on the twin "
+                       "(default: the built-in empty box)")
+    where.add_argument("--port", help="a robot's serial device, or a ksim:// URL")
+    p.add_argument("--seed", type=int, default=0, help="seed of the twin's noise (default 0)")
+    p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
+    p.add_argument("--level", choices=LEVEL_ORDER, default=None,
+                   help="the level to run, with all below it (default: goal when a goal is "
+                        "given, else forward)")
+    p.add_argument("--avoid", type=Path, help="rule file for the avoid level")
+    p.add_argument("--goal-controller", type=Path, help="rule file for the goal level")
+    p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "
+                   "the heading at the goal in degrees counter-clockwise")
+    p.add_argument("--max-time", type=float, default=DEFAULT_MAX_TIME,
+                   help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g})")
+    p.add_argument("--options", type=Path, help="options file (default: the one in your "
+                   f"config folder, {default_options_path()}, if it exists)")
+    p.add_argument("--log", type=Path, help="CSV log, one row per tick (+ a JSON beside it)")
+    p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.set_defaults(func=run_command)
+
+
+def read_options(path: Path | None) -> tuple[Options, Path | None]:
+    """The options file named, else the user's default one if it exists, else defaults."""
+    if path is None:
+        default = default_options_path()
+        if not default.exists():
+            return Options(), None
+        path = default
+    return load_options(path), path
+
+
+def experiment_from_args(args: argparse.Namespace) -> Experiment:
+    """Raise ExperimentError (or OptionsError) with a message fit for stderr."""
+    goal = None
+    if args.goal:
+        try:
+            goal = Goal.parse(args.goal)
+        except ValueError as exc:
+            raise ExperimentError(f"--goal: {exc}") from None
+    level = args.level or ("goal" if goal is not None else "forward")
+    if args.max_time is not None and args.max_time <= 0:
+        raise ExperimentError("--max-time must be a positive number of seconds")
+    options, options_path = read_options(args.options)
+    return Experiment(level=level, world=args.world, port=args.port, seed=args.seed,
+                      ideal=args.ideal, avoid_file=args.avoid, goal_file=args.goal_controller,
+                      goal=goal, max_time=args.max_time, options=options,
+                      options_path=options_path, log_path=args.log)
+
+
+def run_command(args: argparse.Namespace, out: TextIO | None = None,
+                err: TextIO | None = None) -> int:
+    out = out or sys.stdout
+    err = err or sys.stderr
+    try:
+        experiment = experiment_from_args(args)
+        session = build_session(experiment)
+    except (ExperimentError, OptionsError) as exc:
+        print(f"exmor run: {exc}", file=err)
+        return EXIT_BAD_INPUT
+    previous = signal.signal(signal.SIGTERM,
+                             lambda *_: session.request_stop("terminated (SIGTERM)"))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+        signal.signal(signal.SIGTERM, previous)
+    if args.json:
+        print(json.dumps(result.to_json()), file=out)
+    else:
+        print(summary(result), file=out)
+    return EXIT_FAILED if result.outcome is Outcome.ERROR else EXIT_DONE
+
+
+def summary(result: RunResult) -> str:
+    """The result in a few plain lines."""
+    lines = [f"{result.outcome.value}: {result.message}",
+             f"time {result.sim_time:.2f} s ({result.ticks} ticks, {result.wall_time:.2f} s wall)"]
+    pose = pose_json(result.pose)
+    lines.append(f"odometry pose x {pose['x']} mm, y {pose['y']} mm, heading {pose['heading']}°")
+    if result.true_pose is not None:
+        true = pose_json(result.true_pose)
+        lines.append(f"true pose     x {true['x']} mm, y {true['y']} mm, heading {true['heading']}°")
+        lines.append(f"path {result.path_length:.0f} mm, {result.collisions} collision(s)")
+    if result.goal_error is not None:
+        heading = result.goal_error["heading"]
+        lines.append(f"goal error {result.goal_error['distance']} mm"
+                     + (f", {heading}°" if heading is not None else ""))
+    return "\n".join(lines)

@@ -1,0 +1,79 @@
+"""The run log: one CSV row per tick, streamed to disk, and a JSON file of the settings.
+
+Rows are written as the run goes, so the log is complete up to the last tick even when a
+run ends badly, and memory does not grow with the run. The JSON file beside the CSV
+(`run.csv` -> `run.json`) records how the run was made (world, seed, files, options) and,
+once it has ended, its result; it is written atomically.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+from exmor.atomic import write_text_atomically
+from exmor.session.records import RunResult, TickRecord
+
+SENSORS = range(8)
+COLUMNS = (
+    ["tick", "time"]
+    + [f"raw{i}" for i in SENSORS]
+    + [f"ir{i}" for i in SENSORS]
+    + [f"amb{i}" for i in SENSORS]
+    + ["x", "y", "heading", "true_x", "true_y", "true_heading",
+       "v", "phi", "left", "right", "level", "fired"]
+)
+
+
+def _num(value: float | None, digits: int = 2) -> str:
+    if value is None:
+        return ""
+    if math.isinf(value):
+        return "inf"
+    return f"{value:.{digits}f}"
+
+
+class RunLog:
+    """Writes `path` (CSV) and its JSON sidecar."""
+
+    def __init__(self, path: str | Path, settings: dict[str, Any]) -> None:
+        self.path = Path(path)
+        self.meta_path = self.path.with_suffix(".json")
+        self.settings = settings
+        self.rows = 0
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = self.path.open("w", newline="", encoding="utf-8")
+        self._csv = csv.writer(self._file)
+        self._csv.writerow(COLUMNS)
+        self._write_meta(None)
+
+    def write(self, record: TickRecord) -> None:
+        p, t = record.pose, record.true_pose
+        row = [record.tick, f"{record.time:.4f}"]
+        row += record.raw
+        row += [_num(d, 1) for d in record.distances]
+        row += record.ambient
+        row += [_num(p.x), _num(p.y), _num(math.degrees(p.heading))]
+        if t is None:
+            row += ["", "", ""]
+        else:
+            row += [_num(t.x), _num(t.y), _num(math.degrees(t.heading))]
+        row += [_num(record.command.v), _num(record.command.phi), *record.wheels,
+                record.level or "", record.fired or ""]
+        self._csv.writerow(row)
+        self.rows += 1
+        if self.rows % 50 == 0:
+            self._file.flush()
+
+    def finish(self, result: RunResult) -> None:
+        self._file.flush()
+        self._file.close()
+        self._write_meta(result)
+
+    def _write_meta(self, result: RunResult | None) -> None:
+        data = {"log": self.path.name, "columns": COLUMNS, "settings": self.settings,
+                "result": None if result is None else result.to_json()}
+        write_text_atomically(self.meta_path, json.dumps(data, indent=2) + "\n")

@@ -1,0 +1,308 @@
+"""A run: the link, the clock, the level stack and the log, driven tick by tick.
+
+The session owns its state machine (idle, running, paused, stopping, finished) and has no
+Qt in it: the command line drives it on the main thread, the window on a worker thread.
+Each tick reads the sensors and the encoders, updates odometry, lets the arbiter choose a
+command, and sends it. Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
+request, Ctrl-C, an exception in a user's controller, a lost link (where it still allows).
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import threading
+import time
+from collections.abc import Callable, Sequence
+from enum import Enum
+from typing import Any
+
+from exmor.behaviours.arbitration import Arbiter, TickResult
+from exmor.behaviours.command import STOP, MotionCommand, wheel_speeds
+from exmor.behaviours.levels import GoalLevel, Level
+from exmor.behaviours.odometry import Odometry
+from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
+from exmor.calibration import CalibrationProfile
+from exmor.khepera.errors import KheperaError
+from exmor.session.link import Link
+from exmor.session.options import Options
+from exmor.session.records import Outcome, RunResult, TickRecord
+from exmor.session.runlog import RunLog
+
+log = logging.getLogger(__name__)
+
+
+class State(str, Enum):
+    IDLE = "idle"
+    RUNNING = "running"
+    PAUSED = "paused"
+    STOPPING = "stopping"
+    FINISHED = "finished"
+
+
+class SessionError(RuntimeError):
+    """A tick could not be completed; the motors have been stopped."""
+
+
+TickListener = Callable[[TickRecord], None]
+
+
+class Session:
+    """One experiment on one link."""
+
+    def __init__(
+        self,
+        link: Link,
+        levels: Sequence[Level],
+        *,
+        options: Options,
+        profile: CalibrationProfile,
+        max_time: float | None = None,
+        runlog: RunLog | None = None,
+        controllers: dict[str, dict[str, Any]] | None = None,
+    ) -> None:
+        self.link = link
+        self.robot = link.robot
+        self.clock = link.clock
+        self.levels = list(levels)
+        self.arbiter = Arbiter(self.levels)
+        self.options = options
+        self.profile = profile
+        self.max_time = max_time
+        self.runlog = runlog
+        self.controllers = controllers or {}
+        self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
+        self.odometry = Odometry(options.robot.wheel_base)
+        self.state = State.IDLE
+        self.listeners: list[TickListener] = []
+        self.ticks = 0
+        self.last: TickRecord | None = None
+        self.result: RunResult | None = None
+        self._command: MotionCommand = STOP
+        self._ambient: tuple[int, ...] = (0,) * 8
+        self._stop_request: str | None = None
+        self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
+        self._t0 = 0.0
+        self._wall0 = 0.0
+        self._start_true: tuple[float, float, float] | None = None
+        self._last_true: tuple[float, float] | None = None
+        self._path_length = 0.0
+        self._contacts = 0
+        self._twin_blocked = 0
+        self._was_blocked = False
+
+    @property
+    def goal(self) -> Goal | None:
+        return self.goal_level.goal if self.goal_level is not None else None
+
+    # -- state machine --------------------------------------------------------------
+
+    def start(self) -> None:
+        """Reset odometry (G,0,0) and begin; the start pose is the origin of the run."""
+        if self.state not in (State.IDLE,):
+            raise SessionError(f"cannot start a session that is {self.state.value}")
+        with self._lock:
+            self.robot.set_position(0, 0)
+        self.odometry.reset((0, 0))
+        self._t0 = self.clock.now()
+        self._wall0 = time.perf_counter()
+        twin = self.link.twin
+        if twin is not None:
+            self._start_true = twin.pose
+            self._last_true = twin.pose[:2]
+            self._twin_blocked = twin.collisions
+        self.state = State.RUNNING
+
+    def pause(self) -> None:
+        """Stop the motors and hold; `resume()` goes on from the same pose."""
+        if self.state is State.RUNNING:
+            self._halt()
+            self.state = State.PAUSED
+
+    def resume(self) -> None:
+        if self.state is State.PAUSED:
+            self.state = State.RUNNING
+
+    def request_stop(self, reason: str = "stopped by the user") -> None:
+        """End the run at the next tick boundary (safe from any thread)."""
+        self._stop_request = reason
+        if self.state in (State.RUNNING, State.PAUSED):
+            self.state = State.STOPPING
+
+    @property
+    def elapsed(self) -> float:
+        return self.clock.now() - self._t0 if self.state is not State.IDLE else 0.0
+
+    # -- one tick -------------------------------------------------------------------
+
+    def step(self) -> TickRecord:
+        """Sense, decide, act: one tick. On any failure the motors are stopped first."""
+        if self.state is State.IDLE:
+            self.start()
+        if self.state is State.FINISHED:
+            raise SessionError("the run has ended")
+        try:
+            with self._lock:
+                record = self._tick()
+        except KheperaError as exc:
+            self._end(Outcome.ERROR, f"link failure: {exc}")
+            raise SessionError(str(exc)) from exc
+        except Exception as exc:  # a user's controller or level failed
+            self._end(Outcome.ERROR, f"{type(exc).__name__} in the control loop: {exc}")
+            raise SessionError(f"the control loop failed: {exc}") from exc
+        for listener in self.listeners:
+            listener(record)
+        return record
+
+    def _tick(self) -> TickRecord:
+        robot = self.robot
+        raw = robot.proximity()
+        every = self.options.loop.ambient_every
+        if every and self.ticks % every == 0:
+            self._ambient = robot.ambient()
+        counts = robot.position()
+        pose = self.odometry.update(counts)
+        now = self.clock.now() - self._t0
+        percept = Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
+                          self._command, self.goal)
+        arrived = self.goal_level is not None and self.goal_level.arrived(percept)
+        if arrived:
+            decision = TickResult(STOP, "goal", "arrived", (), {})
+        else:
+            decision = self.arbiter.tick(percept)
+        wheels = wheel_speeds(decision.command, self.options.robot.wheel_base,
+                              self.options.motor.speed_limit)
+        robot.set_speed(*wheels)
+        self._command = decision.command
+        true_pose = self._observe_twin()
+        record = TickRecord(self.ticks, now, raw, percept.distances, self._ambient, pose,
+                            true_pose, decision.command, wheels, decision.level,
+                            decision.fired, decision.visited)
+        self.ticks += 1
+        self.last = record
+        if self.runlog is not None:
+            self.runlog.write(record)
+        if arrived:
+            self._end(Outcome.GOAL_REACHED, "the goal was reached")
+        elif self.max_time is not None and now >= self.max_time:
+            self._end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
+        return record
+
+    def _observe_twin(self) -> Pose | None:
+        """The twin's true pose in the start frame; also counts path length and contacts."""
+        twin = self.link.twin
+        if twin is None or self._start_true is None:
+            return None
+        x, y, heading = twin.pose
+        lx, ly = self._last_true
+        self._path_length += math.hypot(x - lx, y - ly)
+        self._last_true = (x, y)
+        blocked = twin.collisions
+        if blocked > self._twin_blocked and not self._was_blocked:
+            self._contacts += 1
+        self._was_blocked = blocked > self._twin_blocked
+        self._twin_blocked = blocked
+        return to_start_frame((x, y, heading), self._start_true)
+
+    # -- whole runs -----------------------------------------------------------------
+
+    def run(self, max_ticks: int | None = None) -> RunResult:
+        """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C)."""
+        if self.state is State.IDLE:
+            self.start()
+        period = self.options.loop.period
+        next_tick = self.clock.now()
+        try:
+            while self.state in (State.RUNNING, State.PAUSED):
+                if self.state is State.PAUSED:
+                    self.clock.sleep(0.05)
+                    continue
+                try:
+                    self.step()
+                except SessionError:
+                    break
+                if max_ticks is not None and self.ticks >= max_ticks:
+                    self._end(Outcome.STOPPED, f"stopped after {max_ticks} ticks")
+                if period > 0:
+                    next_tick += period
+                    self.clock.sleep_until(next_tick)
+        except KeyboardInterrupt:
+            self._end(Outcome.STOPPED, "interrupted (Ctrl-C)")
+        finally:
+            if self.state is State.STOPPING:
+                self._end(Outcome.STOPPED, self._stop_request or "stopped")
+            elif self.state is not State.FINISHED:
+                self._end(Outcome.STOPPED, "stopped")
+        return self.result
+
+    def _halt(self) -> None:
+        """D,0,0 if the link allows; never raises."""
+        try:
+            with self._lock:
+                if self.robot.connected:
+                    self.robot.stop()
+        except KheperaError as exc:
+            log.warning("could not stop the motors: %s", exc)
+        self._command = STOP
+
+    def _end(self, outcome: Outcome, message: str) -> None:
+        if self.state is State.FINISHED:
+            return
+        self._halt()
+        self.state = State.FINISHED
+        self.result = self._result(outcome, message)
+        if self.runlog is not None:
+            self.runlog.finish(self.result)
+
+    def _result(self, outcome: Outcome, message: str) -> RunResult:
+        true_pose = self.last.true_pose if self.last is not None else None
+        pose = self.odometry.pose
+        goal_error = None
+        if self.goal is not None and true_pose is not None:
+            geometry = goal_geometry(true_pose, self.goal)
+            heading_error = None
+            if self.goal.heading is not None:
+                heading_error = round(_wrap_deg(math.degrees(true_pose.heading)
+                                                - self.goal.heading), 2)
+            goal_error = {"distance": round(geometry.rho, 2), "heading": heading_error}
+        twin = self.link.twin is not None
+        return RunResult(
+            outcome=outcome,
+            sim_time=self.clock.now() - self._t0,
+            wall_time=time.perf_counter() - self._wall0,
+            ticks=self.ticks,
+            pose=pose,
+            true_pose=true_pose,
+            path_length=self._path_length if twin else None,
+            collisions=self._contacts if twin else None,
+            goal=self.goal,
+            goal_error=goal_error,
+            controllers=self.controllers,
+            message=message,
+        )
+
+    def close(self) -> None:
+        """End the run if it still goes, then stop the motors and close the link."""
+        if self.state is not State.FINISHED:
+            self._end(Outcome.STOPPED, "the session was closed")
+        self.link.close()
+
+    def __enter__(self) -> Session:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def _wrap_deg(angle: float) -> float:
+    return -((-angle + 180.0) % 360.0 - 180.0)
+
+
+def to_start_frame(world_pose: tuple[float, float, float],
+                   start: tuple[float, float, float]) -> Pose:
+    """A world pose (x, y, heading rad) seen from the start pose: x ahead, y left."""
+    x0, y0, h0 = start
+    dx, dy = world_pose[0] - x0, world_pose[1] - y0
+    c, s = math.cos(h0), math.sin(h0)
+    heading = math.remainder(world_pose[2] - h0, 2 * math.pi)
+    return Pose(c * dx + s * dy, -s * dx + c * dy, heading)

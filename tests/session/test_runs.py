@@ -1,0 +1,226 @@
+"""Whole runs on the twin: goals reached, no collisions, odometry, and every way a run ends."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+
+import pytest
+
+from exmor.behaviours.arbitration import Arbiter
+from exmor.behaviours.percept import Goal
+from exmor.session.experiment import Experiment, ExperimentError, build_session
+from exmor.session.records import Outcome
+from exmor.session.session import SessionError, State
+from tests.conftest import ROOT, WORLDS
+
+RULES = ROOT / "examples" / "rules"
+GOALS = [Goal(300, 0), Goal(250, -300), Goal(100, -400), Goal(300, -200)]
+
+
+def run(**settings):
+    session = build_session(Experiment(**settings))
+    try:
+        return session.run(), session
+    finally:
+        session.close()
+
+
+@pytest.mark.parametrize("figure", ["fig7a_turn_then_go.rules", "fig8a_move_while_turning.rules"])
+@pytest.mark.parametrize("goal", GOALS, ids=str)
+def test_the_papers_goal_programs_reach_their_goals(figure, goal):
+    result, _ = run(level="goal", goal=goal, goal_file=RULES / figure, seed=1)
+    assert result.outcome is Outcome.GOAL_REACHED, result.message
+    assert result.goal_error["distance"] <= 15
+    assert result.collisions == 0
+
+
+def test_figure_8a_is_faster_than_7a_for_typical_goals():
+    def mean_time(figure):
+        times = [run(level="goal", goal=g, goal_file=RULES / figure, ideal=True)[0].sim_time
+                 for g in GOALS]
+        return sum(times) / len(times)
+
+    t7, t8 = mean_time("fig7a_turn_then_go.rules"), mean_time("fig8a_move_while_turning.rules")
+    assert t8 < t7, (t7, t8)
+
+
+def test_the_smooth_goal_program_also_reaches_the_goal_heading():
+    result, _ = run(level="goal", goal=Goal(300, -200, -90), seed=2)
+    assert result.outcome is Outcome.GOAL_REACHED
+    assert abs(result.goal_error["heading"]) <= 10
+
+
+@pytest.mark.parametrize("world", sorted(WORLDS.glob("*.toml")), ids=lambda p: p.stem)
+def test_default_avoid_rules_keep_every_shipped_world_collision_free(world):
+    result, session = run(level="forward", world=world, max_time=120, seed=0)
+    assert result.outcome is Outcome.TIME_LIMIT
+    assert result.collisions == 0
+    assert session.link.twin.collisions == 0
+    assert result.path_length > 2000  # it explored rather than dithering in a corner
+
+
+def test_odometry_is_exact_on_the_noiseless_twin():
+    result, _ = run(level="forward", ideal=True, max_time=20)
+    assert result.collisions == 0
+    # only the counters' rounding to whole pulses separates belief from truth
+    assert math.hypot(result.pose.x - result.true_pose.x, result.pose.y - result.true_pose.y) < 2
+    assert abs(result.pose.heading - result.true_pose.heading) < math.radians(1)
+
+
+def test_odometry_drifts_with_wheel_noise():
+    result, _ = run(level="forward", seed=3, max_time=60)
+    drift = math.hypot(result.pose.x - result.true_pose.x, result.pose.y - result.true_pose.y)
+    assert drift > 2
+
+
+def last_command(session) -> bytes:
+    return session.link.robot.port.device.transcript[-1].command
+
+
+@pytest.mark.parametrize("ending", ["goal", "time", "stop", "ticks"])
+def test_every_ending_stops_the_motors(ending):
+    goal = Goal(200, 0) if ending == "goal" else None
+    session = build_session(Experiment(level="goal" if goal else "forward", goal=goal,
+                                       max_time=3.0 if ending == "time" else 60))
+    if ending == "stop":
+        session.listeners.append(lambda rec: rec.tick == 5 and session.request_stop())
+    result = session.run(max_ticks=20 if ending == "ticks" else None)
+    expected = {"goal": Outcome.GOAL_REACHED, "time": Outcome.TIME_LIMIT,
+                "stop": Outcome.STOPPED, "ticks": Outcome.STOPPED}[ending]
+    assert result.outcome is expected
+    assert last_command(session) == b"D,0,0"
+    assert session.link.twin.speeds() == (0, 0)
+    assert session.state is State.FINISHED
+    session.close()
+
+
+def test_an_exception_in_a_controller_stops_the_motors():
+    session = build_session(Experiment(level="forward"))
+
+    class Broken:
+        name, passive = "forward", False
+
+        def propose(self, percept):
+            if percept.time > 0.5:
+                raise ZeroDivisionError("the student's level divided by zero")
+            return None
+
+    session.arbiter = Arbiter([*session.levels[:-1], Broken()])
+    with pytest.raises(SessionError):
+        for _ in range(100):
+            session.step()
+    assert session.result.outcome is Outcome.ERROR
+    assert "ZeroDivisionError" in session.result.message
+    assert last_command(session) == b"D,0,0"
+    session.close()
+
+
+def test_a_lost_link_ends_the_run_as_an_error():
+    session = build_session(Experiment(level="forward", port="ksim://?disconnect=40"))
+    result = session.run()
+    assert result.outcome is Outcome.ERROR
+    assert "link" in result.message
+    session.close()
+
+
+def test_pause_stops_the_motors_and_resume_goes_on():
+    session = build_session(Experiment(level="forward"))
+    for _ in range(5):
+        session.step()
+    session.pause()
+    assert last_command(session) == b"D,0,0"
+    assert session.state is State.PAUSED
+    session.resume()
+    session.step()
+    assert session.link.twin.speeds() != (0, 0)
+    session.close()
+    assert last_command(session) == b"D,0,0"
+
+
+def test_bad_settings_are_clear_errors(tmp_path):
+    bad = tmp_path / "bad.rules"
+    bad.write_text("0: ir0 < farr; v=fast\n")
+    with pytest.raises(ExperimentError) as err:
+        build_session(Experiment(level="goal", goal=Goal(100, 0), goal_file=bad))
+    assert str(err.value).startswith(f"{bad}:1:10: error: unknown named value `farr`")
+    with pytest.raises(ExperimentError, match="needs a goal"):
+        build_session(Experiment(level="goal"))
+    with pytest.raises(ExperimentError, match="not available yet"):
+        build_session(Experiment(level="explore"))
+
+
+def test_the_log_has_a_row_per_tick_and_its_settings(tmp_path):
+    log = tmp_path / "run.csv"
+    result, session = run(level="goal", goal=Goal(200, -100), log_path=log, seed=4)
+    rows = log.read_text().splitlines()
+    assert len(rows) == 1 + result.ticks
+    header = rows[0].split(",")
+    assert header[:3] == ["tick", "time", "raw0"] and "fired" in header and "true_x" in header
+    meta = json.loads(log.with_suffix(".json").read_text())
+    assert meta["settings"]["seed"] == 4 and meta["settings"]["goal"] == [200, -100, None]
+    assert meta["result"]["outcome"] == "goal_reached"
+    last = rows[-1].split(",")
+    assert last[header.index("level")] == "goal"
+
+
+def exmor(*args):
+    return subprocess.run([sys.executable, "-m", "exmor", *args], capture_output=True,
+                          text=True, cwd=ROOT, timeout=120)
+
+
+def test_exmor_run_json_end_to_end():
+    out = exmor("run", "--goal", "300,-200,90", "--seed", "1", "--json")
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["outcome"] == "goal_reached"
+    for key in ("sim_time", "wall_time", "ticks", "path_length", "collisions", "pose",
+                "true_pose", "goal", "goal_error", "controllers"):
+        assert key in data
+    assert data["goal"] == {"x": 300.0, "y": -200.0, "heading": 90.0}
+    assert data["controllers"]["goal"]["rules"] > 0
+    assert data["goal_error"]["distance"] <= 15
+
+
+def test_exmor_run_exit_codes(tmp_path):
+    bad = tmp_path / "bad.rules"
+    bad.write_text("0: ir0 => far; v=fast\n")
+    out = exmor("run", "--avoid", str(bad))
+    assert out.returncode == 2
+    assert f"{bad}:1:8: error: unknown operator" in out.stderr
+    assert exmor("run", "--goal", "abc").returncode == 2
+    lost = exmor("run", "--port", "ksim://?disconnect=30")
+    assert lost.returncode == 1 and "link" in lost.stdout
+
+
+def test_the_shipped_default_rules_are_the_examples():
+    from exmor.session.experiment import default_rules
+
+    assert default_rules("avoid.rules").read_text() == (RULES / "avoid.rules").read_text()
+    assert default_rules("goal.rules").read_text() == (RULES / "goal_smooth.rules").read_text()
+
+
+def test_exmor_compare_ranks_the_papers_solutions(tmp_path):
+    out_csv = tmp_path / "trials.csv"
+    out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"),
+                str(RULES / "fig8a_move_while_turning.rules"), "--seeds", "1", "--ideal",
+                "--goals", "300,-200", "100,-400", "--jobs", "2", "--csv", str(out_csv))
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert lines[0].split()[:3] == ["#", "file", "reached"]
+    ranked = [line.split()[1] for line in lines[2:]]
+    assert ranked == ["fig8a_move_while_turning.rules", "fig7a_turn_then_go.rules"]
+    assert "2/2" in lines[2] and "2/2" in lines[3]
+    assert "4/4" in out.stderr  # the progress bar reached the end
+    assert len(out_csv.read_text().splitlines()) == 1 + 4
+
+
+def test_exmor_compare_refuses_a_broken_file_before_running(tmp_path):
+    bad = tmp_path / "student.rules"
+    bad.write_text("0: alpha>pos_smal; v=0, phi=r_fast\n")
+    out = exmor("compare", str(bad))
+    assert out.returncode == 2
+    assert (f"{bad}:1:10: error: unknown named value `pos_smal` (did you mean `pos_small`?)"
+            in out.stderr)
