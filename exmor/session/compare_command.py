@@ -69,7 +69,7 @@ def run_trial(trial: Trial, base: Experiment) -> TrialResult:
     return TrialResult(
         str(trial.file), _goal_text(trial.goal), trial.seed,
         result.outcome is Outcome.GOAL_REACHED, result.sim_time, result.path_length or 0.0,
-        result.collisions or 0, result.controllers.get("goal", {}).get("rules", 0),
+        result.collisions or 0, result.controllers.get("goal", {}).get("rules") or 0,
         result.outcome.value, result.message if result.outcome is Outcome.ERROR else "")
 
 

@@ -13,6 +13,7 @@ from typing import Any
 
 from exmor.behaviours.controllers import DecisionTreeController
 from exmor.behaviours.levels import LEVEL_ORDER
+from exmor.behaviours.registry import ENTRY_POINT_CONTROLLERS
 from exmor.behaviours.arbitration import build_stack
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
@@ -40,8 +41,9 @@ class Experiment:
     port: str | None = None  # a device path or URL instead of a world
     seed: int = 0
     ideal: bool = False
-    avoid_file: Path | None = None  # None: the shipped avoid rules
-    goal_file: Path | None = None  # None: the shipped goal rules
+    avoid_file: Path | None = None  # None: the shipped avoid rules; or a plugin controller's name
+    goal_file: Path | None = None  # None: the shipped goal rules; or a plugin controller's name
+    plugin_levels: tuple[str, ...] = ()  # registered levels stacked on top, in this order
     goal: Goal | None = None
     max_time: float | None = DEFAULT_MAX_TIME
     mapping: bool = False
@@ -63,14 +65,24 @@ class Experiment:
             "avoid": str(self.avoid_file or default_rules("avoid.rules")),
             "goal_controller": str(self.goal_file or default_rules("goal.rules"))
             if self.level in ("goal", "explore") else None,
+            "plugin_levels": list(self.plugin_levels),
             "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
             "max_time": self.max_time,
             "options": str(self.options_path) if self.options_path else None,
         }
 
 
-def _controller(path: Path, level: str, options: Options) -> DecisionTreeController:
+def _controller(path: Path, level: str, options: Options):
+    """A rule file, or a controller registered by a plugin under that name."""
+    from exmor.behaviours.registry import PluginError, load_controller, registered_names
     from exmor.rules import RulesError
+
+    name = str(path)
+    if not path.suffix and not path.exists() and name in registered_names(ENTRY_POINT_CONTROLLERS):
+        try:
+            return load_controller(name)()
+        except (PluginError, TypeError) as exc:
+            raise ExperimentError(str(exc)) from None
 
     if path.suffix.lower() == ".fcl":
         raise ExperimentError(f"{path}: fuzzy controllers (.fcl) are not supported yet; "
@@ -100,11 +112,11 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     except (OSError, ValueError) as exc:
         raise ExperimentError(str(exc)) from None
     avoid = _controller(exp.avoid_file or default_rules("avoid.rules"), "avoid", options)
-    controllers = {"avoid": {"file": avoid.name, "rules": avoid.rule_count}}
+    controllers = {"avoid": _describe(avoid)}
     goal_controller = None
     if exp.level == "goal":
         goal_controller = _controller(exp.goal_file or default_rules("goal.rules"), "goal", options)
-        controllers["goal"] = {"file": goal_controller.name, "rules": goal_controller.rule_count}
+        controllers["goal"] = _describe(goal_controller)
     try:
         forward_speed = options.forward_speed_mm_s()
     except ValueError as exc:
@@ -114,10 +126,33 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         goal=exp.goal, mapping=exp.mapping,
         distance_tolerance=options.goal.distance_tolerance,
         heading_tolerance=options.goal.heading_tolerance)
+    levels += _plugin_levels(exp.plugin_levels, levels)
     link = _open_link(exp, clock)
     runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
     return Session(link, levels, options=options, profile=profile, max_time=exp.max_time,
                    runlog=runlog, controllers=controllers)
+
+
+def _describe(controller) -> dict[str, Any]:
+    """What the result records of a controller: its file (or name) and its rule count."""
+    return {"file": controller.name, "rules": getattr(controller, "rule_count", None)}
+
+
+def _plugin_levels(names: tuple[str, ...], below: list) -> list:
+    from exmor.behaviours.registry import PluginError, load_level
+
+    taken = {level.name for level in below}
+    levels = []
+    for name in names:
+        try:
+            level = load_level(name)()
+        except (PluginError, ValueError, TypeError) as exc:
+            raise ExperimentError(f"level {name!r}: {exc}") from None
+        if level.name in taken:
+            raise ExperimentError(f"level {name!r} is already in the stack")
+        taken.add(level.name)
+        levels.append(level)
+    return levels
 
 
 def _open_link(exp: Experiment, clock: Clock | None) -> Link:

@@ -33,8 +33,12 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
                    help="the level to run, with all below it (default: goal when a goal is "
                         "given, else forward)")
-    p.add_argument("--avoid", type=Path, help="rule file for the avoid level")
-    p.add_argument("--goal-controller", type=Path, help="rule file for the goal level")
+    p.add_argument("--avoid", type=Path, help="rule file for the avoid level, or the name of "
+                   "a controller a plugin registered")
+    p.add_argument("--goal-controller", type=Path, help="rule file for the goal level, or a "
+                   "registered controller's name")
+    p.add_argument("--add-level", action="append", default=[], metavar="NAME",
+                   help="a level a plugin registered, stacked on top (may be repeated)")
     p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "
                    "the heading at the goal in degrees counter-clockwise")
     p.add_argument("--max-time", type=float, default=DEFAULT_MAX_TIME,
@@ -70,7 +74,8 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     options, options_path = read_options(args.options)
     return Experiment(level=level, world=args.world, port=args.port, seed=args.seed,
                       ideal=args.ideal, avoid_file=args.avoid, goal_file=args.goal_controller,
-                      goal=goal, max_time=args.max_time, options=options,
+                      goal=goal, plugin_levels=tuple(args.add_level),
+                      max_time=args.max_time, options=options,
                       options_path=options_path, log_path=args.log)
 
 

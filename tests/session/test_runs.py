@@ -224,3 +224,61 @@ def test_exmor_compare_refuses_a_broken_file_before_running(tmp_path):
     assert out.returncode == 2
     assert (f"{bad}:1:10: error: unknown named value `pos_smal` (did you mean `pos_small`?)"
             in out.stderr)
+
+
+PLUGIN = '''
+from exmor.behaviours import ControlOutput, MotionCommand, Proposal
+
+class Spin:
+    name = "spin"
+    passive = False
+
+    def propose(self, percept):
+        return Proposal(MotionCommand(0.0, 45.0), fired="spin")
+
+class Careful:
+    name = "careful"
+    reads = frozenset({"ir2", "ir3"})
+
+    def decide(self, inputs):
+        if min(inputs["ir2"], inputs["ir3"]) < 60:
+            return ControlOutput(MotionCommand(-20.0, 0.0), "back", ("back",))
+        return None
+'''
+
+
+@pytest.fixture
+def plugin(tmp_path):
+    """A real distribution with entry points, on the path of the `exmor` we start."""
+    (tmp_path / "student_plugin.py").write_text(PLUGIN)
+    info = tmp_path / "student_plugin-1.0.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: student-plugin\nVersion: 1.0\n")
+    (info / "entry_points.txt").write_text(
+        "[exmor.levels]\nspin = student_plugin:Spin\n\n"
+        "[exmor.controllers]\ncareful = student_plugin:Careful\n")
+    return tmp_path
+
+
+def test_exmor_run_uses_a_plugins_level_and_controller(plugin, tmp_path):
+    import os
+
+    log = tmp_path / "run.csv"
+    env = {**os.environ, "PYTHONPATH": str(plugin)}
+    out = subprocess.run([sys.executable, "-m", "exmor", "run", "--avoid", "careful",
+                          "--add-level", "spin", "--max-time", "2", "--json", "--log", str(log)],
+                         capture_output=True, text=True, cwd=ROOT, timeout=120, env=env)
+    assert out.returncode == 0, out.stderr
+    data = json.loads(out.stdout)
+    assert data["controllers"]["avoid"] == {"file": "careful", "rules": None}
+    rows = log.read_text().splitlines()
+    header = rows[0].split(",")
+    levels = {row.split(",")[header.index("level")] for row in rows[1:]}
+    assert levels == {"spin"}  # nothing in front: the plugin level on top drives
+    assert abs(data["true_pose"]["heading"]) > 45  # it spun
+
+
+def test_an_unknown_plugin_level_is_a_clear_error():
+    out = exmor("run", "--add-level", "no_such_level")
+    assert out.returncode == 2
+    assert "no_such_level" in out.stderr
