@@ -282,3 +282,37 @@ def test_an_unknown_plugin_level_is_a_clear_error():
     out = exmor("run", "--add-level", "no_such_level")
     assert out.returncode == 2
     assert "no_such_level" in out.stderr
+
+
+def test_a_fixed_tick_period_paces_the_loop():
+    from exmor.session.options import Options
+
+    options = Options()
+    options = options.replace(loop=options.loop.replace(period=0.25))
+    result, _ = run(level="forward", max_time=5.0, options=options)
+    assert result.ticks in (20, 21)  # one tick every 0.25 s of the run's clock
+    free, _ = run(level="forward", max_time=5.0)
+    assert free.ticks > 60  # as fast as the link allows: about 16 Hz at 9600 baud
+
+
+@pytest.mark.parametrize("sig", ["SIGINT", "SIGTERM"])
+def test_a_signal_ends_a_run_cleanly_and_the_log_records_it(sig, tmp_path):
+    import signal
+    import time
+
+    log = tmp_path / "run.csv"
+    proc = subprocess.Popen([sys.executable, "-m", "exmor", "run", "--port",
+                             "ksim://?clock=wall", "--max-time", "60", "--json",
+                             "--log", str(log)],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    deadline = time.monotonic() + 30
+    while time.monotonic() < deadline and (not log.exists() or log.stat().st_size < 2000):
+        time.sleep(0.1)  # wait until the run is under way (rows are flushed every 50 ticks)
+    proc.send_signal(getattr(signal, sig))
+    out, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0, err
+    data = json.loads(out)
+    assert data["outcome"] == "stopped"
+    assert ("interrupted" if sig == "SIGINT" else "SIGTERM") in data["message"]
+    meta = json.loads(log.with_suffix(".json").read_text())
+    assert meta["result"]["outcome"] == "stopped"
