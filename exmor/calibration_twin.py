@@ -12,8 +12,9 @@ import math
 from pathlib import Path
 from typing import Sequence
 
-from exmor.body import KHEPERA_I, SENSOR_COUNT, Body
-from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, SensorTable, save_profile
+from exmor.body import KHEPERA_I, Body
+from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
+from exmor.calibration_measure import check_distances, measure_profile
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import LIGHT_CONDITIONS, Obstacle, World
 
@@ -64,63 +65,34 @@ def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, 
                     samples: int = 20, seed: int = 0, noise: bool = True,
                     detection_threshold: int | None = None,
                     body: Body = KHEPERA_I) -> CalibrationProfile:
-    """A profile measured sensor by sensor in front of a white wall.
+    """A profile measured sensor by sensor in front of a white wall, on the twin.
 
-    Each point is the mean of `samples` readings (one reading when `noise` is off: they
-    would all be equal), rounded to 0.1, then the table is made non-increasing by pooling
-    neighbours that rise (noise on the floor can do that). `detection_threshold` defaults
-    to the highest reading seen with nothing in range: the noise floor.
+    The program places the robot itself (`facing_pose`). One reading per point when
+    `noise` is off: they would all be equal.
     """
-    dists = tuple(float(d) for d in distances)
-    if len(dists) < 2 or any(b <= a for a, b in zip(dists, dists[1:])) or dists[0] <= 0:
-        raise ValueError(f"distances must be at least 2 increasing positive numbers (mm), "
-                         f"got {list(distances)}")
-    if samples < 1:
-        raise ValueError(f"samples must be at least 1, got {samples}")
+    check_distances(distances)
     robot = SimRobot(calibration_world(light), body, seed=seed, wheel_noise=0.0,
                      ir_noise=noise, ambient_noise=0.0)
-    reads = samples if noise else 1
-    if detection_threshold is None:
-        robot.place(*FAR_AWAY)
-        detection_threshold = max(max(robot.proximity()) for _ in range(reads))
-    tables = []
-    for sensor in range(SENSOR_COUNT):
-        means = []
-        for distance in dists:
-            try:
-                robot.place(*facing_pose(sensor, distance, body))
-            except ValueError:
-                raise ValueError(f"sensor {sensor} cannot get {distance:g} mm from the wall: "
-                                 "the body would touch it; start the distances farther out"
-                                 ) from None
-            total = sum(robot.proximity()[sensor] for _ in range(reads))
-            means.append(round(total / reads, 1))
-        cleaned = [round(v, 1) for v in monotone_non_increasing(means)]
-        tables.append(SensorTable(dists, tuple(cleaned)))
-    how = (f"on the twin: measure_on_twin({light!r}, samples={samples}, seed={seed}, "
-           f"noise={noise})")
-    return CalibrationProfile(f"twin, {light}", light, tuple(tables), int(detection_threshold),
-                              dists[-1], how)
+    return measure_profile(
+        robot.proximity, twin_placer(robot, body), lambda: robot.place(*FAR_AWAY),
+        light=light, distances=distances, samples=samples if noise else 1,
+        name=f"twin, {light}", detection_threshold=detection_threshold,
+        how=f"on the twin: measure_on_twin({light!r}, samples={samples}, seed={seed}, "
+            f"noise={noise})")
 
 
-def monotone_non_increasing(values: Sequence[float]) -> list[float]:
-    """The closest non-increasing sequence in least squares (pool adjacent violators).
+def twin_placer(robot: SimRobot, body: Body = KHEPERA_I):
+    """Placing a twin robot in front of the calibration wall, with a clear error."""
 
-    A run that rises is replaced by its mean, so a noisy floor becomes flat instead of
-    being rejected; values that already fall are returned unchanged.
-    """
-    blocks: list[list[float]] = []  # [sum, count]
-    for value in values:
-        blocks.append([float(value), 1.0])
-        while len(blocks) > 1 and (blocks[-1][0] / blocks[-1][1]
-                                   > blocks[-2][0] / blocks[-2][1]):
-            total, count = blocks.pop()
-            blocks[-1][0] += total
-            blocks[-1][1] += count
-    out: list[float] = []
-    for total, count in blocks:
-        out += [total / count] * int(count)
-    return out
+    def place(sensor: int, distance: float) -> None:
+        try:
+            robot.place(*facing_pose(sensor, distance, body))
+        except ValueError:
+            raise ValueError(f"sensor {sensor} cannot get {distance:g} mm from the wall: "
+                             "the body would touch it; start the distances farther out"
+                             ) from None
+
+    return place
 
 
 def shipped_profile(light: str) -> CalibrationProfile:

@@ -60,12 +60,14 @@ def _cmd_twin(args: argparse.Namespace) -> int:
 
 
 def add_session_parsers(sub: argparse._SubParsersAction) -> None:
-    """`exmor run` and `exmor compare`."""
+    """`exmor run`, `exmor compare` and `exmor calibrate`."""
+    from exmor.session.calibrate_command import add_calibrate_parser
     from exmor.session.compare_command import add_compare_parser
     from exmor.session.run_command import add_run_parser
 
     add_run_parser(sub)
     add_compare_parser(sub)
+    add_calibrate_parser(sub)
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -15,7 +15,8 @@ from exmor.body import KHEPERA_I
 from exmor.calibration import (CalibrationError, CalibrationProfile, SensorTable,
                                builtin_profile, load_profile, parse_profile, save_profile)
 from exmor.calibration_twin import (DEFAULT_DISTANCES, calibration_world, facing_pose,
-                                    measure_on_twin, monotone_non_increasing, shipped_profile)
+                                    measure_on_twin, shipped_profile)
+from exmor.calibration_measure import monotone_non_increasing
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import parse_world
 

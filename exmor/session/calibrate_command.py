@@ -1,0 +1,140 @@
+"""`exmor calibrate`: measure a calibration profile, on the twin or on a real robot.
+
+On the twin the program puts the robot in front of a white wall itself; on a real robot
+it guides the user step by step, sensor by sensor and distance by distance, and reads the
+sensors through the same driver either way.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import sys
+from pathlib import Path
+from typing import TextIO
+
+from exmor.body import SENSOR_NAMES
+from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
+from exmor.calibration_measure import check_distances, measure_profile
+from exmor.calibration_twin import DEFAULT_DISTANCES, FAR_AWAY, calibration_world, twin_placer
+from exmor.khepera.driver import Khepera
+from exmor.khepera.errors import KheperaError
+from exmor.khepera.ports import connect
+from exmor.khepera.twin.port import TwinPort
+from exmor.khepera.twin.robot import SimRobot
+from exmor.khepera.twin.world import WorldError, load_world
+
+EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+
+
+class CalibrationAborted(Exception):
+    """The user chose to stop; nothing is written."""
+
+
+class GuidedPositioner:
+    """Asks the user to put the robot where the measurement needs it."""
+
+    def __init__(self, ask: TextIO, answers: TextIO) -> None:
+        self.ask = ask
+        self.answers = answers
+        self.steps = 0
+
+    def wait_for_user(self, instruction: str) -> None:
+        self.steps += 1
+        self.ask.write(f"{instruction}\n  Press Enter when it is there (q and Enter to stop): ")
+        self.ask.flush()
+        reply = self.answers.readline()
+        if reply == "" or reply.strip().lower() in ("q", "quit"):
+            raise CalibrationAborted("calibration stopped by the user; nothing was written")
+
+    def clear(self) -> None:
+        self.wait_for_user("Put the robot on the floor with nothing within 20 cm of it "
+                           "(the noise floor is read there).")
+
+    def place(self, sensor: int, distance: float) -> None:
+        self.wait_for_user(f"Sensor {sensor} ({SENSOR_NAMES[sensor]}): turn the robot so that "
+                           f"this sensor faces a white wall squarely, {distance:g} mm from it.")
+
+
+def add_calibrate_parser(subparsers: argparse._SubParsersAction) -> None:
+    p = subparsers.add_parser(
+        "calibrate", help="measure an IR calibration profile (raw value to mm per sensor)",
+        description="Measure how each IR sensor's raw value depends on the distance to a "
+                    "white wall, sensor by sensor, at a series of known distances. On the "
+                    "twin the program places the robot; on a real robot it tells you where "
+                    "to put it, step by step.")
+    where = p.add_mutually_exclusive_group()
+    where.add_argument("--world", type=Path, help="on the twin, with the light of this world")
+    where.add_argument("--port", help="a real robot's serial device (or a ksim:// URL)")
+    p.add_argument("--out", type=Path, required=True, help="the profile to write (TOML)")
+    p.add_argument("--light", choices=BUILTIN_LIGHTS,
+                   help="light condition (default: the world's, else darkness)")
+    p.add_argument("--distances", default=",".join(f"{d:g}" for d in DEFAULT_DISTANCES),
+                   help="mm, increasing, comma-separated (default 5..70 in steps of 5)")
+    p.add_argument("--samples", type=int, default=20, help="readings averaged per point")
+    p.add_argument("--seed", type=int, default=0, help="the twin's noise seed")
+    p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
+    p.add_argument("--baud", type=int, default=9600, help="a real robot's baud rate")
+    p.set_defaults(func=calibrate_command)
+
+
+def _twin_driver(light: str, seed: int, ideal: bool) -> tuple[Khepera, SimRobot]:
+    robot = SimRobot(calibration_world(light), seed=seed, wheel_noise=0.0,
+                     ir_noise=not ideal, ambient_noise=0.0)
+    port = TwinPort(None, robot=robot, baudrate=38400, timeout=0.5)
+    port.port = "ksim://"
+    port.open()
+    return Khepera(port), robot
+
+
+def calibrate(driver: Khepera, place, clear, *, light: str, distances, samples: int,
+              how: str) -> CalibrationProfile:
+    """Measure through the driver (the same code path for the twin and the robot)."""
+    driver.stop()
+    return measure_profile(driver.proximity, place, clear, light=light, distances=distances,
+                           samples=samples, name=f"{how}, {light}",
+                           how=f"exmor calibrate {how}, {datetime.date.today().isoformat()}")
+
+
+def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
+                      err: TextIO | None = None, answers: TextIO | None = None) -> int:
+    out, err, answers = out or sys.stdout, err or sys.stderr, answers or sys.stdin
+    try:
+        distances = check_distances([float(d) for d in args.distances.split(",")])
+    except ValueError as exc:
+        print(f"exmor calibrate: --distances: {exc}", file=err)
+        return EXIT_BAD_INPUT
+    if args.samples < 1:
+        print("exmor calibrate: --samples must be at least 1", file=err)
+        return EXIT_BAD_INPUT
+    light = args.light
+    try:
+        if args.port is None:
+            if light is None:
+                light = load_world(args.world).light if args.world else "darkness"
+            driver, robot = _twin_driver(light, args.seed, args.ideal)
+            place, clear = twin_placer(robot), (lambda: robot.place(*FAR_AWAY))
+            how = "on the twin"
+        else:
+            light = light or "darkness"
+            driver = connect(args.port, baud=args.baud, timeout=1.0)
+            guide = GuidedPositioner(out, answers)
+            place, clear = guide.place, guide.clear
+            how = f"on {args.port}"
+    except (WorldError, KheperaError, OSError, ValueError) as exc:
+        print(f"exmor calibrate: {exc}", file=err)
+        return EXIT_BAD_INPUT
+    with driver:
+        try:
+            profile = calibrate(driver, place, clear, light=light, distances=distances,
+                                samples=args.samples, how=how)
+        except CalibrationAborted as exc:
+            print(f"\nexmor calibrate: {exc}", file=err)
+            return EXIT_FAILED
+        except (KheperaError, ValueError) as exc:
+            print(f"exmor calibrate: {exc}", file=err)
+            return EXIT_FAILED
+    save_profile(args.out, profile)
+    print(f"wrote {args.out}: {len(distances)} distances x 8 sensors, {light}, "
+          f"detection threshold {profile.detection_threshold}", file=out)
+    return EXIT_DONE
