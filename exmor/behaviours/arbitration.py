@@ -86,7 +86,7 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
                 forward_controller: Controller | None = None) -> list[Level]:
     """The levels that choosing `top` runs, bottom first: a level always comes with all
     the levels below it ("every upper level uses the data and functionality of the lower
-    levels"). The map level joins the goal level only when `mapping` is on."""
+    levels"). The map level joins the forward and goal levels only when `mapping` is on."""
     if top not in LEVEL_ORDER:
         raise ValueError(f"unknown level {top!r}; the levels are {', '.join(LEVEL_ORDER)}")
     if top == "explore":
@@ -96,6 +96,8 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
         return stack
     stack.append(ForwardLevel(forward_speed, controller=forward_controller))
     if top == "forward":
+        if mapping:  # mapping runs with any level from 2 up
+            stack.append(MapLevel(map_sink))
         return stack
     if top == "map" or mapping:
         stack.append(MapLevel(map_sink))

@@ -163,3 +163,14 @@ def test_explore_is_not_there_yet_and_unknown_levels_are_named():
         build_stack("explore", avoid=silent(), forward_speed=1.0)
     with pytest.raises(ValueError, match="unknown level 'fly'; the levels are avoid, forward"):
         build_stack("fly", avoid=silent(), forward_speed=1.0)
+
+
+def test_mapping_runs_with_any_level_from_forward_up():
+    sink = RecordingSink()
+    forward = build_stack("forward", avoid=silent(), forward_speed=40.0, map_sink=sink,
+                          mapping=True)
+    assert [level.name for level in forward] == ["avoid", "forward", "map"]
+    Arbiter(forward).tick(percept())
+    assert len(sink.seen) == 1
+    plain = build_stack("forward", avoid=silent(), forward_speed=40.0)
+    assert [level.name for level in plain] == ["avoid", "forward"]
