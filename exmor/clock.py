@@ -95,3 +95,49 @@ class WallClock:
 
     def __repr__(self) -> str:
         return f"WallClock(rate={self._rate})"
+
+
+class PacedClock:
+    """Simulated time, paced against the wall clock at a rate that may change while running.
+
+    Time moves only when someone waits (`sleep_until`), as with `SimClock`, so runs stay
+    deterministic for a seed; but each wait also takes `(t - now) / rate` seconds of real
+    time. `rate=1` shows the twin in real time, `2` twice as fast, `None` as fast as the
+    CPU allows. The window offers these as the twin's speed.
+    """
+
+    def __init__(self, rate: float | None = 1.0, start: float = 0.0) -> None:
+        self._t = float(start)
+        self._lock = threading.Lock()
+        self.rate = rate
+
+    @property
+    def rate(self) -> float | None:
+        return self._rate
+
+    @rate.setter
+    def rate(self, rate: float | None) -> None:
+        if rate is not None and not rate > 0:
+            raise ValueError(f"clock rate must be positive or None, got {rate}")
+        self._rate = rate
+
+    def now(self) -> float:
+        return self._t
+
+    def sleep_until(self, t: float) -> None:
+        left = t - self._t
+        if left <= 0:
+            return
+        rate = self._rate
+        if rate is not None:
+            time.sleep(left / rate)
+        with self._lock:
+            if t > self._t:
+                self._t = float(t)
+
+    def sleep(self, seconds: float) -> None:
+        if seconds > 0:
+            self.sleep_until(self._t + seconds)
+
+    def __repr__(self) -> str:
+        return f"PacedClock(t={self._t:.6f}, rate={self._rate})"
