@@ -46,6 +46,9 @@ class SessionError(RuntimeError):
 
 TickListener = Callable[[TickRecord], None]
 
+PATH_STEP_MM = 2.0
+"""The true path keeps a point each time the robot has moved this far (bounded memory)."""
+
 
 class Session:
     """One experiment on one link."""
@@ -60,6 +63,7 @@ class Session:
         max_time: float | None = None,
         runlog: RunLog | None = None,
         controllers: dict[str, dict[str, Any]] | None = None,
+        map_sink: Any = None,
     ) -> None:
         self.link = link
         self.robot = link.robot
@@ -71,6 +75,8 @@ class Session:
         self.max_time = max_time
         self.runlog = runlog
         self.controllers = controllers or {}
+        self.map_sink = map_sink  # the map being built, when mapping is on
+        self.true_path: list[tuple[float, float]] = []  # twin only, start frame, thinned
         self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
         self.odometry = Odometry(options.robot.wheel_base)
         self.state = State.IDLE
@@ -90,6 +96,12 @@ class Session:
         self._contacts = 0
         self._twin_blocked = 0
         self._was_blocked = False
+
+    @property
+    def start_world_pose(self) -> tuple[float, float, float] | None:
+        """The twin's true start pose in the world (x, y mm, heading rad): the start frame's
+        origin, for drawing the arena under the map. None on a real robot or before start."""
+        return self._start_true
 
     @property
     def goal(self) -> Goal | None:
@@ -202,7 +214,11 @@ class Session:
             self._contacts += 1
         self._was_blocked = blocked > self._twin_blocked
         self._twin_blocked = blocked
-        return to_start_frame((x, y, heading), self._start_true)
+        pose = to_start_frame((x, y, heading), self._start_true)
+        last = self.true_path[-1] if self.true_path else None
+        if last is None or math.hypot(pose.x - last[0], pose.y - last[1]) >= PATH_STEP_MM:
+            self.true_path.append((pose.x, pose.y))
+        return pose
 
     # -- whole runs -----------------------------------------------------------------
 
