@@ -18,6 +18,7 @@ from exmor.behaviours.arbitration import build_stack
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
 from exmor.session.link import Link, open_target, open_twin
+from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, resolve_profile
 from exmor.session.runlog import RunLog
 from exmor.session.session import Session
@@ -46,7 +47,7 @@ class Experiment:
     plugin_levels: tuple[str, ...] = ()  # registered levels stacked on top, in this order
     goal: Goal | None = None
     max_time: float | None = DEFAULT_MAX_TIME
-    mapping: bool = False
+    map: MapSettings | None = None  # mapping on, with these settings
     options: Options = field(default_factory=Options)
     options_path: Path | None = None
     log_path: Path | None = None
@@ -69,6 +70,7 @@ class Experiment:
             "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
             "max_time": self.max_time,
             "options": str(self.options_path) if self.options_path else None,
+            "map": self.map.describe() if self.map else None,
         }
 
 
@@ -121,16 +123,29 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         forward_speed = options.forward_speed_mm_s()
     except ValueError as exc:
         raise ExperimentError(str(exc)) from None
+    if exp.level == "map" and exp.map is None:
+        exp = exp.with_(map=MapSettings())
+    if exp.map is not None and exp.level == "avoid":
+        raise ExperimentError("mapping runs with the levels forward and above, not avoid alone")
+    link = _open_link(exp, clock)
+    sink = None
+    if exp.map is not None:
+        world = link.world
+        sink = exp.map.make_sink((world.width, world.height) if world is not None else None)
     levels = build_stack(
         exp.level, avoid=avoid, forward_speed=forward_speed, goal_controller=goal_controller,
-        goal=exp.goal, mapping=exp.mapping,
+        goal=exp.goal, mapping=sink is not None, map_sink=sink,
         distance_tolerance=options.goal.distance_tolerance,
         heading_tolerance=options.goal.heading_tolerance)
-    levels += _plugin_levels(exp.plugin_levels, levels)
-    link = _open_link(exp, clock)
+    try:
+        levels += _plugin_levels(exp.plugin_levels, levels)
+    except ExperimentError:
+        link.close()
+        raise
     runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
     return Session(link, levels, options=options, profile=profile, max_time=exp.max_time,
-                   runlog=runlog, controllers=controllers)
+                   runlog=runlog, controllers=controllers, map_sink=sink,
+                   map_settings=exp.map)
 
 
 def _describe(controller) -> dict[str, Any]:

@@ -11,7 +11,9 @@ from typing import TextIO
 
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
+from exmor.maps import METHODS, STORAGES
 from exmor.session.experiment import DEFAULT_MAX_TIME, Experiment, ExperimentError, build_session
+from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
 from exmor.session.records import Outcome, RunResult, pose_json
 
@@ -43,6 +45,15 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
                    "the heading at the goal in degrees counter-clockwise")
     p.add_argument("--max-time", type=float, default=DEFAULT_MAX_TIME,
                    help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g})")
+    m = p.add_argument_group("mapping (level 3; runs with any level from forward up)")
+    m.add_argument("--map", choices=METHODS, help="build a grid map with this method")
+    m.add_argument("--map-storage", choices=STORAGES, default="dynamic",
+                   help="static (a fixed extent) or dynamic (grows; default)")
+    m.add_argument("--map-sensors", default="0,1,2,3,4,5",
+                   help="the sensors that feed the map (default 0,1,2,3,4,5)")
+    m.add_argument("--cell", type=float, default=5.0, help="cell size in mm (default 5)")
+    m.add_argument("--map-out", type=Path,
+                   help="save the map: .png (a picture), .pgm (+ .yaml for ROS) or .npz")
     p.add_argument("--options", type=Path, help="options file (default: the one in your "
                    f"config folder, {default_options_path()}, if it exists)")
     p.add_argument("--log", type=Path, help="CSV log, one row per tick (+ a JSON beside it)")
@@ -72,9 +83,21 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     if args.max_time is not None and args.max_time <= 0:
         raise ExperimentError("--max-time must be a positive number of seconds")
     options, options_path = read_options(args.options)
+    map_settings = None
+    if args.map or args.map_out or level == "map":
+        try:
+            sensors = tuple(int(s) for s in args.map_sensors.split(","))
+        except ValueError:
+            raise ExperimentError(f"--map-sensors: expected sensor numbers like 0,1,2, got "
+                                  f"{args.map_sensors!r}") from None
+        try:
+            map_settings = MapSettings(method=args.map or "elfes", storage=args.map_storage,
+                                       cell=args.cell, sensors=sensors, out=args.map_out)
+        except ValueError as exc:
+            raise ExperimentError(str(exc)) from None
     return Experiment(level=level, world=args.world, port=args.port, seed=args.seed,
                       ideal=args.ideal, avoid_file=args.avoid, goal_file=args.goal_controller,
-                      goal=goal, plugin_levels=tuple(args.add_level),
+                      goal=goal, plugin_levels=tuple(args.add_level), map=map_settings,
                       max_time=args.max_time, options=options,
                       options_path=options_path, log_path=args.log)
 

@@ -64,6 +64,7 @@ class Session:
         runlog: RunLog | None = None,
         controllers: dict[str, dict[str, Any]] | None = None,
         map_sink: Any = None,
+        map_settings: Any = None,
     ) -> None:
         self.link = link
         self.robot = link.robot
@@ -76,6 +77,7 @@ class Session:
         self.runlog = runlog
         self.controllers = controllers or {}
         self.map_sink = map_sink  # the map being built, when mapping is on
+        self.map_settings = map_settings  # exmor.session.mapping.MapSettings
         self.true_path: list[tuple[float, float]] = []  # twin only, start frame, thinned
         self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
         self.odometry = Odometry(options.robot.wheel_base)
@@ -267,8 +269,27 @@ class Session:
         self._halt()
         self.state = State.FINISHED
         self.result = self._result(outcome, message)
+        if self.map_sink is not None:
+            self._finish_map()
         if self.runlog is not None:
             self.runlog.finish(self.result)
+
+    def _finish_map(self) -> None:
+        """Score the map against the twin's truth, and save it when asked."""
+        from exmor.maps.export import save_map
+        from exmor.session.mapping import map_report
+
+        try:
+            self.result.extra["map"] = map_report(
+                self.map_settings, self.map_sink, world=self.link.world,
+                start_world_pose=self._start_true, true_path=self.true_path)
+            out = self.map_settings.out
+            if out is not None:
+                save_map(out, self.map_sink.grid_map, self.map_sink.path_xy)
+                self.result.extra["map"]["file"] = str(out)
+        except (OSError, ValueError) as exc:
+            log.warning("the map could not be scored or saved: %s", exc)
+            self.result.extra.setdefault("map", {})["error"] = str(exc)
 
     def _result(self, outcome: Outcome, message: str) -> RunResult:
         true_pose = self.last.true_pose if self.last is not None else None

@@ -1,0 +1,128 @@
+"""The one interface every grid method offers, and the image type the maps hand out.
+
+A method says which per-cell layers it keeps and how one view of readings changes them,
+within a window of cells; this base class does the rest the same way for all of them:
+validating readings, opening and committing the storage window, counting, and turning
+the layers into whole-map images on demand (cached until the next update).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+from typing import ClassVar, Sequence
+
+import numpy as np
+
+from exmor.maps.cone import Cones
+from exmor.maps.model import Reading, SensorModel, readings_array
+from exmor.maps.storage import CellStore, LayerSpec, Window, make_store
+
+UNKNOWN_PROBABILITY = 0.5
+
+
+@dataclass(frozen=True)
+class MapImage:
+    """A whole map as an image: `prob[row, col]` is the cell whose lower-left corner is at
+    (x0 + col*cell, y0 + row*cell) mm in the map frame; row 0 is the lowest y."""
+
+    prob: np.ndarray  # float (ny, nx), occupancy probability, 0.5 = unknown
+    x0: float  # mm
+    y0: float  # mm
+    cell: float  # mm
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.prob.shape  # type: ignore[return-value]
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """The x and y (mm) of every cell centre, each shaped like `prob`."""
+        ny, nx = self.prob.shape
+        xs = self.x0 + (np.arange(nx) + 0.5) * self.cell
+        ys = self.y0 + (np.arange(ny) + 0.5) * self.cell
+        return np.meshgrid(xs, ys)
+
+
+class GridMap(ABC):
+    """A grid map built from range readings, one view (all chosen sensors) per update."""
+
+    method: ClassVar[str]
+    layer_specs: ClassVar[tuple[LayerSpec, ...]]
+    window_margin: ClassVar[int] = 0  # extra cells an update reads around its cones
+
+    def __init__(self, *, storage: str = "dynamic", cell: float = 5.0,
+                 extent: tuple[float, float, float, float] | None = None,
+                 model: SensorModel = SensorModel()) -> None:
+        if not isinstance(model, SensorModel):
+            raise ValueError(f"model must be a SensorModel, got {model!r}")
+        self.model = model
+        self.store: CellStore = make_store(storage, self.layer_specs, cell, extent)
+        self.cones = Cones(model, self.store.cell)
+        self.updates = 0  # views applied
+        self.dropped = 0  # cell updates that fell outside a static map
+        self._cache: tuple[int, dict[str, np.ndarray]] | None = None
+
+    @property
+    def storage(self) -> str:
+        return self.store.kind
+
+    @property
+    def cell(self) -> float:
+        return self.store.cell
+
+    def update(self, readings: Sequence[Reading]) -> None:
+        """Apply one view: one sample of every chosen sensor, taken at one pose."""
+        table = readings_array(readings)
+        self.updates += 1
+        if len(table) == 0:
+            return
+        window = self.store.open(*self.cones.window_bounds(table, self.window_margin))
+        self.dropped += self._apply(table, window)
+        self.store.commit(window)
+
+    @abstractmethod
+    def _apply(self, table: np.ndarray, window: Window) -> int:
+        """Change the window's layers for the readings `table` (k, 4); return how many
+        cell updates fell outside the window."""
+
+    # --- whole-map views --------------------------------------------------------------
+
+    def layers(self) -> dict[str, np.ndarray]:
+        """Every per-cell layer over the map's bounds (fresh copies)."""
+        return {name: array.copy() for name, array in self._layers().items()}
+
+    def _layers(self) -> dict[str, np.ndarray]:
+        if self._cache is None or self._cache[0] != self.updates:
+            self._cache = (self.updates,
+                           {name: self.store.assemble(name) for name in self.store.specs})
+        return self._cache[1]
+
+    def _image(self, prob: np.ndarray) -> MapImage:
+        ix0, iy0, _, _ = self.store.bounds()
+        return MapImage(prob, ix0 * self.cell, iy0 * self.cell, self.cell)
+
+    def probability_image(self) -> MapImage:
+        """Occupancy probability of every cell (0.5 where unknown), for drawing and
+        scoring."""
+        return self._image(self._probability(self._layers()))
+
+    def known_mask(self) -> np.ndarray:
+        """Which cells of `probability_image()` have been seen at all."""
+        return self._known(self._layers())
+
+    def value_image(self) -> np.ndarray:
+        """The method's own cell values on the same grid (see each method)."""
+        return self._value(self._layers())
+
+    @abstractmethod
+    def _probability(self, layers: dict[str, np.ndarray]) -> np.ndarray: ...
+
+    @abstractmethod
+    def _known(self, layers: dict[str, np.ndarray]) -> np.ndarray: ...
+
+    @abstractmethod
+    def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray: ...
+
+    def __repr__(self) -> str:
+        return (f"<{type(self).__name__} {self.method} {self.storage} {self.cell:g} mm "
+                f"cells, {self.updates} updates, {self.dropped} dropped>")

@@ -1,0 +1,79 @@
+"""Mapping in a run: the map level's settings, and the map scored against the twin's truth."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from exmor.body import KHEPERA_I
+from exmor.maps import METHODS, MapSink, SensorModel, make_map
+from exmor.maps.scoring import observable_mask, score_map, truth_image
+
+
+@dataclass(frozen=True)
+class MapSettings:
+    method: str = "elfes"
+    storage: str = "dynamic"
+    cell: float = 5.0  # mm
+    sensors: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
+    extent: tuple[float, float, float, float] | None = None  # static storage, start frame
+    model: SensorModel = SensorModel()
+    out: Path | None = None  # .png, .pgm (+ .yaml) or .npz written when the run ends
+
+    def __post_init__(self) -> None:
+        if self.method not in METHODS:
+            raise ValueError(f"unknown map method {self.method!r}; choose one of "
+                             f"{', '.join(METHODS)}")
+        if not (math.isfinite(self.cell) and 0.5 <= self.cell <= 100):
+            raise ValueError(f"the cell size must be 0.5..100 mm, got {self.cell:g}")
+        if not self.sensors or any(s not in range(8) for s in self.sensors):
+            raise ValueError(f"map sensors are 0..7, got {list(self.sensors)}")
+        if self.out is not None and self.out.suffix.lower() not in (".png", ".pgm", ".npz"):
+            raise ValueError(f"--map-out {self.out}: the name must end in .png, .pgm or .npz")
+
+    def make_sink(self, world_extent: tuple[float, float] | None = None) -> MapSink:
+        """A map and its sink; a static map without an extent covers the world around the
+        start (twice its size, so any start fits) or 2 m x 2 m on a robot."""
+        extent = self.extent
+        if self.storage == "static" and extent is None:
+            w, h = world_extent or (1000.0, 1000.0)
+            size = max(w, h)
+            extent = (-size, -size, size, size)
+        grid = make_map(self.method, storage=self.storage, cell=self.cell, extent=extent,
+                        model=self.model)
+        return MapSink(grid, self.sensors)
+
+    def describe(self) -> dict[str, Any]:
+        return {"method": self.method, "storage": self.storage, "cell": self.cell,
+                "sensors": list(self.sensors)}
+
+
+def map_report(settings: MapSettings, sink: MapSink, *, world=None,
+               start_world_pose: tuple[float, float, float] | None = None,
+               true_path: list[tuple[float, float]] | None = None) -> dict[str, Any]:
+    """The `map` object of a run's result: settings, counts, and on the twin the scores."""
+    grid = sink.grid_map
+    report: dict[str, Any] = settings.describe()
+    report.update({"updates": grid.updates, "dropped": grid.dropped, "scores": None})
+    if world is None or start_world_pose is None or not true_path:
+        return report
+    image = grid.probability_image()
+    x0, y0, h0 = start_world_pose
+    c, s = math.cos(h0), math.sin(h0)
+
+    def occupied(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        # map frame (start frame: x ahead, y left) -> world
+        wx = x0 + c * xs - s * ys
+        wy = y0 + s * xs + c * ys
+        return world.occupied(wx, wy)
+
+    truth = truth_image(image, occupied)
+    reach = KHEPERA_I.sensor_radius + settings.model.max_range
+    observable = observable_mask(image, np.array(true_path, dtype=float), reach)
+    scores = score_map(image.prob, truth, observable, grid.known_mask())
+    report["scores"] = scores.to_json()
+    return report

@@ -1,0 +1,75 @@
+"""The cone and axis cells: the templates never miss a cell of the exact cone."""
+
+import math
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from exmor.maps import SensorModel
+from exmor.maps.cone import Cones
+from exmor.maps.storage import DynamicStore, LayerSpec
+
+LAYER = (LayerSpec("v", np.float64, 0.0),)
+
+
+def brute_force_cone(x, y, direction, distance, model, cell):
+    """Every cell centre in the cone, by testing the whole disc of the reach."""
+    reach = distance + model.range_error if distance <= model.max_range else model.max_range
+    n = math.ceil((reach + cell) / cell) + 2
+    ci, cj = np.meshgrid(np.arange(-n, n + 1) + math.floor(x / cell),
+                         np.arange(-n, n + 1) + math.floor(y / cell))
+    dx, dy = (ci + 0.5) * cell - x, (cj + 0.5) * cell - y
+    delta = np.hypot(dx, dy)
+    off = np.abs(np.angle(np.exp(1j * (np.arctan2(dy, dx) - direction))))
+    inside = (delta <= reach) & (delta >= model.min_range) & (off <= model.cone_width / 2)
+    inside &= delta > 1e-9  # the sensor's own centre has no direction
+    return set(zip(ci[inside].tolist(), cj[inside].tolist()))
+
+
+def cells_of(cones, store, reading):
+    table = np.array([reading], dtype=float)
+    window = store.open(*cones.window_bounds(table))
+    found = cones.cone_cells(table, window)
+    return {(c + window.ix0, r + window.iy0) for c, r in zip(found.col.tolist(),
+                                                            found.row.tolist())}, found
+
+
+@settings(max_examples=150, deadline=None)
+@given(x=st.floats(-500, 500), y=st.floats(-500, 500), direction=st.floats(-10, 10),
+       distance=st.one_of(st.floats(0, 70), st.just(math.inf)),
+       cell=st.sampled_from([2.0, 5.0, 7.5]), width=st.sampled_from([10.0, 30.0, 60.0]))
+def test_templates_find_exactly_the_cone(x, y, direction, distance, cell, width):
+    model = SensorModel(cone_width_deg=width)
+    cones = Cones(model, cell)
+    store = DynamicStore(LAYER, cell)
+    found, cells = cells_of(cones, store, (x, y, direction, distance))
+    expected = brute_force_cone(x, y, direction, distance, model, cell)
+    # The exact test at a centre sitting on the sensor itself may go either way.
+    found.discard((math.floor(x / cell), math.floor(y / cell)))
+    expected.discard((math.floor(x / cell), math.floor(y / cell)))
+    assert found == expected
+    assert np.all(np.abs(cells.theta) <= model.cone_width / 2 + 1e-9)
+
+
+def test_a_short_reading_covers_fewer_cells_than_nothing_seen():
+    cones = Cones(SensorModel(), 5.0)
+    store = DynamicStore(LAYER, 5.0)
+    near, _ = cells_of(cones, store, (0.0, 0.0, 0.0, 10.0))
+    clear, _ = cells_of(cones, store, (0.0, 0.0, 0.0, math.inf))
+    beyond, _ = cells_of(cones, store, (0.0, 0.0, 0.0, 61.0))
+    assert near < clear and beyond == clear
+
+
+def test_ray_cells_run_along_the_axis_to_the_hit():
+    cones = Cones(SensorModel(), 5.0)
+    store = DynamicStore(LAYER, 5.0)
+    table = np.array([[2.5, 2.5, 0.0, 30.0], [2.5, 2.5, math.pi / 2, math.inf]])
+    window = store.open(*cones.window_bounds(table))
+    ray = cones.ray_cells(table, window)
+    line0 = sorted(c + window.ix0 for c, k in zip(ray.line_col, ray.line_reading) if k == 0)
+    assert line0 == [0, 1, 2, 3, 4, 5]  # x 2.5 .. 30: cells 0..5, the hit cell 6 excluded
+    assert list(ray.hit_reading) == [0]
+    assert (ray.hit_col[0] + window.ix0, ray.hit_row[0] + window.iy0) == (6, 0)
+    rows1 = sorted(r + window.iy0 for r, k in zip(ray.line_row, ray.line_reading) if k == 1)
+    assert rows1 == list(range(0, 13))  # nothing seen: out to 60 mm, no hit
