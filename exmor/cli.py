@@ -59,6 +59,23 @@ def _cmd_twin(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_gui(args: argparse.Namespace) -> int:
+    from exmor.gui.app import main as gui_main  # Qt is loaded only here
+    from exmor.gui.arguments import to_argv
+
+    return gui_main(to_argv(args))
+
+
+def add_gui_parser(sub: argparse._SubParsersAction) -> None:
+    """`exmor gui`: the window (also what `exmor` alone starts)."""
+    from exmor.gui.arguments import add_arguments  # no Qt in there
+
+    p = sub.add_parser("gui", help="open the window (the default when no command is given)",
+                       description="Open the ExmoR window, on the twin unless a port is given.")
+    add_arguments(p)
+    p.set_defaults(func=_cmd_gui)
+
+
 def add_session_parsers(sub: argparse._SubParsersAction) -> None:
     """`exmor run`, `exmor compare` and `exmor calibrate`."""
     from exmor.session.calibrate_command import add_calibrate_parser
@@ -73,7 +90,8 @@ def add_session_parsers(sub: argparse._SubParsersAction) -> None:
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="exmor",
-        description="ExmoR: test control algorithms on a Khepera I robot or on its twin.",
+        description="ExmoR: test control algorithms on a Khepera I robot or on its twin. "
+                    "Without a command it opens the window (`exmor gui`).",
     )
     parser.add_argument("--version", action="version", version=f"exmor {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log more detail to stderr")
@@ -97,6 +115,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-noise", action="store_true", help="switch wheel and sensor noise off")
     p.add_argument("--banner", action="store_true", help="print the reset banner at start")
     p.set_defaults(func=_cmd_twin)
+    add_gui_parser(sub)
     return parser
 
 
@@ -105,7 +124,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.DEBUG if args.verbose else logging.INFO,
                         format="exmor: %(message)s", stream=sys.stderr)
-    if args.command is None:
-        parser.print_help()
-        return 0
+    if args.command is None:  # `exmor` alone opens the window
+        return _cmd_gui(argparse.Namespace())
     return args.func(args)

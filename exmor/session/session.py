@@ -129,9 +129,10 @@ class Session:
 
     def pause(self) -> None:
         """Stop the motors and hold; `resume()` goes on from the same pose."""
-        if self.state is State.RUNNING:
-            self._halt()
-            self.state = State.PAUSED
+        with self._lock:  # waits for the tick in progress, then no tick can start
+            if self.state is State.RUNNING:
+                self.state = State.PAUSED
+                self.halt()
 
     def resume(self) -> None:
         if self.state is State.PAUSED:
@@ -150,13 +151,23 @@ class Session:
     # -- one tick -------------------------------------------------------------------
 
     def step(self) -> TickRecord:
-        """Sense, decide, act: one tick. On any failure the motors are stopped first."""
+        """Sense, decide, act: one tick (also from PAUSED: a single step). On any failure
+        the motors are stopped first."""
+        record = self._step(from_loop=False)
+        assert record is not None
+        return record
+
+    def _step(self, *, from_loop: bool) -> TickRecord | None:
         if self.state is State.IDLE:
             self.start()
-        if self.state is State.FINISHED:
-            raise SessionError("the run has ended")
+        if self.state in (State.FINISHED, State.STOPPING):
+            raise SessionError(f"the run is {self.state.value}")
         try:
             with self._lock:
+                # The loop re-checks under the lock: a pause or stop that came in while it
+                # waited must win, or a D,l,r could follow the pause's D,0,0.
+                if from_loop and self.state is not State.RUNNING:
+                    return None
                 record = self._tick()
         except KheperaError as exc:
             self._end(Outcome.ERROR, f"link failure: {exc}")
@@ -236,7 +247,7 @@ class Session:
                     self.clock.sleep(0.05)
                     continue
                 try:
-                    self.step()
+                    self._step(from_loop=True)
                 except SessionError:
                     break
                 if max_ticks is not None and self.ticks >= max_ticks:
@@ -253,8 +264,11 @@ class Session:
                 self._end(Outcome.STOPPED, "stopped")
         return self.result
 
-    def _halt(self) -> None:
-        """D,0,0 if the link allows; never raises."""
+    def halt(self) -> None:
+        """D,0,0 at once (after the exchange in progress) if the link allows; never raises.
+
+        The window's stop button calls it beside `request_stop()`, so that the motors stop
+        even before the loop reaches its next tick boundary."""
         try:
             with self._lock:
                 if self.robot.connected:
@@ -266,7 +280,7 @@ class Session:
     def _end(self, outcome: Outcome, message: str) -> None:
         if self.state is State.FINISHED:
             return
-        self._halt()
+        self.halt()
         self.state = State.FINISHED
         self.result = self._result(outcome, message)
         if self.map_sink is not None:

@@ -1,0 +1,142 @@
+"""The connect dialog: the twin in a world, or a robot on a serial port at a baud rate."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QComboBox, QDialog, QDialogButtonBox,
+                               QFileDialog, QFormLayout, QGroupBox, QHBoxLayout, QPushButton,
+                               QRadioButton, QSpinBox, QVBoxLayout, QWidget)
+
+from exmor.khepera.ports import list_ports
+from exmor.session.options import LinkOptions
+from exmor.gui.resources import example_files, examples_dir
+
+BUILT_IN = "the built-in empty box (600 × 450 mm)"
+
+
+def baud_choices() -> tuple[int, ...]:
+    """The baud rates the options allow (from the options' own metadata)."""
+    setting = next(s for s in LinkOptions.SETTINGS if s.key == "baud")
+    return tuple(setting.choices)
+
+
+@dataclass(frozen=True)
+class LinkChoice:
+    """What the user picked: a world for the twin (None: the built-in box) or a port."""
+
+    twin: bool
+    world: Path | None = None
+    seed: int = 0
+    ideal: bool = False
+    port: str = ""
+    baud: int = 9600
+
+
+class ConnectDialog(QDialog):
+    def __init__(self, current: LinkChoice, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Connect")
+        self.twin_button = QRadioButton("The twin (simulated Khepera)")
+        self.port_button = QRadioButton("A robot on a serial port")
+        group = QButtonGroup(self)
+        group.addButton(self.twin_button)
+        group.addButton(self.port_button)
+
+        self.world = QComboBox()
+        self.world.addItem(BUILT_IN, None)
+        for path in example_files("worlds", "*.toml"):
+            self.world.addItem(path.stem.replace("_", " "), path)
+        browse = QPushButton("File…")
+        browse.clicked.connect(self._browse_world)
+        self.seed = QSpinBox()
+        self.seed.setRange(0, 2**31 - 1)
+        self.seed.setToolTip("seed of the twin's noise: the same seed gives the same run")
+        self.ideal = QCheckBox("no noise (ideal wheels and sensors)")
+        twin_box = QGroupBox()
+        twin_form = QFormLayout(twin_box)
+        row = QHBoxLayout()
+        row.addWidget(self.world, 1)
+        row.addWidget(browse)
+        twin_form.addRow("world", row)
+        twin_form.addRow("seed", self.seed)
+        twin_form.addRow("", self.ideal)
+
+        self.port = QComboBox()
+        self.port.setEditable(True)
+        self.port.setToolTip("a device such as /dev/ttyUSB0 or COM3, or a ksim:// URL")
+        refresh = QPushButton("Refresh")
+        refresh.clicked.connect(self.refresh_ports)
+        self.baud = QComboBox()
+        for baud in baud_choices():
+            self.baud.addItem(str(baud), baud)
+        port_box = QGroupBox()
+        port_form = QFormLayout(port_box)
+        row = QHBoxLayout()
+        row.addWidget(self.port, 1)
+        row.addWidget(refresh)
+        port_form.addRow("port", row)
+        port_form.addRow("baud", self.baud)
+
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok
+                                   | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.twin_button)
+        layout.addWidget(twin_box)
+        layout.addWidget(self.port_button)
+        layout.addWidget(port_box)
+        layout.addWidget(buttons)
+        self.twin_button.toggled.connect(twin_box.setEnabled)
+        self.port_button.toggled.connect(port_box.setEnabled)
+        self.refresh_ports()
+        self._show(current)
+
+    def _show(self, current: LinkChoice) -> None:
+        (self.twin_button if current.twin else self.port_button).setChecked(True)
+        self.world.parentWidget().setEnabled(current.twin)
+        self.port.parentWidget().setEnabled(not current.twin)
+        if current.world is not None:
+            self._select_world(current.world)
+        self.seed.setValue(current.seed)
+        self.ideal.setChecked(current.ideal)
+        if current.port:
+            self.port.setEditText(current.port)
+        index = self.baud.findData(current.baud)
+        self.baud.setCurrentIndex(max(index, 0))
+
+    def refresh_ports(self) -> None:
+        """The serial ports pyserial finds now, then the twin's URL."""
+        text = self.port.currentText()
+        self.port.clear()
+        for info in list_ports():
+            self.port.addItem(f"{info.device}", info.device)
+            self.port.setItemData(self.port.count() - 1, info.description or info.hardware_id,
+                                  Qt.ItemDataRole.ToolTipRole)
+        self.port.addItem("ksim://", "ksim://")
+        if text:
+            self.port.setEditText(text)
+
+    def _select_world(self, path: Path) -> None:
+        for i in range(self.world.count()):
+            if self.world.itemData(i) == path:
+                self.world.setCurrentIndex(i)
+                return
+        self.world.addItem(path.name, path)
+        self.world.setCurrentIndex(self.world.count() - 1)
+
+    def _browse_world(self) -> None:
+        name, _ = QFileDialog.getOpenFileName(self, "Open a world", str(examples_dir() / "worlds"),
+                                              "Worlds (*.toml);;All files (*)")
+        if name:
+            self._select_world(Path(name))
+
+    def choice(self) -> LinkChoice:
+        if self.twin_button.isChecked():
+            return LinkChoice(True, self.world.currentData(), self.seed.value(),
+                              self.ideal.isChecked())
+        return LinkChoice(False, port=self.port.currentText().strip(),
+                          baud=int(self.baud.currentData()))

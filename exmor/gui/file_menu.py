@@ -1,0 +1,98 @@
+"""The File menu: connect, worlds and rules (with the shipped examples), the map, quit.
+
+Saving the map waits for the map package: the action stays disabled, with a tooltip
+saying why, while the session builds no map (`session.map_sink` is None).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction, QKeySequence
+from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
+
+from exmor.gui.map_paint import map_qimage
+from exmor.gui.resources import example_files
+
+if TYPE_CHECKING:
+    from exmor.gui.main_window import MainWindow
+
+NO_MAP_TIP = ("no map is being built in this session (the map level arrives with the "
+              "map package)")
+
+
+class FileMenu:
+    """Builds the menu on the window and keeps the map action's state."""
+
+    def __init__(self, window: MainWindow) -> None:
+        self.window = window
+        menu = window.menuBar().addMenu("&File")
+        menu.setToolTipsVisible(True)
+        self.menu = menu
+        menu.addAction(window.connect_action)
+        open_world = menu.addAction("Open world…")
+        open_world.setShortcut(QKeySequence("Ctrl+Shift+O"))
+        open_world.triggered.connect(window.ask_world)
+        self.worlds = self._examples(menu, "Example worlds", "worlds", "*.toml",
+                                     lambda path: window.host.connect_twin(path))
+        menu.addSeparator()
+        open_rules = menu.addAction("Open rules…")
+        open_rules.setShortcut(QKeySequence.StandardKey.Open)
+        open_rules.triggered.connect(window.editor._ask_open)
+        self.rules = self._examples(menu, "Example rules", "rules", "*.rules",
+                                    self._open_rules)
+        save_rules = menu.addAction("Save rules")
+        save_rules.setShortcut(QKeySequence.StandardKey.Save)
+        save_rules.triggered.connect(window.editor.save)
+        save_as = menu.addAction("Save rules as…")
+        save_as.setShortcut(QKeySequence.StandardKey.SaveAs)
+        save_as.triggered.connect(window.editor._ask_save_as)
+        menu.addSeparator()
+        self.save_map = QAction("Save map…", window)
+        self.save_map.triggered.connect(self._save_map)
+        menu.addAction(self.save_map)
+        menu.addSeparator()
+        menu.addAction(window.quit_action)
+        self.update_map_action()
+
+    def _examples(self, menu: QMenu, title: str, kind: str, pattern: str,
+                  use: Callable[[Path], object]) -> QMenu:
+        sub = menu.addMenu(title)
+        files = example_files(kind, pattern)
+        for path in files:
+            action = sub.addAction(path.name)
+            action.setToolTip(str(path))
+            action.triggered.connect(lambda _=False, p=path: use(p))
+        sub.setEnabled(bool(files))
+        return sub
+
+    def _open_rules(self, path: Path) -> None:
+        editor = self.window.editor
+        if editor._may_discard():
+            editor.open_file(path)
+            self.window.rules_dock.raise_()
+
+    def update_map_action(self) -> None:
+        session = self.window.host.session
+        has_map = session is not None and session.map_sink is not None
+        self.save_map.setEnabled(has_map)
+        self.save_map.setToolTip("save the map as a PNG image" if has_map else NO_MAP_TIP)
+
+    def _save_map(self) -> None:
+        snap = self.window.host.snapshot()
+        image = snap.map_image if snap is not None else None
+        if image is None:
+            QMessageBox.information(self.window, "Save map", "The map is still empty.")
+            return
+        name, _ = QFileDialog.getSaveFileName(self.window, "Save the map", "map.png",
+                                              "PNG images (*.png)")
+        upright = map_qimage(image.prob).flipped(Qt.Orientation.Vertical)  # row 0 = lowest y
+        if name and not upright.save(name):
+            QMessageBox.warning(self.window, "Save map", f"Cannot write {name}.")
+
+
+def build_file_menu(window: MainWindow) -> FileMenu:
+    return FileMenu(window)

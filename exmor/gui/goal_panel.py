@@ -1,0 +1,68 @@
+"""The goal typed in: X, Y and an optional heading, in the start frame.
+
+The same goal can be clicked on the map; both go through the host, which hands it to a
+running goal level at once. The fields say their frame and sign, because the goal speaks
+the mathematician's way (y to the left, headings counter-clockwise), unlike the rules.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import QFormLayout, QLabel, QLineEdit, QPushButton, QWidget
+
+from exmor.behaviours.percept import Goal
+from exmor.gui.host import SessionHost
+
+
+class GoalPanel(QWidget):
+    def __init__(self, host: SessionHost, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.host = host
+        self.x = QLineEdit()
+        self.x.setToolTip("mm ahead of the start pose")
+        self.y = QLineEdit()
+        self.y.setToolTip("mm to the left of the start pose (negative: to the right)")
+        self.heading = QLineEdit()
+        self.heading.setPlaceholderText("any")
+        self.heading.setToolTip("degrees counter-clockwise from the start heading at the "
+                                "goal; empty: any heading")
+        self.set_button = QPushButton("Set goal")
+        self.set_button.clicked.connect(self.submit)
+        for field in (self.x, self.y, self.heading):
+            field.returnPressed.connect(self.submit)
+        self.problem = QLabel()
+        self.problem.setStyleSheet("color: #b00000;")
+        self.problem.setWordWrap(True)
+        form = QFormLayout(self)
+        form.setContentsMargins(4, 4, 4, 4)
+        form.addRow("X (mm ahead)", self.x)
+        form.addRow("Y (mm left)", self.y)
+        form.addRow("heading (° ccw)", self.heading)
+        form.addRow("", self.set_button)
+        form.addRow(self.problem)
+        self.show_goal(host.goal)
+
+    def show_goal(self, goal: Goal | None) -> None:
+        """Show a goal (set by a click on the map, or at start)."""
+        if goal is None:
+            for field in (self.x, self.y, self.heading):
+                field.clear()
+            return
+        self.x.setText(f"{goal.x:g}")
+        self.y.setText(f"{goal.y:g}")
+        self.heading.setText("" if goal.heading is None else f"{goal.heading:g}")
+        self.problem.clear()
+
+    def submit(self) -> Goal | None:
+        """Read the fields as the core reads a typed goal ("X,Y[,HEADING]")."""
+        parts = [self.x.text().strip(), self.y.text().strip()]
+        heading = self.heading.text().strip()
+        if heading:
+            parts.append(heading)
+        try:
+            goal = Goal.parse(",".join(parts))
+        except ValueError as exc:
+            self.problem.setText(str(exc))
+            return None
+        self.problem.clear()
+        self.host.set_goal(goal)
+        return goal

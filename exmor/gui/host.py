@@ -1,0 +1,394 @@
+"""The window's one handle on the core: what the user chose, the session built from it.
+
+Widgets get a `SessionHost` injected and never build sessions themselves. The host keeps
+the user's choices (link, level, rule files, goal, options, the twin's speed) across
+resets, builds each session with the core's `build_session`, runs it through a
+`SessionRunner` and tells the widgets by signals when a new session replaces the old one.
+All control logic stays in the core: the host only forwards.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from PySide6.QtCore import QObject, Signal
+
+from exmor.behaviours.controllers import DecisionTreeController
+from exmor.behaviours.percept import Goal
+from exmor.clock import PacedClock
+from exmor.rules import Diagnostic, compile_rules, read_rules_text
+from exmor.session.experiment import (Experiment, ExperimentError, build_session,
+                                      default_rules)
+from exmor.session.options import Options, OptionsError, load_options, save_options
+from exmor.session.session import Session, State
+from exmor.gui.adapters import (apply_options_live, controller_message, install_forward_rules,
+                                kind_refusal)
+from exmor.gui.runner import SessionRunner, Snapshot
+
+DEFAULT_GOAL = Goal(300.0, -200.0)
+"""Where the goal starts before the user sets one: 300 mm ahead, 200 mm to the right."""
+
+RULE_LEVELS: tuple[str, ...] = ("avoid", "forward", "goal")
+"""The movement levels whose controller is a rule file."""
+
+
+@dataclass
+class Choices:
+    """What the user chose; it survives resets and reconnections."""
+
+    experiment: Experiment = field(default_factory=lambda: Experiment(
+        level="forward", max_time=None, goal=DEFAULT_GOAL))
+    forward_file: Path | None = None  # None: the forward level drives straight
+    rate: float | None = 1.0  # the twin's speed: 1, 2, 10, None = as fast as possible
+    applied: dict[str, tuple[str, str]] = field(default_factory=dict)  # level: (text, source)
+
+
+class SessionHost(QObject):
+    """Builds, runs and replaces sessions for the window (GUI thread only)."""
+
+    session_changed = Signal()  # a new session (or none) replaced the old one
+    message = Signal(str)  # something the status bar should say
+    error = Signal(str)  # something that went wrong, for the status bar and dialogs
+    rules_changed = Signal(str)  # a level's rule file or applied text changed
+    options_changed = Signal()
+    goal_changed = Signal()
+    commanded = Signal()  # start, pause, step or stop was asked: redraw the controls now
+
+    def __init__(self, options_path: Path | None = None, parent: QObject | None = None) -> None:
+        super().__init__(parent)
+        self.options_path = options_path
+        self.choices = Choices()
+        self._session: Session | None = None
+        self._runner: SessionRunner | None = None
+        self._clock: PacedClock | None = None
+        if options_path is not None:
+            try:
+                options = load_options(options_path, missing_ok=True)
+            except OptionsError as exc:
+                self._pending_error = str(exc)
+                options = Options()
+            else:
+                self._pending_error = None
+            self._set_experiment(options=options, options_path=options_path)
+        else:
+            self._pending_error = None
+
+    # -- what there is --------------------------------------------------------------
+
+    @property
+    def session(self) -> Session | None:
+        return self._session
+
+    @property
+    def runner(self) -> SessionRunner | None:
+        return self._runner
+
+    @property
+    def experiment(self) -> Experiment:
+        return self.choices.experiment
+
+    @property
+    def options(self) -> Options:
+        return self.choices.experiment.options
+
+    @property
+    def on_twin(self) -> bool:
+        return self._session is not None and self._session.link.twin is not None
+
+    @property
+    def paced(self) -> bool:
+        """Whether the twin's speed can be changed (the twin on our own paced clock)."""
+        return self._clock is not None and self._session is not None
+
+    def state(self) -> State | None:
+        return None if self._session is None else self._session.state
+
+    def snapshot(self) -> Snapshot | None:
+        return None if self._runner is None else self._runner.snapshot()
+
+    def startup_problem(self) -> str | None:
+        """Why the options file could not be used at start (then defaults are used)."""
+        return self._pending_error
+
+    # -- connecting and resetting ---------------------------------------------------
+
+    def connect_twin(self, world: Path | None = None, *, seed: int | None = None,
+                     ideal: bool | None = None) -> bool:
+        """The twin in `world` (None: the built-in box); True when the session was made."""
+        exp = self.experiment
+        self._set_experiment(world=world, port=None,
+                             seed=exp.seed if seed is None else seed,
+                             ideal=exp.ideal if ideal is None else ideal)
+        return self.reset()
+
+    def connect_port(self, device: str, baud: int) -> bool:
+        """A robot (or any URL) on `device` at `baud`; True when the session was made."""
+        options = self.options
+        try:
+            options = options.replace(link=options.link.replace(baud=baud))
+        except OptionsError as exc:
+            self.error.emit(str(exc))
+            return False
+        self._set_experiment(world=None, port=device, options=options)
+        return self.reset()
+
+    def reset(self) -> bool:
+        """End the current session and build a new one: the robot back at the start."""
+        self._close_session()
+        exp = self.experiment
+        if exp.level != "goal":
+            exp = exp.with_(goal=None)
+        self._clock = PacedClock(self.choices.rate) if exp.port is None else None
+        try:
+            session = build_session(exp, clock=self._clock)
+        except ExperimentError as exc:
+            self._clock = None
+            self.session_changed.emit()
+            self.error.emit(str(exc))
+            return False
+        self._session = session
+        problems = self._install_extras(session)
+        self._runner = SessionRunner(session)
+        self.session_changed.emit()
+        self.message.emit(f"connected: {session.link.description}")
+        for problem in problems:
+            self.error.emit(problem)
+        return True
+
+    def _install_extras(self, session: Session) -> list[str]:
+        """What build_session cannot do yet: the forward level's rule file, and the texts
+        the user applied in the editor (so a reset keeps them). Returns the problems."""
+        problems = []
+        forward_file = self.choices.forward_file
+        if forward_file is not None:
+            try:
+                install_forward_rules(session, forward_file, self.options)
+            except Exception as exc:  # RulesError, OSError: say so, drive straight
+                problems.append(f"{forward_file}: {exc}")
+        for name, (text, source) in self.choices.applied.items():
+            controller = self.controller(name)
+            if controller is not None:
+                errors = [d for d in controller.slot.replace(text, source) if d.is_error]
+                problems += [d.render() for d in errors[:1]]
+        return problems
+
+    def _close_session(self) -> None:
+        if self._runner is not None:
+            self._runner.close()
+        elif self._session is not None:
+            self._session.close()
+        self._session = None
+        self._runner = None
+
+    def close(self) -> None:
+        """Stop the run and the motors and close the link (the window is closing)."""
+        self._close_session()
+
+    # -- running --------------------------------------------------------------------
+
+    def start(self) -> None:
+        if self._runner is None:
+            return
+        if self._session.state is State.FINISHED:
+            if not self.reset():
+                return
+        self._runner.start()
+        self.commanded.emit()
+
+    def pause(self) -> None:
+        if self._runner is not None:
+            self._runner.pause()
+            self.commanded.emit()
+
+    def step(self) -> None:
+        if self._runner is None:
+            return
+        if self._session.state is State.FINISHED:
+            if not self.reset():
+                return
+        self._runner.step()
+        self.commanded.emit()
+
+    def stop(self) -> None:
+        if self._runner is not None:
+            self._runner.stop()
+            self.commanded.emit()
+
+    def set_rate(self, rate: float | None) -> None:
+        """The twin's speed, changed live: 1 real time, 2, 10, None as fast as possible."""
+        self.choices.rate = rate
+        if self._clock is not None:
+            self._clock.rate = rate
+
+    # -- levels, controllers, goal --------------------------------------------------
+
+    def set_level(self, level: str) -> bool:
+        """Choose the level to run; it takes a new session, so not while a run goes."""
+        if level == self.experiment.level:
+            return True
+        if self.state() in (State.RUNNING, State.PAUSED, State.STOPPING):
+            self.error.emit("stop the run before changing the level")
+            return False
+        self._set_experiment(level=level)
+        return self.reset()
+
+    def set_max_time(self, seconds: float | None) -> None:
+        """The time limit of the next run (None: until stopped)."""
+        self._set_experiment(max_time=seconds)
+        if self._session is not None and self._session.state is State.IDLE:
+            self._session.max_time = seconds
+
+    def controller(self, level: str) -> DecisionTreeController | None:
+        """The running decision tree of a movement level, if it has one."""
+        if self._session is None:
+            return None
+        for lv in self._session.levels:
+            if lv.name == level:
+                controller = getattr(lv, "controller", None)
+                if isinstance(controller, DecisionTreeController):
+                    return controller
+        return None
+
+    def rules_path(self, level: str) -> Path | None:
+        """The rule file a level's controller was loaded from (None: none)."""
+        exp = self.experiment
+        if level == "avoid":
+            return exp.avoid_file or default_rules("avoid.rules")
+        if level == "goal":
+            return exp.goal_file or default_rules("goal.rules")
+        if level == "forward":
+            return self.choices.forward_file
+        return None
+
+    def set_rules_file(self, level: str, path: Path | None) -> list[Diagnostic] | str:
+        """Use a controller file for a level (None: the default), swapped in live when it
+        is an error-free rule file.
+
+        Returns the diagnostics (nothing changes when one is an error), or the core's
+        message when it refuses the file (e.g. a fuzzy controller it cannot run yet).
+        """
+        if path is not None and path.suffix.lower() != ".rules":
+            return self._use_other_controller(level, path)
+        effective = path if path is not None or level == "forward" else self._default(level)
+        text: str | None = None
+        if effective is not None:
+            text, problems = read_rules_text(effective)
+            if text is None:
+                return problems
+            result = compile_rules(text, str(effective), names=self.options.names,
+                                   level=level)
+            if not result.ok:
+                return list(result.diagnostics)
+        self.choices.applied.pop(level, None)
+        self._remember_file(level, path)
+        controller = self.controller(level)
+        if controller is not None and text is not None and effective is not None:
+            controller.slot.replace(text, str(effective))
+            controller.name = effective.name
+        elif self.state() in (None, State.IDLE, State.FINISHED):
+            self.reset()
+        else:
+            self.message.emit("the new controller takes over at the next reset")
+        self.rules_changed.emit(level)
+        return []
+
+    @staticmethod
+    def _default(level: str) -> Path:
+        return default_rules("goal.rules" if level == "goal" else "avoid.rules")
+
+    def _remember_file(self, level: str, path: Path | None) -> None:
+        if level == "avoid":
+            self._set_experiment(avoid_file=path)
+        elif level == "goal":
+            self._set_experiment(goal_file=path)
+        else:
+            self.choices.forward_file = path
+
+    def _use_other_controller(self, level: str, path: Path) -> list[Diagnostic] | str:
+        """A controller that is not a rule file (a fuzzy controller, .fcl): the core
+        decides whether it can run it; it then takes over at the next reset."""
+        if level not in ("avoid", "goal"):
+            return f"{path}: the {level} level takes only rule files (.rules) here"
+        message = controller_message(self.experiment, level, path)
+        if message is not None:  # refused before the link was even opened
+            return message
+        self.choices.applied.pop(level, None)
+        self._remember_file(level, path)
+        if self.state() in (None, State.IDLE, State.FINISHED):
+            self.reset()
+        else:
+            self.message.emit("the new controller takes over at the next reset")
+        self.rules_changed.emit(level)
+        return []
+
+    def refusal(self, level: str, suffix: str) -> str | None:
+        """The core's message when it cannot run a controller of this kind (`.fcl`
+        today) for a level; None when it can."""
+        return kind_refusal(self.experiment, level, suffix)
+
+    def apply_rules(self, level: str, text: str, source: str) -> list[Diagnostic]:
+        """Swap a level's running program for `text` between two ticks (only when it has
+        no errors; the diagnostics say why not)."""
+        controller = self.controller(level)
+        if controller is None:
+            result = compile_rules(text, source, names=self.options.names, level=level)
+            problems = list(result.diagnostics)
+            if result.ok:
+                problems.append(Diagnostic(source, 0, 0, 0, "error",
+                                           f"no {level} level is running to apply this to"))
+            return problems
+        diagnostics = controller.slot.replace(text, source)
+        if not any(d.is_error for d in diagnostics):
+            self.choices.applied[level] = (text, source)
+            controller.name = Path(source).name
+        return diagnostics
+
+    @property
+    def goal(self) -> Goal | None:
+        return self.experiment.goal
+
+    def set_goal(self, goal: Goal) -> None:
+        """The goal, taken over at once by a running goal level."""
+        self._set_experiment(goal=goal)
+        session = self._session
+        if session is not None and session.goal_level is not None:
+            session.goal_level.goal = goal
+        self.goal_changed.emit()
+        self.message.emit(_goal_text(goal))
+
+    # -- options --------------------------------------------------------------------
+
+    def apply_options(self, options: Options, *, save: bool = True) -> list[str]:
+        """Use new options: saved to the options file, applied live where the core
+        allows (named values, goal tolerances, forward speed, speed limit), the rest at
+        the next reset. Returns the problems (empty when all went well)."""
+        problems: list[str] = []
+        old = self.options
+        self._set_experiment(options=options)
+        if save and self.options_path is not None:
+            try:
+                save_options(self.options_path, options)
+            except OSError as exc:
+                problems.append(f"{self.options_path}: cannot save: {exc.strerror or exc}")
+        session = self._session
+        if session is not None:
+            controllers = [c for c in map(self.controller, RULE_LEVELS) if c is not None]
+            problems += apply_options_live(session, options, controllers)
+            later = [t for t in ("robot", "link", "loop", "sensors")
+                     if getattr(old, t) != getattr(options, t)]
+            if later:
+                self.message.emit(f"{', '.join(later)} settings take effect at the next reset")
+        self.options_changed.emit()
+        return problems
+
+    def _set_experiment(self, **changes: object) -> None:
+        self.choices.experiment = dataclasses.replace(self.choices.experiment, **changes)
+
+
+def _goal_text(goal: Goal) -> str:
+    ahead = f"{goal.x:.0f} mm ahead" if goal.x >= 0 else f"{-goal.x:.0f} mm behind"
+    side = f"{goal.y:.0f} mm left" if goal.y >= 0 else f"{-goal.y:.0f} mm right"
+    heading = "any heading" if goal.heading is None else f"heading {goal.heading:.0f}° ccw"
+    return f"goal: {ahead}, {side}, {heading}"

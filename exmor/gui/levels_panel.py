@@ -1,0 +1,163 @@
+"""Choosing the level to run and, per movement level, its controller.
+
+A level runs with all the levels below it (docs/behaviours.md). Each movement level has a
+controller: a decision tree from a rule file, or a fuzzy controller from an .fcl file
+once the core runs those; until then the fuzzy choice is shown disabled, with the core's
+own message saying why.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayout,
+                               QHBoxLayout, QLabel, QPushButton, QSizePolicy, QToolButton,
+                               QWidget)
+
+from exmor.behaviours.levels import LEVEL_ORDER
+from exmor.session.session import State
+from exmor.gui.host import SessionHost
+from exmor.gui.resources import examples_dir
+
+EXPLORE_TIP = "arrives with the exploration level"
+LEVEL_TIPS = {
+    "avoid": "avoid obstacles only: the robot stands still when nothing is near",
+    "forward": "drive ahead, avoiding obstacles",
+    "map": "drive ahead and build a map (passive level)",
+    "goal": "drive to the goal (click on the map to set it)",
+    "explore": EXPLORE_TIP,
+}
+CONTROLLED = ("avoid", "forward", "goal")
+RULES_KIND, FUZZY_KIND = "rules", "fuzzy"
+
+
+class ControllerRow(QWidget):
+    """One movement level's controller: its kind and its file."""
+
+    def __init__(self, host: SessionHost, level: str, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.host = host
+        self.level = level
+        self.kind = QComboBox()
+        self.kind.addItem("rules", RULES_KIND)
+        self.kind.addItem("fuzzy", FUZZY_KIND)
+        self.kind.setItemData(0, "a decision tree from a rule file (.rules)",
+                              Qt.ItemDataRole.ToolTipRole)
+        refusal = host.refusal(level, ".fcl")
+        self.fuzzy_refusal = refusal
+        if refusal is not None:
+            self.kind.model().item(1).setEnabled(False)
+            self.kind.setItemData(1, refusal, Qt.ItemDataRole.ToolTipRole)
+            self.kind.setToolTip(f"fuzzy controllers: {refusal}")
+        self.file = QPushButton()
+        self.file.setToolTip("choose the controller's file")
+        self.file.setMinimumWidth(60)
+        self.file.setSizePolicy(QSizePolicy.Policy.Ignored, QSizePolicy.Policy.Fixed)
+        self.file.clicked.connect(self._choose)
+        self.default = QToolButton(text="Default")
+        self.default.setToolTip("the rules shipped with ExmoR" if level != "forward"
+                                else "drive straight ahead (no rules)")
+        self.default.clicked.connect(lambda: self._use(None))
+        self.problem = QLabel()
+        self.problem.setStyleSheet("color: #b00000;")
+        self.problem.setWordWrap(True)
+        self.problem.hide()
+        row = QHBoxLayout(self)
+        row.setContentsMargins(0, 0, 0, 0)
+        row.addWidget(self.kind)
+        row.addWidget(self.file, 1)
+        row.addWidget(self.default)
+        self.refresh()
+
+    def refresh(self) -> None:
+        path = self.host.rules_path(self.level)
+        if path is None:
+            self.file.setText("straight (no rules)")
+            self.file.setToolTip("the forward level drives straight ahead; choose a rule "
+                                 "file (e.g. a wall follower) to steer it")
+        else:
+            self.file.setText(path.name)
+            self.file.setToolTip(str(path))
+        index = 1 if path is not None and path.suffix.lower() == ".fcl" else 0
+        self.kind.setCurrentIndex(index)
+
+    def _choose(self) -> None:
+        fuzzy = self.kind.currentData() == FUZZY_KIND
+        pattern = ("Fuzzy controllers (*.fcl)" if fuzzy else "Rule files (*.rules)")
+        current = self.host.rules_path(self.level)
+        start = str(current.parent if current else examples_dir() / "rules")
+        name, _ = QFileDialog.getOpenFileName(self, f"Controller of the {self.level} level",
+                                              start, f"{pattern};;All files (*)")
+        if name:
+            self._use(Path(name))
+
+    def _use(self, path: Path | None) -> bool:
+        """Use a file (None: the default); a refusal is shown under the row."""
+        outcome = self.host.set_rules_file(self.level, path)
+        if isinstance(outcome, str):
+            message = outcome
+        else:
+            errors = [d for d in outcome if d.is_error]
+            message = "\n".join(d.render() for d in errors[:3])
+        self.problem.setText(message)
+        self.problem.setVisible(bool(message))
+        self.refresh()
+        return not message
+
+
+class LevelsPanel(QWidget):
+    """The level combo, the controllers of the movement levels, the time limit."""
+
+    def __init__(self, host: SessionHost, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.host = host
+        self.level = QComboBox()
+        for i, name in enumerate(LEVEL_ORDER):
+            self.level.addItem(name, name)
+            self.level.setItemData(i, LEVEL_TIPS.get(name, ""), Qt.ItemDataRole.ToolTipRole)
+        explore = self.level.findData("explore")
+        self.level.model().item(explore).setEnabled(False)
+        self.level.activated.connect(self._level_chosen)
+        self.rows = {level: ControllerRow(host, level) for level in CONTROLLED}
+        self.time_limit = QDoubleSpinBox()
+        self.time_limit.setRange(0, 36000)
+        self.time_limit.setDecimals(0)
+        self.time_limit.setSuffix(" s")
+        self.time_limit.setSpecialValueText("none (until stopped)")
+        self.time_limit.setToolTip("the run ends after this long on the run's clock "
+                                   "(simulated time on the twin)")
+        self.time_limit.valueChanged.connect(
+            lambda value: host.set_max_time(value if value > 0 else None))
+        form = QFormLayout(self)
+        form.setContentsMargins(4, 4, 4, 4)
+        form.addRow("level", self.level)
+        for level, row in self.rows.items():
+            form.addRow(level, row)
+            form.addRow("", row.problem)
+        form.addRow("time limit", self.time_limit)
+        host.session_changed.connect(self.refresh)
+        host.rules_changed.connect(lambda level: self.rows[level].refresh()
+                                   if level in self.rows else None)
+        self.refresh()
+
+    def refresh(self) -> None:
+        index = self.level.findData(self.host.experiment.level)
+        self.level.setCurrentIndex(max(index, 0))
+        max_time = self.host.experiment.max_time
+        self.time_limit.blockSignals(True)
+        self.time_limit.setValue(max_time or 0)
+        self.time_limit.blockSignals(False)
+        for row in self.rows.values():
+            row.refresh()
+
+    def update_state(self, state: State | None) -> None:
+        busy = state in (State.RUNNING, State.PAUSED, State.STOPPING)
+        self.level.setEnabled(not busy)
+        self.level.setToolTip("stop the run to change the level" if busy
+                              else "the level to run, with all the levels below it")
+
+    def _level_chosen(self, index: int) -> None:
+        level = self.level.itemData(index)
+        if not self.host.set_level(level):
+            self.refresh()

@@ -1,0 +1,270 @@
+"""The main window: the map in the middle, panels in docks, one timer drawing frames.
+
+The window holds no control logic: the host (injected) owns the session, the panels
+forward the user's choices to it, and a 30 Hz timer pulls the runner's latest snapshot
+and hands it to the map, the sensors panel, the editor and the status bar. So the
+window's drawing never slows the control loop, whatever the loop's rate: at most 30
+frames a second are drawn, and only when something changed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from PySide6.QtCore import Qt, QTimer
+from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
+from PySide6.QtWidgets import (QDockWidget, QFileDialog, QGroupBox, QMainWindow, QMessageBox,
+                               QToolBar, QVBoxLayout, QWidget)
+
+from exmor.body import Body
+from exmor.session.session import State
+from exmor.gui.adapters import start_pose
+from exmor.gui.connect_dialog import ConnectDialog, LinkChoice
+from exmor.gui.controls import RunControls
+from exmor.gui.file_menu import build_file_menu
+from exmor.gui.goal_panel import GoalPanel
+from exmor.gui.host import SessionHost
+from exmor.gui.levels_panel import LevelsPanel
+from exmor.gui.map_view import MapView
+from exmor.gui.options_dialog import OptionsDialog
+from exmor.gui.resources import examples_dir
+from exmor.gui.rule_editor import RuleEditor
+from exmor.gui.sensors_panel import SensorsPanel
+from exmor.gui.status import StatusBar
+
+FRAME_MS = 33
+"""The frame timer: about 30 frames a second, whatever the loop's rate."""
+
+_NEVER = object()
+"""The last frame's key before any frame: the next frame always draws."""
+
+
+class MainWindow(QMainWindow):
+    def __init__(self, host: SessionHost, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.host = host
+        self.setWindowTitle("ExmoR")
+        self.resize(1500, 920)
+        self.map_view = MapView()
+        self.setCentralWidget(self.map_view)
+        self.status = StatusBar()
+        self.setStatusBar(self.status)
+        self.controls = RunControls(host, self)
+        self.levels = LevelsPanel(host)
+        self.goal_panel = GoalPanel(host)
+        self.sensors = SensorsPanel()
+        self.editor = RuleEditor(host)
+        self._build_docks()
+        self._build_actions()
+        self._last_frame: object = _NEVER
+        self._reported_result = None
+
+        host.session_changed.connect(self._session_changed)
+        host.goal_changed.connect(self._goal_changed)
+        host.commanded.connect(self.frame)
+        host.options_changed.connect(self._options_changed)
+        host.message.connect(lambda text: self.status.showMessage(text, 6000))
+        host.error.connect(self.status.set_error)
+        self.map_view.goal_picked.connect(host.set_goal)
+        self.timer = QTimer(self)
+        self.timer.setInterval(FRAME_MS)
+        self.timer.timeout.connect(self.frame)
+        self.timer.start()
+        if host.startup_problem():
+            self.status.set_error(host.startup_problem())
+        self._session_changed()
+
+    # -- building -------------------------------------------------------------------
+
+    def _dock(self, title: str, widget: QWidget, name: str) -> QDockWidget:
+        dock = QDockWidget(title, self)
+        dock.setObjectName(name)
+        dock.setWidget(widget)
+        dock.setFeatures(QDockWidget.DockWidgetFeature.DockWidgetMovable
+                         | QDockWidget.DockWidgetFeature.DockWidgetFloatable
+                         | QDockWidget.DockWidgetFeature.DockWidgetClosable)
+        return dock
+
+    def _build_docks(self) -> None:
+        experiment = QWidget()
+        column = QVBoxLayout(experiment)
+        column.setContentsMargins(2, 2, 2, 2)
+        for title, panel in (("Levels and controllers", self.levels),
+                             ("Goal (start frame)", self.goal_panel)):
+            box = QGroupBox(title)
+            QVBoxLayout(box).addWidget(panel)
+            column.addWidget(box)
+        column.addStretch(1)
+        self.experiment_dock = self._dock("Experiment", experiment, "experiment")
+        self.sensors_dock = self._dock("Sensors", self.sensors, "sensors")
+        self.rules_dock = self._dock("Rules", self.editor, "rules")
+        right = Qt.DockWidgetArea.RightDockWidgetArea
+        self.addDockWidget(right, self.experiment_dock)
+        self.addDockWidget(right, self.rules_dock)
+        self.splitDockWidget(self.experiment_dock, self.rules_dock, Qt.Orientation.Horizontal)
+        self.splitDockWidget(self.experiment_dock, self.sensors_dock, Qt.Orientation.Vertical)
+        self._laid_out = False
+
+    def _build_actions(self) -> None:
+        self.connect_action = QAction("Connect…", self)
+        self.connect_action.setShortcut(QKeySequence("Ctrl+K"))
+        self.connect_action.setToolTip("the twin in a world, or a robot on a serial port")
+        self.connect_action.triggered.connect(self.ask_connect)
+        self.options_action = QAction("Options…", self)
+        self.options_action.setShortcut(QKeySequence("Ctrl+,"))
+        self.options_action.setToolTip("named values, motor, goal, robot, link, loop, "
+                                       "calibration")
+        self.options_action.triggered.connect(self.ask_options)
+        self.fit_action = QAction("Fit", self)
+        self.fit_action.setShortcut(QKeySequence("Ctrl+0"))
+        self.fit_action.setToolTip("show the whole arena (F on the map, Ctrl+0)")
+        self.fit_action.triggered.connect(self.map_view.fit)
+        self.quit_action = QAction("Quit", self)
+        self.quit_action.setShortcut(QKeySequence.StandardKey.Quit)
+        self.quit_action.setShortcutContext(Qt.ShortcutContext.ApplicationShortcut)
+        self.quit_action.triggered.connect(self.close)
+
+        toolbar = QToolBar("Run")
+        toolbar.setObjectName("run-toolbar")
+        toolbar.addAction(self.connect_action)
+        toolbar.addSeparator()
+        self.controls.add_to(toolbar)
+        toolbar.addSeparator()
+        toolbar.addAction(self.fit_action)
+        toolbar.addAction(self.options_action)
+        self.addToolBar(toolbar)
+
+        self.file_menu = build_file_menu(self)
+        run = self.menuBar().addMenu("&Run")
+        for action in (self.controls.start, self.controls.pause, self.controls.step,
+                       self.controls.stop, self.controls.reset):
+            run.addAction(action)
+        settings = self.menuBar().addMenu("&Options")
+        settings.addAction(self.options_action)
+        view = self.menuBar().addMenu("&View")
+        view.addAction(self.fit_action)
+        for dock in (self.experiment_dock, self.sensors_dock, self.rules_dock):
+            view.addAction(dock.toggleViewAction())
+
+    # -- host events ----------------------------------------------------------------
+
+    def _session_changed(self) -> None:
+        session = self.host.session
+        self._last_frame = _NEVER
+        self._reported_result = None
+        if session is None:
+            self.map_view.set_scene(None, None)
+            self.status.set_link(None, False)
+            self.setWindowTitle("ExmoR — not connected")
+        else:
+            robot = self.host.options.robot
+            body = Body(radius=robot.body_radius, wheel_base=robot.wheel_base)
+            self.map_view.set_scene(session.link.world, start_pose(session), body)
+            self.status.set_link(session.link.description, session.link.twin is not None)
+            self.status.set_error(None)
+            self.setWindowTitle(f"ExmoR — {session.link.description}")
+        self._goal_changed()
+        self._options_changed()
+        self.frame()
+
+    def _goal_changed(self) -> None:
+        session = self.host.session
+        active = session is not None and session.goal_level is not None
+        tolerance = self.host.options.goal.distance_tolerance
+        self.map_view.set_goal(self.host.goal, active=active, tolerance=tolerance)
+        self.goal_panel.show_goal(self.host.goal)
+
+    def _options_changed(self) -> None:
+        names = self.host.options.names
+        self.sensors.set_names(names)
+        near = names.get("ir", "near")
+        self.map_view.near_mm = near if near is not None else 30.0
+        self._goal_changed()
+        self._last_frame = _NEVER
+
+    # -- frames ---------------------------------------------------------------------
+
+    def frame(self) -> None:
+        """Pull the latest state and draw it, if it changed since the last frame."""
+        host = self.host
+        state = host.state()
+        self.controls.update_state(state)
+        self.levels.update_state(state)
+        snap = host.snapshot()
+        key = None if snap is None else (snap.version, snap.state, snap.ticks)
+        if key == self._last_frame:
+            return
+        self._last_frame = key
+        session = host.session
+        if session is not None:
+            self.map_view.set_start(start_pose(session))
+        self.map_view.set_snapshot(snap)
+        self.status.show_snapshot(snap)
+        record = snap.record if snap is not None else None
+        self.sensors.show_record(record)
+        self.editor.show_fired(record.level if record else None,
+                               record.fired if record else None)
+        self.file_menu.update_map_action()
+        if snap is not None and snap.result is not None \
+                and snap.result is not self._reported_result:
+            self._reported_result = snap.result
+            self.status.showMessage(f"run ended: {snap.result.message} "
+                                    f"({snap.result.sim_time:.1f} s, "
+                                    f"{snap.result.ticks} ticks)", 15000)
+
+    # -- dialogs --------------------------------------------------------------------
+
+    def link_choice(self) -> LinkChoice:
+        exp = self.host.experiment
+        if exp.port is not None:
+            return LinkChoice(False, port=exp.port, baud=exp.options.link.baud)
+        return LinkChoice(True, exp.world, exp.seed, exp.ideal, baud=exp.options.link.baud)
+
+    def ask_connect(self) -> None:
+        dialog = ConnectDialog(self.link_choice(), self)
+        if dialog.exec() != ConnectDialog.DialogCode.Accepted:
+            return
+        self.connect_to(dialog.choice())
+
+    def connect_to(self, choice: LinkChoice) -> bool:
+        if choice.twin:
+            return self.host.connect_twin(choice.world, seed=choice.seed, ideal=choice.ideal)
+        if not choice.port:
+            QMessageBox.warning(self, "Connect", "Name a serial port (or a ksim:// URL).")
+            return False
+        return self.host.connect_port(choice.port, choice.baud)
+
+    def ask_options(self) -> None:
+        OptionsDialog(self.host, self).exec()
+
+    def ask_world(self) -> None:
+        name, _ = QFileDialog.getOpenFileName(self, "Open a world",
+                                              str(examples_dir() / "worlds"),
+                                              "Worlds (*.toml);;All files (*)")
+        if name:
+            self.host.connect_twin(Path(name))
+
+    def showEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        """Give the map most of the window the first time it is shown (dock sizes only
+        take effect once the window has its size)."""
+        super().showEvent(event)
+        if not self._laid_out:
+            self._laid_out = True
+            width = self.width()
+            self.resizeDocks([self.experiment_dock, self.rules_dock],
+                             [int(width * 0.24), int(width * 0.28)], Qt.Orientation.Horizontal)
+            self.resizeDocks([self.experiment_dock, self.sensors_dock], [420, 330],
+                             Qt.Orientation.Vertical)
+
+    # -- closing --------------------------------------------------------------------
+
+    def closeEvent(self, event: QCloseEvent) -> None:  # noqa: N802 - Qt's name
+        """Every way the window ends stops the run and the motors and closes the link."""
+        self.timer.stop()
+        self.host.close()
+        event.accept()
+        super().closeEvent(event)
+
+    @property
+    def running(self) -> bool:
+        return self.host.state() is State.RUNNING

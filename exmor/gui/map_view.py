@@ -1,0 +1,309 @@
+"""The map view: arena, robot, paths, sensor cones, goal and grid map, zoomable.
+
+Everything the run reports lives in the start frame (x ahead of the start, y to its left);
+the twin's arena lives in the world frame. The view draws in the world frame and places
+the start frame at the twin's start pose, so the odometry drifting off the true path is
+visible against the walls. On a real robot there is no arena: the view is the start frame.
+
+The view never repaints per tick: the window hands it a snapshot at its frame rate.
+Mouse: click sets the goal, dragging from there sets its heading; right or middle drag
+pans; the wheel zooms about the cursor; F (or the Fit action) fits the arena.
+"""
+
+from __future__ import annotations
+
+import math
+
+from PySide6.QtCore import QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QImage, QPainter, QTransform
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from exmor.behaviours.percept import Goal, Pose
+from exmor.body import KHEPERA_I, Body
+from exmor.khepera.twin.world import World
+from exmor.gui import map_paint as paint
+from exmor.gui.path_layer import PathLayer
+from exmor.gui.runner import Snapshot
+
+BACKGROUND = QColor(226, 228, 232)
+DRAG_PIXELS = 6  # a press that moves less than this is a click
+ZOOM_STEP = 1.15
+MIN_SCALE, MAX_SCALE = 0.05, 60.0  # pixels per mm
+HINT = "click: goal · drag from it: goal heading · right-drag: pan · wheel: zoom · F: fit"
+
+
+class MapView(QWidget):
+    """Draws one session's state; emits `goal_picked` when the user sets a goal."""
+
+    goal_picked = Signal(object)  # a Goal in the start frame
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
+        self.setMinimumSize(320, 240)
+        self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+        self.setMouseTracking(False)
+        self.world: World | None = None
+        self.start: tuple[float, float, float] | None = None  # start frame in the world
+        self.body: Body = KHEPERA_I
+        self.snapshot: Snapshot | None = None
+        self.goal: Goal | None = None
+        self.goal_active = False
+        self.goal_tolerance = 10.0
+        self.near_mm = 30.0
+        self._scale = 1.0
+        self._centre = QPointF(0, 0)
+        self._auto_fit = True
+        self._press: tuple[QPointF, QPointF] | None = None  # (widget pos, start-frame pos)
+        self._drag_to: QPointF | None = None
+        self._pan_from: QPointF | None = None
+        self.paths = PathLayer([(paint.TRUE_COLOUR, 2.2), (paint.ODOMETRY_COLOUR, 1.4)])
+        self._map_source: object = None
+        self._map_image: QImage | None = None
+
+    # -- what to draw -------------------------------------------------------------
+
+    def set_scene(self, world: World | None, start: tuple[float, float, float] | None,
+                  body: Body = KHEPERA_I) -> None:
+        """A new session: its arena (None on a robot) and where its start frame lies."""
+        self.world, self.start, self.body = world, start, body
+        self.snapshot = None
+        self.paths.invalidate()
+        self._auto_fit = True
+        self.fit()
+
+    def set_start(self, start: tuple[float, float, float] | None) -> None:
+        if start != self.start:
+            self.start = start
+            self.update()
+
+    def set_snapshot(self, snapshot: Snapshot | None) -> None:
+        self.snapshot = snapshot
+        if self.world is None and self._auto_fit:
+            self.fit()  # on a robot there is no arena: keep the whole path in view
+        self.update()
+
+    def set_goal(self, goal: Goal | None, *, active: bool, tolerance: float) -> None:
+        self.goal, self.goal_active, self.goal_tolerance = goal, active, tolerance
+        self.update()
+
+    # -- coordinates ----------------------------------------------------------------
+
+    def scene_transform(self) -> QTransform:
+        """World (or, on a robot, start-frame) millimetres to widget pixels, y up."""
+        s = self._scale
+        cx, cy = self._centre.x(), self._centre.y()
+        return QTransform(s, 0, 0, -s, self.width() / 2 - s * cx, self.height() / 2 + s * cy)
+
+    def start_transform(self) -> QTransform:
+        """Start frame to world frame (identity without an arena)."""
+        t = QTransform()
+        if self.start is not None and self.world is not None:
+            x, y, heading = self.start
+            t.translate(x, y)
+            t.rotate(math.degrees(heading))
+        return t
+
+    def widget_point(self, x: float, y: float) -> QPointF:
+        """Where a start-frame point appears in the widget."""
+        return (self.start_transform() * self.scene_transform()).map(QPointF(x, y))
+
+    def start_point(self, pos: QPointF) -> QPointF:
+        """The start-frame point under a widget position."""
+        inverse, _ = (self.start_transform() * self.scene_transform()).inverted()
+        return inverse.map(pos)
+
+    def fit(self) -> None:
+        """Show the whole arena (or, on a robot, everything drawn so far)."""
+        rect = self._bounds()
+        if rect.width() <= 0 or self.width() <= 0:
+            return
+        margin = 1.08
+        self._scale = min(self.width() / (rect.width() * margin),
+                          self.height() / (rect.height() * margin))
+        self._scale = min(max(self._scale, MIN_SCALE), MAX_SCALE)
+        self._centre = rect.center()
+        self.update()
+
+    def _bounds(self) -> QRectF:
+        if self.world is not None:
+            return QRectF(0, 0, self.world.width, self.world.height)
+        xs, ys = [0.0], [0.0]
+        snap = self.snapshot
+        if snap is not None:
+            for x, y in snap.odometry_path:
+                xs.append(x)
+                ys.append(y)
+        if self.goal is not None:
+            xs.append(self.goal.x)
+            ys.append(self.goal.y)
+        rect = QRectF(QPointF(min(xs), min(ys)), QPointF(max(xs), max(ys)))
+        grow = max(0.0, 400.0 - min(rect.width(), rect.height())) / 2 + 60.0
+        return rect.adjusted(-grow, -grow, grow, grow)
+
+    # -- painting -------------------------------------------------------------------
+
+    def paintEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        painter = QPainter(self)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        painter.fillRect(self.rect(), BACKGROUND)
+        scene = self.scene_transform()
+        if self.world is not None:
+            painter.setTransform(scene)
+            has_map = self.snapshot is not None and self.snapshot.map_image is not None
+            paint.draw_arena(painter, self.world, under_map=has_map)
+        painter.setTransform(self.start_transform() * scene)
+        self._paint_run(painter)
+        painter.resetTransform()
+        self._paint_overlay(painter)
+        painter.end()
+
+    def _paint_run(self, painter: QPainter) -> None:
+        snap = self.snapshot
+        image = snap.map_image if snap is not None else None
+        if image is not None:
+            if image is not self._map_source:
+                self._map_source = image
+                self._map_image = paint.map_qimage(image.prob)
+            paint.draw_map_image(painter, self._map_image, image.x0, image.y0, image.cell)
+        paint.draw_start(painter)
+        if snap is not None:
+            layer = self.paths.render(self.size(), self.devicePixelRatioF(),
+                                      painter.transform(),
+                                      (snap.true_path, snap.odometry_path))
+            painter.save()
+            painter.resetTransform()
+            painter.drawImage(0, 0, layer)
+            painter.restore()
+        if self.goal is not None:
+            paint.draw_goal(painter, self.goal, self.goal_tolerance, active=self.goal_active,
+                            min_radius=5.0 / self._scale)
+        record = snap.record if snap is not None else None
+        radius = self.body.radius
+        if record is not None:
+            seeing = record.true_pose or record.pose
+            paint.draw_cones(painter, seeing, record.distances, self.body, self.near_mm)
+            if record.true_pose is not None:
+                paint.draw_robot(painter, record.true_pose, radius, paint.TRUE_COLOUR)
+            paint.draw_robot(painter, record.pose, radius, paint.ODOMETRY_COLOUR,
+                             dashed=True, fill_alpha=0)
+        else:
+            paint.draw_robot(painter, Pose(), radius, paint.TRUE_COLOUR
+                             if self.world is not None else paint.ODOMETRY_COLOUR)
+        if self._press is not None and self._drag_to is not None:
+            origin = self._press[1]
+            heading = math.atan2(self._drag_to.y() - origin.y(), self._drag_to.x() - origin.x())
+            paint.draw_arrow(painter, origin.x(), origin.y(), heading, 40.0, paint.GOAL_COLOUR)
+
+    def _paint_overlay(self, painter: QPainter) -> None:
+        painter.setPen(QColor(40, 40, 40))
+        metrics = painter.fontMetrics()
+        line = metrics.height()
+        y = 6 + line
+        entries = [(paint.ODOMETRY_COLOUR, Qt.PenStyle.DashLine,
+                    "odometry: the robot's belief")]
+        if self.world is not None:
+            entries.insert(0, (paint.TRUE_COLOUR, Qt.PenStyle.SolidLine,
+                               "true pose and path (twin)"))
+        entries.append((paint.GOAL_COLOUR, Qt.PenStyle.SolidLine, "goal"))
+        for colour, style, label in entries:
+            painter.setPen(paint.pen(colour, 2.5, style))
+            painter.drawLine(QPointF(10, y - line / 3), QPointF(34, y - line / 3))
+            painter.setPen(QColor(40, 40, 40))
+            painter.drawText(QPointF(40, y), label)
+            y += line + 2
+        self._paint_scale_bar(painter)
+        painter.setPen(QColor(90, 90, 90))
+        room = self.width() - 150  # keep clear of the scale bar
+        if room > 80:
+            hint = metrics.elidedText(HINT, Qt.TextElideMode.ElideRight, room)
+            painter.drawText(QRectF(self.width() - room - 8, self.height() - line - 6, room,
+                                    line), Qt.AlignmentFlag.AlignRight, hint)
+
+    def _paint_scale_bar(self, painter: QPainter) -> None:
+        mm = 100.0
+        while mm * self._scale > 160 and mm > 1:
+            mm /= 10
+        while mm * self._scale < 40:
+            mm *= 2 if str(int(mm))[0] == "1" else 2.5
+        length = mm * self._scale
+        x, y = 12.0, self.height() - 30.0
+        painter.setPen(paint.pen(QColor(40, 40, 40), 2))
+        painter.drawLine(QPointF(x, y), QPointF(x + length, y))
+        painter.drawLine(QPointF(x, y - 4), QPointF(x, y + 4))
+        painter.drawLine(QPointF(x + length, y - 4), QPointF(x + length, y + 4))
+        painter.drawText(QPointF(x, y - 6), f"{mm:g} mm")
+
+    # -- interaction ----------------------------------------------------------------
+
+    def mousePressEvent(self, event) -> None:  # noqa: N802
+        pos = event.position()
+        if event.button() == Qt.MouseButton.LeftButton:
+            self._press = (pos, self.start_point(pos))
+            self._drag_to = None
+        elif event.button() in (Qt.MouseButton.RightButton, Qt.MouseButton.MiddleButton):
+            self._pan_from = pos
+            self.setCursor(Qt.CursorShape.ClosedHandCursor)
+
+    def mouseMoveEvent(self, event) -> None:  # noqa: N802
+        pos = event.position()
+        if self._pan_from is not None:
+            delta = pos - self._pan_from
+            self._pan_from = pos
+            self._centre = QPointF(self._centre.x() - delta.x() / self._scale,
+                                   self._centre.y() + delta.y() / self._scale)
+            self._auto_fit = False
+            self.update()
+        elif self._press is not None:
+            moved = pos - self._press[0]
+            if abs(moved.x()) + abs(moved.y()) >= DRAG_PIXELS:
+                self._drag_to = self.start_point(pos)
+                self.update()
+
+    def mouseReleaseEvent(self, event) -> None:  # noqa: N802
+        if event.button() == Qt.MouseButton.LeftButton and self._press is not None:
+            origin = self._press[1]
+            heading = None
+            if self._drag_to is not None:
+                heading = math.degrees(math.atan2(self._drag_to.y() - origin.y(),
+                                                  self._drag_to.x() - origin.x()))
+            self._press = self._drag_to = None
+            self.update()
+            self.goal_picked.emit(Goal(round(origin.x(), 1), round(origin.y(), 1),
+                                       None if heading is None else round(heading, 1)))
+        elif self._pan_from is not None:
+            self._pan_from = None
+            self.unsetCursor()
+
+    def wheelEvent(self, event) -> None:  # noqa: N802
+        steps = event.angleDelta().y() / 120.0
+        if steps:
+            self.zoom(ZOOM_STEP ** steps, event.position())
+
+    def zoom(self, factor: float, about: QPointF | None = None) -> None:
+        """Zoom by `factor`, keeping the point under `about` (widget pixels) in place."""
+        about = about if about is not None else QPointF(self.width() / 2, self.height() / 2)
+        inverse, _ = self.scene_transform().inverted()
+        fixed = inverse.map(about)
+        self._scale = min(max(self._scale * factor, MIN_SCALE), MAX_SCALE)
+        self._centre = QPointF(fixed.x() - (about.x() - self.width() / 2) / self._scale,
+                               fixed.y() + (about.y() - self.height() / 2) / self._scale)
+        self._auto_fit = False
+        self.update()
+
+    def keyPressEvent(self, event) -> None:  # noqa: N802
+        key = event.key()
+        if key == Qt.Key.Key_F:
+            self._auto_fit = True
+            self.fit()
+        elif key in (Qt.Key.Key_Plus, Qt.Key.Key_Equal):
+            self.zoom(ZOOM_STEP)
+        elif key == Qt.Key.Key_Minus:
+            self.zoom(1 / ZOOM_STEP)
+        else:
+            super().keyPressEvent(event)
+
+    def resizeEvent(self, event) -> None:  # noqa: N802
+        if self._auto_fit:
+            self.fit()
+        super().resizeEvent(event)

@@ -1,0 +1,128 @@
+"""The sensors panel: what each of the eight IR sensors reads, in the rules' words.
+
+For each sensor the raw value, the distance in mm from the calibration, the named value
+it falls in (the smallest `ir` name it is below: "< close", so a student sees which test
+of a rule holds) and the ambient light; below, the level that acted and the rule that
+fired on the last tick.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (QHeaderView, QLabel, QTableWidget, QTableWidgetItem,
+                               QVBoxLayout, QWidget)
+
+from exmor.body import SENSOR_COUNT, SENSOR_NAMES
+from exmor.rules import DEFAULT_NAMES, NamedValues
+from exmor.session.records import TickRecord
+
+COLUMNS = ("sensor", "raw", "mm", "named", "ambient")
+
+
+def named_band(distance: float, table: Mapping[str, float]) -> str:
+    """The smallest named distance that `distance` is below ("< close"), or what lies
+    beyond them all ("≥ far", "nothing seen")."""
+    if not math.isfinite(distance):
+        return "nothing seen"
+    ordered = sorted(table.items(), key=lambda item: item[1])
+    for name, value in ordered:
+        if distance < value:
+            return f"< {name}"
+    return f"≥ {ordered[-1][0]}" if ordered else ""
+
+
+class SensorsPanel(QWidget):
+    """A table of the eight sensors and the last tick's decision."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.names: NamedValues = DEFAULT_NAMES
+        self.table = QTableWidget(SENSOR_COUNT, len(COLUMNS))
+        self.table.setHorizontalHeaderLabels(list(COLUMNS))
+        self.table.verticalHeader().setVisible(False)
+        self.table.setEditTriggers(QTableWidget.EditTrigger.NoEditTriggers)
+        self.table.setSelectionMode(QTableWidget.SelectionMode.NoSelection)
+        self.table.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        header = self.table.horizontalHeader()
+        header.setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(3, QHeaderView.ResizeMode.Stretch)
+        self.table.verticalHeader().setDefaultSectionSize(
+            self.table.fontMetrics().height() + 6)
+        for row in range(SENSOR_COUNT):
+            self._set(row, 0, f"{row} {SENSOR_NAMES[row]}", align=Qt.AlignmentFlag.AlignLeft)
+            for col in range(1, len(COLUMNS)):
+                self._set(row, col, "–")
+        self.table.setToolTip("ir0..ir7 as the rules see them; 'named': the smallest "
+                              "sensor distance name the reading is below")
+        self.level_label = QLabel("level: –")
+        self.fired_label = QLabel("rule: –")
+        self.command_label = QLabel("command: –")
+        for label in (self.level_label, self.fired_label, self.command_label):
+            label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(4, 4, 4, 4)
+        layout.addWidget(self.table)
+        layout.addWidget(self.level_label)
+        layout.addWidget(self.fired_label)
+        layout.addWidget(self.command_label)
+        layout.addStretch(1)
+        height = (self.table.verticalHeader().defaultSectionSize() * SENSOR_COUNT
+                  + self.table.horizontalHeader().sizeHint().height()
+                  + 2 * self.table.frameWidth())
+        self.table.setMinimumHeight(height)
+        self.table.setMaximumHeight(height)
+
+    def set_names(self, names: NamedValues) -> None:
+        self.names = names
+
+    def show_record(self, record: TickRecord | None) -> None:
+        """Fill the table from one tick (None: empty)."""
+        if record is None:
+            for row in range(SENSOR_COUNT):
+                for col in range(1, len(COLUMNS)):
+                    self._set(row, col, "–")
+            self.level_label.setText("level: –")
+            self.fired_label.setText("rule: –")
+            self.command_label.setText("command: –")
+            return
+        table = self.names.table("ir")
+        near_mm = self.names.get("ir", "near")
+        for row in range(SENSOR_COUNT):
+            distance = record.distances[row]
+            band = named_band(distance, table)
+            self._set(row, 1, str(record.raw[row]))
+            self._set(row, 2, f"{distance:.0f}" if math.isfinite(distance) else "∞")
+            item = self._set(row, 3, band, align=Qt.AlignmentFlag.AlignLeft)
+            near = near_mm is not None and distance < near_mm
+            item.setForeground(QColor("#c00000") if near else
+                               QColor("#202020") if math.isfinite(distance) else
+                               QColor("#909090"))
+            self._set(row, 4, str(record.ambient[row]))
+        level = record.level or "none (stopped)"
+        self.level_label.setText(f"level: {level}")
+        visited = " → ".join(record.visited)
+        fired = record.fired or "silent"
+        trace = f"   (visited {visited})" if visited else ""
+        self.fired_label.setText(f"rule: {fired}{trace}")
+        left, right = record.wheels
+        self.command_label.setText(f"command: v = {record.command.v:.0f} mm/s, phi = "
+                                   f"{record.command.phi:.0f} °/s  (D,{left},{right})")
+
+    def cell(self, row: int, col: int) -> str:
+        item = self.table.item(row, col)
+        return item.text() if item is not None else ""
+
+    def _set(self, row: int, col: int, text: str,
+             align: Qt.AlignmentFlag = Qt.AlignmentFlag.AlignRight) -> QTableWidgetItem:
+        item = self.table.item(row, col)
+        if item is None:
+            item = QTableWidgetItem()
+            item.setTextAlignment(align | Qt.AlignmentFlag.AlignVCenter)
+            self.table.setItem(row, col, item)
+        if item.text() != text:
+            item.setText(text)
+        return item

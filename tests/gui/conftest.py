@@ -1,0 +1,64 @@
+"""GUI fixtures: the window on the twin, offscreen, at "as fast as possible".
+
+QT_QPA_PLATFORM is set before anything imports Qt, so the tests run without a display.
+Each test gets its own options file in a temporary folder: nothing is written to the
+user's config folder.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+
+from tests.conftest import ROOT  # noqa: E402
+
+WORLDS = ROOT / "examples" / "worlds"
+RULES = ROOT / "examples" / "rules"
+WAIT_MS = 10_000
+"""Longest wait for something the loop should do within a few ticks."""
+
+
+@pytest.fixture
+def options_path(tmp_path: Path) -> Path:
+    return tmp_path / "config" / "options.toml"
+
+
+@pytest.fixture
+def host(qtbot, options_path):
+    """A host on the twin (built-in box), as fast as possible, closed at the end."""
+    from exmor.gui.host import SessionHost
+
+    host = SessionHost(options_path)
+    host.set_rate(None)
+    assert host.connect_twin(None)
+    yield host
+    host.close()
+
+
+@pytest.fixture
+def window(qtbot, host):
+    """The main window on that host, shown offscreen."""
+    from exmor.gui.main_window import MainWindow
+
+    window = MainWindow(host)
+    qtbot.addWidget(window)
+    window.show()
+    qtbot.waitExposed(window)
+    yield window
+    window.close()
+
+
+def ticks(host) -> int:
+    return host.session.ticks if host.session is not None else 0
+
+
+def run_until(qtbot, host, n: int) -> None:
+    """Start (or resume) and wait until the run has made `n` more ticks."""
+    target = ticks(host) + n
+    host.start()
+    qtbot.waitUntil(lambda: ticks(host) >= target, timeout=WAIT_MS)

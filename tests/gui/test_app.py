@@ -1,0 +1,93 @@
+"""The entry points: `exmor.gui.app.main`, `exmor gui` and `exmor` alone."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import pytest
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QApplication
+
+from exmor import cli
+from exmor.gui import app
+from exmor.session.session import State
+from tests.conftest import ROOT
+from tests.gui.conftest import WORLDS
+
+pytestmark = pytest.mark.gui
+
+
+def test_main_opens_the_window_on_a_world_and_ends_when_it_is_closed(qtbot, tmp_path,
+                                                                    monkeypatch):
+    made = []
+    real = app.make_window
+
+    def spy(args):
+        window = real(args)
+        made.append(window)
+        return window
+
+    monkeypatch.setattr(app, "make_window", spy)
+
+    def close_when_running():
+        window = made[0]
+        window.host.set_rate(None)
+        window.controls.start.trigger()
+        QTimer.singleShot(300, window.close)
+
+    QTimer.singleShot(0, close_when_running)
+    code = app.main(["--world", str(WORLDS / "one_obstacle.toml"),
+                     "--options", str(tmp_path / "options.toml")])
+    assert code == 0
+    window = made[0]
+    assert window.host.session is None  # closed: the run stopped, the link closed
+    assert "one obstacle" in window.windowTitle()
+
+
+def test_main_on_a_port_that_does_not_open_says_why(qtbot, tmp_path, monkeypatch):
+    made = []
+    real = app.make_window
+    monkeypatch.setattr(app, "make_window", lambda args: made.append(real(args)) or made[-1])
+    QTimer.singleShot(0, lambda: made[0].close())
+    assert app.main(["--port", "/dev/no-such-robot", "--options",
+                     str(tmp_path / "o.toml")]) == 0
+    window = made[0]
+    assert "no-such-robot" in window.status.error.toolTip()
+    assert window.host.session is None and window.controls.start.isEnabled() is False
+
+
+def test_exmor_alone_starts_the_window(monkeypatch):
+    seen = []
+    monkeypatch.setattr(app, "main", lambda argv=None: seen.append(argv) or 0)
+    assert cli.main([]) == 0
+    assert seen == [[]]
+    assert cli.main(["gui", "--world", "w.toml"]) == 0
+    assert seen[-1] == ["--world", "w.toml"]
+
+
+def test_exmor_gui_help_and_exmor_help_still_work():
+    for args in (["--help"], ["gui", "--help"]):
+        out = subprocess.run([sys.executable, "-m", "exmor", *args], capture_output=True,
+                             text=True, cwd=ROOT, timeout=60)
+        assert out.returncode == 0, out.stderr
+        assert "usage: exmor" in out.stdout
+    assert "--port DEVICE" in out.stdout
+
+
+def test_exmor_run_never_loads_qt():
+    probe = ("import sys\nfrom exmor import cli\ncli.build_parser().parse_args(['run'])\n"
+             "print(any(m.startswith(('PySide6', 'shiboken6')) for m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
+                         cwd=ROOT, check=True, timeout=60)
+    assert out.stdout.strip() == "False"
+
+
+def test_a_session_left_running_is_stopped_by_closing(qtbot, host):
+    """Even without the window: closing the host ends the loop thread and the link."""
+    host.start()
+    qtbot.waitUntil(lambda: host.session.ticks > 5)
+    session, runner = host.session, host.runner
+    host.close()
+    assert session.state is State.FINISHED and not runner.alive
+    assert QApplication.instance() is not None

@@ -1,0 +1,161 @@
+"""The map view and the goal: clicking, dragging, typing; zoom, pan, fit; the grid map."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QFileDialog
+
+from exmor.behaviours.percept import Goal
+from exmor.gui.map_paint import map_qimage
+from exmor.session.session import State
+from tests.gui.conftest import WAIT_MS, WORLDS, run_until
+
+pytestmark = pytest.mark.gui
+
+
+def at(view, x: float, y: float) -> QPoint:
+    return view.widget_point(x, y).toPoint()
+
+
+def test_a_click_on_the_map_sets_the_goal(qtbot, window, host):
+    assert host.set_level("goal")
+    view = window.map_view
+    qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=at(view, 200, 100))
+    goal = host.goal
+    assert goal.x == pytest.approx(200, abs=2) and goal.y == pytest.approx(100, abs=2)
+    assert goal.heading is None
+    assert host.session.goal_level.goal == goal
+    assert float(window.goal_panel.x.text()) == pytest.approx(goal.x)
+    assert window.goal_panel.heading.text() == ""
+
+
+def test_dragging_from_the_goal_sets_its_heading(qtbot, window, host):
+    assert host.set_level("goal")
+    view = window.map_view
+    qtbot.mousePress(view, Qt.MouseButton.LeftButton, pos=at(view, 150, -100))
+    qtbot.mouseMove(view, at(view, 150, -60))
+    qtbot.mouseMove(view, at(view, 150, 0))  # towards +y: to the left of the start
+    qtbot.mouseRelease(view, Qt.MouseButton.LeftButton, pos=at(view, 150, 0))
+    goal = host.goal
+    assert goal.x == pytest.approx(150, abs=2) and goal.y == pytest.approx(-100, abs=2)
+    assert goal.heading == pytest.approx(90, abs=3)
+
+
+def test_a_goal_set_while_running_is_taken_over_at_once(qtbot, window, host):
+    assert host.set_level("goal")
+    run_until(qtbot, host, 5)
+    window.goal_panel.x.setText("150")
+    window.goal_panel.y.setText("-80")
+    window.goal_panel.heading.setText("-45")
+    qtbot.mouseClick(window.goal_panel.set_button, Qt.MouseButton.LeftButton)
+    assert host.session.goal_level.goal == Goal(150.0, -80.0, -45.0)
+    qtbot.waitUntil(lambda: host.state() is State.FINISHED, timeout=WAIT_MS)
+    assert host.session.result.outcome.value == "goal_reached"
+
+
+def test_a_typed_goal_is_checked_by_the_core(qtbot, window, host):
+    panel = window.goal_panel
+    before = host.goal
+    panel.x.setText("ten")
+    assert panel.submit() is None
+    assert "not a number" in panel.problem.text()
+    assert host.goal == before
+
+
+def test_zoom_pan_and_fit(qtbot, window):
+    view = window.map_view
+    view.fit()
+    centre = QPointF(view.width() / 2, view.height() / 2)
+    scale = view._scale
+    qtbot.keyClick(view, Qt.Key.Key_Plus)
+    assert view._scale == pytest.approx(scale * 1.15)
+    view.zoom(2.0, about=centre + QPointF(50, 0))
+    start = view.start_point(centre)
+    qtbot.mousePress(view, Qt.MouseButton.RightButton, pos=centre.toPoint())
+    qtbot.mouseMove(view, (centre + QPointF(40, 0)).toPoint())
+    qtbot.mouseRelease(view, Qt.MouseButton.RightButton, pos=(centre + QPointF(40, 0)).toPoint())
+    assert view.start_point(centre) != start  # panned
+    qtbot.keyClick(view, Qt.Key.Key_F)
+    assert view._scale == pytest.approx(scale)
+    box = (view.widget_point(0, 0), view.widget_point(300, -200))
+    for p in box:
+        assert 0 <= p.x() <= view.width() and 0 <= p.y() <= view.height()
+
+
+def test_the_start_frame_sits_at_the_twins_start_pose(qtbot, window, host):
+    """Odometry's (0, 0) is drawn where the twin starts; x ahead is the world's +y."""
+    host.connect_twin(WORLDS / "one_obstacle.toml")
+    view = window.map_view
+    origin = view.widget_point(0, 0)
+    world = view.scene_transform().map(QPointF(60, 60))
+    assert origin.x() == pytest.approx(world.x(), abs=0.5)
+    assert origin.y() == pytest.approx(world.y(), abs=0.5)
+    ahead = view.widget_point(100, 0)  # 100 mm ahead: up on the screen
+    assert ahead.y() < origin.y() and ahead.x() == pytest.approx(origin.x(), abs=0.5)
+
+
+def test_the_view_draws_a_running_session(qtbot, window, host):
+    host.connect_twin(WORLDS / "several_obstacles.toml")
+    run_until(qtbot, host, 60)
+    qtbot.waitUntil(lambda: window.map_view.snapshot is not None
+                    and window.map_view.snapshot.ticks >= 60, timeout=WAIT_MS)
+    image = window.map_view.grab().toImage()
+    assert not image.isNull()
+    layer = window.map_view.paths.image
+    pixels = np.frombuffer(layer.constBits(), np.uint8).reshape(layer.height(), -1, 4)
+    assert (pixels[..., 3] > 0).sum() > 100  # the paths were drawn into their layer
+
+
+def test_the_grid_map_is_drawn_when_the_session_builds_one(qtbot, window, host, tmp_path,
+                                                         monkeypatch):
+    prob = np.full((20, 30), 0.5)
+    prob[0, :] = 1.0  # a wall along the lowest row
+    prob[5:10, 5:10] = 0.0
+    image = SimpleNamespace(prob=prob, x0=-50.0, y0=-50.0, cell=5.0)
+    session = host.session
+    session.map_sink = SimpleNamespace(map=SimpleNamespace(probability_image=lambda: image),
+                                       path=[])
+    run_until(qtbot, host, 3)
+    qtbot.waitUntil(lambda: window.map_view.snapshot is not None
+                    and window.map_view.snapshot.map_image is image, timeout=WAIT_MS)
+    qtbot.waitUntil(lambda: window.file_menu.save_map.isEnabled(), timeout=WAIT_MS)
+    window.map_view.grab()
+    assert window.map_view._map_image is not None
+    target = tmp_path / "map.png"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
+    window.file_menu.save_map.trigger()
+    saved = QImage(str(target))
+    assert (saved.width(), saved.height()) == (30, 20)
+    assert saved.pixelColor(0, 19).lightness() < 60  # the lowest row is at the bottom
+
+
+def test_save_map_is_disabled_with_a_reason_without_a_map(qtbot, window, host):
+    window.frame()
+    action = window.file_menu.save_map
+    assert host.session.map_sink is None
+    assert not action.isEnabled() and "no map" in action.toolTip()
+
+
+def test_map_images_are_dark_where_occupied_and_transparent_where_unknown():
+    prob = np.array([[0.0, 0.5, 1.0]])
+    image = map_qimage(prob)
+    free, unknown, occupied = (image.pixelColor(i, 0) for i in range(3))
+    assert unknown.alpha() == 0
+    assert occupied.lightness() < 60 and occupied.alpha() > 200
+    assert free.lightness() > 200 and free.alpha() > 200
+
+
+def test_heading_is_drawn_counter_clockwise(qtbot, window):
+    view = window.map_view
+    origin = view.widget_point(0, 0)
+    left = view.widget_point(0, 50)  # y is to the left of the start
+    right_of_screen = view.widget_point(50, 0)
+    # on the twin the start faces up the screen, so its left is the screen's left
+    assert math.isclose(right_of_screen.x(), origin.x(), abs_tol=0.5)
+    assert left.x() < origin.x()

@@ -1,0 +1,123 @@
+"""The option dialog (checked on entry, saved, applied live) and the sensors panel."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from exmor.body import SENSOR_NAMES
+from exmor.gui.options_dialog import OptionsDialog
+from exmor.gui.sensors_panel import named_band
+from exmor.rules import DEFAULT_NAMES
+from exmor.session.options import load_options
+from tests.gui.conftest import WAIT_MS, run_until
+
+pytestmark = pytest.mark.gui
+
+
+@pytest.fixture
+def dialog(qtbot, host):
+    dialog = OptionsDialog(host)
+    qtbot.addWidget(dialog)
+    return dialog
+
+
+def test_an_out_of_range_setting_is_refused_with_its_range(dialog, host, options_path):
+    field = dialog.field("motor.speed_limit")
+    field.set_text("300")
+    assert field.problem.isVisible() or field.problem.text()
+    assert "1..127" in field.problem.text() and "pulses per 10 ms" in field.problem.text()
+    assert not dialog.ok_button.isEnabled() and not dialog.apply_button.isEnabled()
+    assert dialog.apply() is False
+    assert host.options.motor.speed_limit == 20 and not options_path.exists()
+    field.set_text("20.5")
+    assert "whole number" in field.problem.text()
+    field.set_text("30")
+    assert field.problem.text() == "" and dialog.ok_button.isEnabled()
+
+
+def test_an_out_of_range_named_value_is_refused_with_its_range(dialog):
+    problem = dialog.names.set_value("ir", "close", "-5")
+    assert "cannot be below 0" in problem and "at least 0 mm" in problem
+    assert not dialog.ok_button.isEnabled()
+    assert "names.ir.close" in dialog.names.message.text()
+    assert dialog.names.set_value("light", "dark", "2000") is not None
+    assert "0..1023" in dialog.names.problems()[-1]
+    dialog.names.set_value("ir", "close", "45")
+    dialog.names.set_value("light", "dark", "450")
+    assert dialog.names.problems() == [] and dialog.ok_button.isEnabled()
+
+
+def test_a_named_value_is_applied_live_and_saved(qtbot, dialog, host, options_path):
+    run_until(qtbot, host, 5)
+    slot = host.controller("avoid").slot
+    dialog.names.set_value("ir", "close", "42")
+    assert dialog.apply()
+    assert host.options.names.value("ir", "close") == 42
+    assert slot.names.value("ir", "close") == 42  # the running program was re-bound
+    assert host.runner.alive
+    assert load_options(options_path).names.value("ir", "close") == 42  # saved
+    run_until(qtbot, host, 5)
+
+
+def test_settings_the_core_allows_are_applied_live(qtbot, dialog, host):
+    assert host.set_level("goal")
+    dialog.field("goal.distance_tolerance").set_text("25")
+    dialog.field("motor.speed_limit").set_text("12")
+    dialog.field("motor.forward_speed").set_text("fast")
+    assert dialog.apply()
+    assert host.session.goal_level.distance_tolerance == 25
+    assert host.session.options.motor.speed_limit == 12
+    forward = next(lv for lv in host.session.levels if lv.name == "forward")
+    assert forward.speed == DEFAULT_NAMES.value("v", "fast")
+
+
+def test_a_forward_speed_must_be_a_named_speed(dialog):
+    field = dialog.field("motor.forward_speed")
+    field.set_text("fsat")
+    assert "did you mean \"fast\"" in field.problem.text()
+    assert not dialog.ok_button.isEnabled()
+
+
+def test_every_table_of_the_options_file_has_a_tab(dialog):
+    titles = [dialog.tabs.tabText(i) for i in range(dialog.tabs.count())]
+    assert titles == ["Named values", "Motor", "Goal", "Robot", "Link", "Control loop",
+                      "Calibration"]
+    assert dialog.field("sensors.profile").text() == "darkness"
+    assert dialog.field("link.baud").value() == 9600
+
+
+def test_the_sensors_panel_shows_the_eight_sensors(qtbot, window, host):
+    panel = window.sensors
+    assert panel.table.rowCount() == 8
+    assert [panel.cell(i, 0) for i in range(8)] == [f"{i} {n}" for i, n in
+                                                   enumerate(SENSOR_NAMES)]
+    run_until(qtbot, host, 20)
+    qtbot.waitUntil(lambda: panel.cell(0, 1) != "–", timeout=WAIT_MS)
+    record = host.session.last
+    for i in range(8):
+        assert panel.cell(i, 1).isdigit()
+        assert panel.cell(i, 4).isdigit()
+        band = panel.cell(i, 3)
+        assert band == "nothing seen" or band.startswith(("<", "≥"))
+    assert panel.level_label.text().startswith("level: ")
+    assert record is not None
+
+
+def test_the_named_band_is_the_smallest_name_the_distance_is_below():
+    table = DEFAULT_NAMES.table("ir")
+    assert named_band(45.0, table) == "< close"
+    assert named_band(10.0, table) == "< touching"
+    assert named_band(30.0, table) == "< close"  # 30 is not below near (30)
+    assert named_band(65.0, table) == "≥ far"
+    assert named_band(math.inf, table) == "nothing seen"
+
+
+def test_a_calibration_profile_file_is_checked_on_entry(dialog, tmp_path):
+    field = dialog.field("sensors.profile")
+    field.set_text(str(tmp_path / "missing.toml"))
+    assert "missing.toml" in field.problem.text()
+    assert not dialog.ok_button.isEnabled()
+    field.set_text("daylight")
+    assert field.problem.text() == "" and dialog.ok_button.isEnabled()

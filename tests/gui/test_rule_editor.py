@@ -1,0 +1,195 @@
+"""The rule editor: checking as you type, Apply while running, the fired rule."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QTextCursor
+
+from exmor.rules import load_rules
+from tests.gui.conftest import RULES, WAIT_MS, run_until
+
+pytestmark = pytest.mark.gui
+
+ALWAYS_RIGHT = "// turn right whatever is seen\n7: v>-10000; v=0, phi=r_slow\n"
+
+
+def type_at_end(qtbot, editor, text: str) -> None:
+    cursor = editor.edit.textCursor()
+    cursor.movePosition(QTextCursor.MoveOperation.End)
+    editor.edit.setTextCursor(cursor)
+    qtbot.keyClicks(editor.edit, text)
+
+
+def errors(editor):
+    return [d for d in editor.diagnostics if d.is_error]
+
+
+def test_an_error_is_marked_at_its_line_and_column_as_you_type(qtbot, window):
+    editor = window.editor
+    editor.show_level("avoid")
+    editor.edit.setPlainText("0: ir0<far; #1; v=0\n")
+    editor.check()
+    assert errors(editor)  # rule 1 is missing so far
+    type_at_end(qtbot, editor, "1: ir1=>far; v=0")
+    qtbot.waitUntil(lambda: errors(editor) and errors(editor)[0].line == 2, timeout=WAIT_MS)
+    first = errors(editor)[0]
+    assert (first.line, first.col) == (2, 7)
+    assert "=>" in first.message
+    assert editor.problems.item(0).text().startswith("2:7  error:")
+    assert not editor.apply_button.isEnabled()
+    underline = [s for s in editor.edit.extraSelections()
+                 if s.format.underlineStyle() != s.format.underlineStyle().NoUnderline]
+    assert len(underline) >= 1
+    cursor = underline[0].cursor
+    assert cursor.block().blockNumber() == 1
+    assert cursor.selectionStart() - cursor.block().position() == 6  # column 7
+    assert "errors" in editor.status.text() or "error" in editor.status.text()
+
+
+def test_clicking_a_problem_jumps_to_it(qtbot, window):
+    editor = window.editor
+    editor.edit.setPlainText("0: ir0<far; #1; v=0\n1: ir1<clsoe; v=0\n")
+    editor.check()
+    (problem,) = editor.diagnostics
+    assert (problem.line, problem.col) == (2, 8)
+    item = editor.problems.item(0)
+    rect = editor.problems.visualItemRect(item)
+    qtbot.mouseClick(editor.problems.viewport(), Qt.MouseButton.LeftButton,
+                     pos=rect.center())
+    cursor = editor.edit.textCursor()
+    assert cursor.blockNumber() == 1
+    assert cursor.positionInBlock() == 7  # `clsoe` starts at column 8
+
+
+def test_apply_is_refused_for_a_broken_text(qtbot, window, host):
+    run_until(qtbot, host, 5)
+    editor = window.editor
+    editor.show_level("avoid")
+    slot = host.controller("avoid").slot
+    program, generation = slot.current, slot.generation
+    editor.edit.setPlainText("0: ir0<far; v=fast, v=slow\n")
+    editor.check()
+    assert not editor.apply_button.isEnabled()
+    assert editor.apply() is False
+    assert slot.current is program and slot.generation == generation
+    # and the core refuses it too, whoever asks
+    assert any(d.is_error for d in host.apply_rules("avoid", editor.text, "<x>"))
+    assert slot.current is program
+
+
+def test_apply_swaps_the_program_while_running_and_the_new_rule_fires(qtbot, window, host):
+    run_until(qtbot, host, 10)
+    editor = window.editor
+    editor.show_level("avoid")
+    editor.edit.setPlainText(ALWAYS_RIGHT)
+    editor.check()
+    assert editor.apply_button.isEnabled()
+    qtbot.mouseClick(editor.apply_button, Qt.MouseButton.LeftButton)
+    qtbot.waitUntil(lambda: host.session.last.level == "avoid"
+                    and host.session.last.fired == "7", timeout=WAIT_MS)
+    assert host.runner.alive  # swapped between ticks, the run went on
+    # the fired rule's line is highlighted
+    qtbot.waitUntil(lambda: editor.fired_line == 2, timeout=WAIT_MS)
+    backgrounds = [s for s in editor.edit.extraSelections()
+                   if s.format.background().color().name() == "#ffec96"]
+    assert backgrounds and backgrounds[0].cursor.block().blockNumber() == 1
+    assert window.sensors.level_label.text() == "level: avoid"
+    assert window.sensors.fired_label.text().startswith("rule: 7")
+
+
+def test_an_applied_text_survives_a_reset(qtbot, window, host):
+    editor = window.editor
+    editor.show_level("avoid")
+    editor.edit.setPlainText(ALWAYS_RIGHT)
+    assert editor.apply()
+    host.reset()
+    assert len(host.controller("avoid").slot.current.rules) == 1
+    run_until(qtbot, host, 3)
+    assert host.session.last.fired == "7"
+
+
+def test_open_save_and_revert(qtbot, window, tmp_path):
+    editor = window.editor
+    assert editor.open_file(RULES / "wall_follow_left.rules")
+    original = editor.text
+    target = tmp_path / "mine.rules"
+    assert editor.save_to(target)
+    assert target.read_text() == original and editor.path == target
+    type_at_end(qtbot, editor, "  // a note")
+    assert editor.modified and editor.revert_button.isEnabled()
+    editor.revert()
+    assert editor.text == original and not editor.modified
+    assert not list(tmp_path.glob(".mine.rules.*.tmp"))  # atomic: no leftovers
+
+
+def test_the_shipped_defaults_are_never_overwritten(qtbot, window, monkeypatch, tmp_path):
+    editor = window.editor
+    editor.show_level("avoid")
+    assert "shipped" in editor.file_label.text()
+    asked = []
+    monkeypatch.setattr(type(editor), "_ask_save_as", lambda self: asked.append(1) or False)
+    assert editor.save() is False and asked == [1]
+
+
+def test_choosing_a_rule_file_for_a_level_swaps_it_live(qtbot, window, host):
+    run_until(qtbot, host, 5)
+    row = window.levels.rows["avoid"]
+    path = RULES / "avoid.rules"
+    assert row._use(path)
+    assert host.controller("avoid").slot.current.source == str(path)
+    assert host.runner.alive
+    expected = len(load_rules(path, level="avoid").program.rules)
+    assert host.controller("avoid").rule_count == expected
+
+
+def test_a_broken_rule_file_is_refused_with_its_diagnostics(qtbot, window, host, tmp_path):
+    bad = tmp_path / "bad.rules"
+    bad.write_text("0: ir0<far; v=fast\n1: ir9<far; v=0\n")
+    row = window.levels.rows["avoid"]
+    program = host.controller("avoid").slot.current
+    assert not row._use(bad)
+    assert "ir9" in row.problem.text() and f"{bad}:2:4" in row.problem.text()
+    assert host.controller("avoid").slot.current is program
+
+
+def test_fuzzy_controllers_are_shown_disabled_with_the_cores_message(qtbot, window, host):
+    row = window.levels.rows["goal"]
+    item = row.kind.model().item(1)
+    if row.fuzzy_refusal is None:
+        pytest.skip("the core runs fuzzy controllers now")
+    assert not item.isEnabled()
+    assert "not supported" in row.fuzzy_refusal
+    outcome = host.set_rules_file("goal", Path("x.fcl"))
+    assert isinstance(outcome, str) and "fuzzy" in outcome
+
+
+def test_the_highlighter_colours_the_parts_of_a_rule(qtbot, window):
+    from exmor.gui.highlighter import STYLES
+
+    editor = window.editor
+    editor.edit.setPlainText("3: ir0<close; #5; v=fast  // go\n")
+    block = editor.edit.document().firstBlock()
+    formats = {(f.start, f.length): f.format.foreground().color().name()
+               for f in block.layout().formats()}
+    colour = {name: fmt.foreground().color().name() for name, fmt in STYLES.items()}
+    assert formats[(0, 1)] == colour["rule"]
+    assert formats[(3, 3)] == colour["variable"]  # ir0
+    assert formats[(6, 1)] == colour["operator"]
+    assert formats[(7, 5)] == colour["name"]  # close
+    assert formats[(14, 2)] == colour["jump"]  # #5
+    assert formats[(18, 1)] == colour["variable"]  # v
+    assert formats[(20, 4)] == colour["name"]  # fast
+    assert formats[(26, 5)] == colour["comment"]
+
+
+def test_the_editor_follows_the_level_chosen(qtbot, window, host):
+    editor = window.editor
+    assert editor.level == "avoid"
+    assert host.set_level("goal")
+    assert editor.level == "goal" and editor.path.name == "goal.rules"
+    editor.edit.setPlainText(editor.text + "// mine\n")
+    assert host.set_level("forward")
+    assert editor.level == "goal" and editor.modified  # the user's changes stay
