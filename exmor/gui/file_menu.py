@@ -82,16 +82,18 @@ class FileMenu:
         self.save_map.setToolTip("save the map as a PNG image" if has_map else NO_MAP_TIP)
 
     def _save_map(self) -> None:
-        snap = self.window.host.snapshot()
-        image = snap.map_image if snap is not None else None
-        if image is None:
-            QMessageBox.information(self.window, "Save map", "The map is still empty.")
+        session = self.window.host.session
+        if session is None or session.map_sink is None:
             return
-        name, _ = QFileDialog.getSaveFileName(self.window, "Save the map", "map.png",
-                                              "PNG images (*.png)")
-        upright = map_qimage(image.prob).flipped(Qt.Orientation.Vertical)  # row 0 = lowest y
-        if name and not upright.save(name):
-            QMessageBox.warning(self.window, "Save map", f"Cannot write {name}.")
+        name, _ = QFileDialog.getSaveFileName(
+            self.window, "Save the map", "map.png",
+            "PNG picture (*.png);;PGM + YAML for ROS map_server (*.pgm);;All arrays (*.npz)")
+        if not name:
+            return
+        try:
+            session.save_map(name)
+        except (OSError, ValueError) as exc:
+            QMessageBox.warning(self.window, "Save map", f"Cannot write {name}: {exc}")
 
 
 def build_file_menu(window: MainWindow) -> FileMenu:

@@ -21,6 +21,7 @@ from exmor.clock import PacedClock
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       default_rules)
+from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
 from exmor.session.session import Session, State
 from exmor.gui.adapters import (apply_options_live, controller_message, install_forward_rules,
@@ -232,6 +233,17 @@ class SessionHost(QObject):
             self.error.emit("stop the run before changing the level")
             return False
         self._set_experiment(level=level)
+        return self.reset()
+
+    def set_mapping(self, method: str | None) -> bool:
+        """Build a grid map with `method` while the run goes (None: no map); a new session."""
+        current = self.experiment.map.method if self.experiment.map else None
+        if method == current:
+            return True
+        if self.state() in (State.RUNNING, State.PAUSED, State.STOPPING):
+            self.error.emit("stop the run before changing the map")
+            return False
+        self._set_experiment(map=MapSettings(method=method) if method else None)
         return self.reset()
 
     def set_max_time(self, seconds: float | None) -> None:

@@ -16,6 +16,7 @@ from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayo
                                QWidget)
 
 from exmor.behaviours.levels import LEVEL_ORDER
+from exmor.maps import METHODS
 from exmor.session.session import State
 from exmor.gui.host import SessionHost
 from exmor.gui.resources import examples_dir
@@ -120,6 +121,13 @@ class LevelsPanel(QWidget):
         self.level.model().item(explore).setEnabled(False)
         self.level.activated.connect(self._level_chosen)
         self.rows = {level: ControllerRow(host, level) for level in CONTROLLED}
+        self.mapping = QComboBox()
+        self.mapping.addItem("off", None)
+        for method in METHODS:
+            self.mapping.addItem(method, method)
+        self.mapping.setToolTip("build a grid map while the robot moves (level 3; with the "
+                                "levels forward and above)")
+        self.mapping.activated.connect(self._mapping_chosen)
         self.time_limit = QDoubleSpinBox()
         self.time_limit.setRange(0, 36000)
         self.time_limit.setDecimals(0)
@@ -135,6 +143,7 @@ class LevelsPanel(QWidget):
         for level, row in self.rows.items():
             form.addRow(level, row)
             form.addRow("", row.problem)
+        form.addRow("map", self.mapping)
         form.addRow("time limit", self.time_limit)
         host.session_changed.connect(self.refresh)
         host.rules_changed.connect(lambda level: self.rows[level].refresh()
@@ -144,6 +153,8 @@ class LevelsPanel(QWidget):
     def refresh(self) -> None:
         index = self.level.findData(self.host.experiment.level)
         self.level.setCurrentIndex(max(index, 0))
+        grid = self.host.experiment.map
+        self.mapping.setCurrentIndex(max(self.mapping.findData(grid.method if grid else None), 0))
         max_time = self.host.experiment.max_time
         self.time_limit.blockSignals(True)
         self.time_limit.setValue(max_time or 0)
@@ -154,8 +165,13 @@ class LevelsPanel(QWidget):
     def update_state(self, state: State | None) -> None:
         busy = state in (State.RUNNING, State.PAUSED, State.STOPPING)
         self.level.setEnabled(not busy)
+        self.mapping.setEnabled(not busy and self.host.experiment.level != "avoid")
         self.level.setToolTip("stop the run to change the level" if busy
                               else "the level to run, with all the levels below it")
+
+    def _mapping_chosen(self, index: int) -> None:
+        if not self.host.set_mapping(self.mapping.itemData(index)):
+            self.refresh()
 
     def _level_chosen(self, index: int) -> None:
         level = self.level.itemData(index)

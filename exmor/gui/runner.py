@@ -317,7 +317,7 @@ def _map_image(session: Session) -> Any:
     """The map as an image, when the session builds one (taken on the loop thread, where
     the map is updated, so the picture is never torn)."""
     sink = session.map_sink
-    grid = getattr(sink, "map", None) if sink is not None else None
+    grid = getattr(sink, "grid_map", None) if sink is not None else None
     if grid is None or not hasattr(grid, "probability_image"):
         return None
     try:

@@ -288,6 +288,16 @@ class Session:
         if self.runlog is not None:
             self.runlog.finish(self.result)
 
+    def save_map(self, path) -> None:
+        """Write the map (.png, .pgm + .yaml, .npz) between two ticks; ValueError for other
+        names, OSError when the file cannot be written."""
+        from exmor.maps.export import save_map
+
+        if self.map_sink is None:
+            raise ValueError("this run builds no map")
+        with self._lock:
+            save_map(path, self.map_sink.grid_map, self.map_sink.path_xy)
+
     def _finish_map(self) -> None:
         """Score the map against the twin's truth, and save it when asked."""
         from exmor.maps.export import save_map

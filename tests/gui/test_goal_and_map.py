@@ -112,27 +112,23 @@ def test_the_view_draws_a_running_session(qtbot, window, host):
     assert (pixels[..., 3] > 0).sum() > 100  # the paths were drawn into their layer
 
 
-def test_the_grid_map_is_drawn_when_the_session_builds_one(qtbot, window, host, tmp_path,
-                                                         monkeypatch):
-    prob = np.full((20, 30), 0.5)
-    prob[0, :] = 1.0  # a wall along the lowest row
-    prob[5:10, 5:10] = 0.0
-    image = SimpleNamespace(prob=prob, x0=-50.0, y0=-50.0, cell=5.0)
-    session = host.session
-    session.map_sink = SimpleNamespace(map=SimpleNamespace(probability_image=lambda: image),
-                                       path=[])
-    run_until(qtbot, host, 3)
+def test_the_grid_map_is_drawn_and_saved_when_mapping_is_on(qtbot, window, host, tmp_path,
+                                                            monkeypatch):
+    assert host.connect_twin(WORLDS / "one_obstacle.toml")
+    assert host.set_mapping("elfes")
+    run_until(qtbot, host, 150)
     qtbot.waitUntil(lambda: window.map_view.snapshot is not None
-                    and window.map_view.snapshot.map_image is image, timeout=WAIT_MS)
-    qtbot.waitUntil(lambda: window.file_menu.save_map.isEnabled(), timeout=WAIT_MS)
+                    and window.map_view.snapshot.map_image is not None, timeout=WAIT_MS)
+    image = window.map_view.snapshot.map_image
+    assert (image.prob > 0.5).any() and (image.prob < 0.5).any()  # walls and free space
     window.map_view.grab()
     assert window.map_view._map_image is not None
     target = tmp_path / "map.png"
     monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
     window.file_menu.save_map.trigger()
+    assert target.read_bytes().startswith(b"\x89PNG")
     saved = QImage(str(target))
-    assert (saved.width(), saved.height()) == (30, 20)
-    assert saved.pixelColor(0, 19).lightness() < 60  # the lowest row is at the bottom
+    assert saved.width() > 50 and saved.height() > 50
 
 
 def test_save_map_is_disabled_with_a_reason_without_a_map(qtbot, window, host):
@@ -159,3 +155,21 @@ def test_heading_is_drawn_counter_clockwise(qtbot, window):
     # on the twin the start faces up the screen, so its left is the screen's left
     assert math.isclose(right_of_screen.x(), origin.x(), abs_tol=0.5)
     assert left.x() < origin.x()
+
+
+def test_choosing_a_map_method_builds_a_real_grid_map_as_the_robot_runs(qtbot, window, host):
+    panel = window.levels
+    index = panel.mapping.findData("borenstein-koren")
+    panel.mapping.setCurrentIndex(index)
+    panel.mapping.activated.emit(index)
+    sink = host.session.map_sink
+    assert sink is not None and sink.grid_map.method == "borenstein-koren"
+    run_until(qtbot, host, 40)
+    assert sink.grid_map.updates >= 40
+    assert window.file_menu.save_map.isEnabled()
+    off = panel.mapping.findData(None)
+    host.stop()
+    qtbot.waitUntil(lambda: host.state() is State.FINISHED, timeout=WAIT_MS)
+    panel.mapping.setCurrentIndex(off)
+    panel.mapping.activated.emit(off)
+    assert host.session.map_sink is None
