@@ -16,6 +16,7 @@ from pathlib import Path
 from PySide6.QtCore import QObject, Signal
 
 from exmor.behaviours.controllers import DecisionTreeController
+from exmor.fuzzy.controller import FuzzyController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
@@ -253,13 +254,14 @@ class SessionHost(QObject):
             self._session.max_time = seconds
 
     def controller(self, level: str) -> DecisionTreeController | None:
-        """The running decision tree of a movement level, if it has one."""
+        """The running controller of a movement level whose program the editor can swap:
+        a decision tree or a fuzzy controller (both keep it in a slot)."""
         if self._session is None:
             return None
         for lv in self._session.levels:
             if lv.name == level:
                 controller = getattr(lv, "controller", None)
-                if isinstance(controller, DecisionTreeController):
+                if isinstance(controller, (DecisionTreeController, FuzzyController)):
                     return controller
         return None
 

@@ -21,6 +21,7 @@ from PySide6.QtWidgets import (QComboBox, QFileDialog, QHBoxLayout, QLabel, QLis
                                QWidget)
 
 from exmor.atomic import write_text_atomically
+from exmor.fuzzy.compiler import compile_fcl
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
 from exmor.gui.highlighter import RulesHighlighter, utf16_offset
 from exmor.gui.host import SessionHost
@@ -193,8 +194,9 @@ class RuleEditor(QWidget):
         """Check the text for the level now (the debounce timer calls this)."""
         self._timer.stop()
         source = str(self.path) if self.path else "<editor>"
-        result = compile_rules(self.text, source, names=self.host.options.names,
-                               level=self.level)
+        compile_text = compile_fcl if source.lower().endswith(".fcl") else compile_rules
+        result = compile_text(self.text, source, names=self.host.options.names,
+                              level=self.level)
         self._diagnostics = sorted(result.diagnostics, key=lambda d: (d.line, d.col))
         self._show_problems()
         self._update_selections()

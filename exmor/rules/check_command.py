@@ -14,6 +14,8 @@ import os
 import sys
 from typing import Any, TextIO
 
+from exmor.fuzzy.compiler import compile_fcl
+from exmor.fuzzy.formatter import format_fcl
 from exmor.rules.compiler import compile_rules, read_rules_text
 from exmor.rules.diagnostics import Diagnostic, render_all
 from exmor.rules.formatter import format_program
@@ -30,9 +32,9 @@ _LEVEL_HELP = ("check for this level: " + ", ".join(
 def add_check_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add `check` to an argparse subparsers object; it runs `run_check`."""
     parser: argparse.ArgumentParser = subparsers.add_parser(
-        "check", help="check rule files and show every problem",
+        "check", help="check rule files and fuzzy controllers and show every problem",
         description="Check decision-tree rule files and show all their problems at once.")
-    parser.add_argument("files", nargs="+", metavar="FILE", help="rule files (.rules)")
+    parser.add_argument("files", nargs="+", metavar="FILE", help="rule files (.rules) and fuzzy controllers (.fcl)")
     parser.add_argument("--format", action="store_true",
                         help="print each file in canonical form (comments kept)")
     parser.add_argument("--names", metavar="OPTIONS.toml",
@@ -64,7 +66,9 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
             _print(report, problems, terminal, colour, {})
             failed = True
             continue
-        result = compile_rules(text, path, names=names, level=args.level)
+        fuzzy = path.lower().endswith(".fcl")
+        compile_file = compile_fcl if fuzzy else compile_rules
+        result = compile_file(text, path, names=names, level=args.level)
         _print(report, result.diagnostics, terminal, colour, {path: split_lines(text)})
         if result.program is None:
             failed = True
@@ -76,7 +80,7 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
         if args.format:
             if len(args.files) > 1:
                 print(f"==> {path} <==", file=out)
-            out.write(format_program(result.program))
+            out.write(format_fcl(result.program) if fuzzy else format_program(result.program))
         else:
             rules = _count(result.program.rules, "rule")
             status = (f"{rules}, {_count(result.warnings, 'warning')}" if result.warnings

@@ -20,7 +20,14 @@ from exmor.rules.vocabulary import level_variables
 
 
 class ProgramSlot:
-    """Holds a level's current program; replaced whole, never edited in place."""
+    """Holds a level's current program; replaced whole, never edited in place.
+
+    A subclass serves another language by naming its compiler (`_compile`): the fuzzy
+    controllers' slot does, so both kinds of controller swap under one contract.
+    """
+
+    _compile = staticmethod(compile_rules)
+    _noun = "program"
 
     def __init__(self, program: Program | None = None, *, names: NamedValues = DEFAULT_NAMES,
                  level: str | None = None, available: Collection[str] | None = None) -> None:
@@ -49,19 +56,23 @@ class ProgramSlot:
         return self._names
 
     @property
+    def level(self) -> str | None:
+        return self._level
+
+    @property
     def generation(self) -> int:
         """Counts the swaps: a reader can tell that the program changed since it looked."""
         return self._generation
 
     def evaluate(self, inputs: Mapping[str, float]) -> Decision:
-        """One tick with the current program; silent when there is none."""
+        """One tick with the current decision tree; silent when there is none."""
         program = self._current
         return SILENCE if program is None else program.evaluate(inputs)
 
     def replace(self, text: str, source: str = "<rules>") -> list[Diagnostic]:
         """Compile `text`; swap it in only if it has no errors. Returns all diagnostics."""
         with self._lock:
-            result = compile_rules(text, source, names=self._names, level=self._level,
+            result = self._compile(text, source, names=self._names, level=self._level,
                                    available=self._available)
             if result.program is not None:
                 self._swap(result.program)
@@ -77,8 +88,8 @@ class ProgramSlot:
                     where = f"level `{self._level}`" if self._level else "this level"
                     listed = ", ".join(f"`{m}`" for m in missing)
                     return [Diagnostic(program.source, 0, 0, 0, ERROR,
-                                       f"the program reads {listed}, which {where} does "
-                                       "not give", code="not-available")]
+                                       f"the {self._noun} reads {listed}, which {where} "
+                                       "does not give", code="not-available")]
             try:
                 bound = program if program.names == self._names else program.rebind(
                     self._names)

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from exmor.behaviours.controllers import DecisionTreeController
+from exmor.fuzzy.integration import controller_from_file
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.registry import ENTRY_POINT_CONTROLLERS
 from exmor.behaviours.arbitration import build_stack
@@ -86,10 +87,9 @@ def _controller(path: Path, level: str, options: Options):
         except (PluginError, TypeError) as exc:
             raise ExperimentError(str(exc)) from None
 
-    if path.suffix.lower() == ".fcl":
-        raise ExperimentError(f"{path}: fuzzy controllers (.fcl) are not supported yet; "
-                              "use a rule file (.rules)")
     try:
+        if path.suffix.lower() == ".fcl":
+            return controller_from_file(path, level=level, names=options.names)
         return DecisionTreeController.from_file(path, level=level, names=options.names)
     except RulesError as exc:
         text = "\n".join(d.render() for d in exc.diagnostics)

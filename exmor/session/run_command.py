@@ -35,10 +35,10 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
                    help="the level to run, with all below it (default: goal when a goal is "
                         "given, else forward)")
-    p.add_argument("--avoid", type=Path, help="rule file for the avoid level, or the name of "
-                   "a controller a plugin registered")
-    p.add_argument("--goal-controller", type=Path, help="rule file for the goal level, or a "
-                   "registered controller's name")
+    p.add_argument("--avoid", type=Path, help="rule file (.rules) or fuzzy controller (.fcl) "
+                   "for the avoid level, or the name of a controller a plugin registered")
+    p.add_argument("--goal-controller", type=Path, help="rule file or fuzzy controller (.fcl) for "
+                   "the goal level, or a registered controller's name")
     p.add_argument("--add-level", action="append", default=[], metavar="NAME",
                    help="a level a plugin registered, stacked on top (may be repeated)")
     p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "

@@ -9,6 +9,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QTextCursor
 
 from exmor.rules import load_rules
+from tests.conftest import ROOT
 from tests.gui.conftest import RULES, WAIT_MS, run_until
 
 pytestmark = pytest.mark.gui
@@ -155,15 +156,22 @@ def test_a_broken_rule_file_is_refused_with_its_diagnostics(qtbot, window, host,
     assert host.controller("avoid").slot.current is program
 
 
-def test_fuzzy_controllers_are_shown_disabled_with_the_cores_message(qtbot, window, host):
-    row = window.levels.rows["goal"]
-    item = row.kind.model().item(1)
-    if row.fuzzy_refusal is None:
-        pytest.skip("the core runs fuzzy controllers now")
-    assert not item.isEnabled()
-    assert "not supported" in row.fuzzy_refusal
-    outcome = host.set_rules_file("goal", Path("x.fcl"))
-    assert isinstance(outcome, str) and "fuzzy" in outcome
+def test_a_fuzzy_controller_runs_and_its_text_is_checked_and_applied(qtbot, window, host):
+    row = window.levels.rows["avoid"]
+    assert row.kind.model().item(1).isEnabled() and row.fuzzy_refusal is None
+    fcl = ROOT / "examples" / "fuzzy" / "avoid.fcl"
+    assert host.set_rules_file("avoid", fcl) == []
+    controller = host.controller("avoid")
+    assert type(controller).__name__ == "FuzzyController"
+    run_until(qtbot, host, 5)
+    editor = window.editor
+    editor.path = fcl
+    editor.edit.setPlainText(fcl.read_text().replace("END_RULEBLOCK", "RULE 99 : IF ;\nEND_RULEBLOCK"))
+    problems = editor.check()
+    assert any(d.is_error for d in problems) and not editor.apply_button.isEnabled()
+    editor.edit.setPlainText(fcl.read_text())
+    assert not any(d.is_error for d in editor.check())
+    assert host.apply_rules("avoid", fcl.read_text(), str(fcl)) == []
 
 
 def test_the_highlighter_colours_the_parts_of_a_rule(qtbot, window):
