@@ -5,10 +5,12 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+import time
 
 from PySide6.QtCore import QTimer
 from PySide6.QtWidgets import QApplication
 
+from exmor.behaviours.percept import Goal
 from exmor.session.options import default_options_path
 from exmor.gui.arguments import add_arguments
 from exmor.gui.host import SessionHost
@@ -16,14 +18,52 @@ from exmor.gui.main_window import MainWindow
 
 
 def make_window(args: argparse.Namespace) -> MainWindow:
-    """The window with its host, connected as the arguments say."""
+    """The window with its host, connected and preset as the arguments say."""
     host = SessionHost(args.options or default_options_path())
     window = MainWindow(host)
+    if args.screenshot is not None:
+        host.set_rate(None)  # a picture for the docs need not wait for real time
     if args.port:
         host.connect_port(args.port, args.baud or host.options.link.baud)
     else:
         host.connect_twin(args.world)
+    if getattr(args, "goal", None):
+        host.set_goal(Goal.parse(args.goal))
+    if getattr(args, "level", None):
+        host.set_level(args.level)
+    if getattr(args, "rules", None):
+        level = host.experiment.level if host.experiment.level in ("avoid", "goal") else "avoid"
+        outcome = host.set_rules_file(level, args.rules)
+        problems = [outcome] if isinstance(outcome, str) else [d.render() for d in outcome
+                                                                if d.is_error]
+        if problems:
+            raise SystemExit("exmor gui: " + "\n".join(problems))
+    if args.screenshot is not None:
+        host.set_max_time(args.run_for or 10.0)  # the run ends there: the picture is exact
+        host.reset()
+    if getattr(args, "start", False) or args.screenshot is not None:
+        host.start()
     return window
+
+
+def take_screenshot(app: QApplication, window: MainWindow, path, run_for: float) -> int:
+    """Run until `run_for` seconds of the run's clock have passed, then save the window."""
+    host = window.host
+    deadline = time.monotonic() + 120  # never hang a docs build
+    while time.monotonic() < deadline:
+        app.processEvents()
+        session = host.session
+        if session is None or session.elapsed >= run_for or session.result is not None:
+            break
+        time.sleep(0.005)
+    host.pause()
+    for _ in range(10):  # let the view pull the last state
+        app.processEvents()
+        time.sleep(0.04)
+    window.frame()
+    ok = window.grab().save(str(path))
+    window.close()
+    return 0 if ok else 1
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,6 +75,9 @@ def main(argv: list[str] | None = None) -> int:
     app.setApplicationName("ExmoR")
     window = make_window(args)
     window.show()
+    if args.screenshot is not None:
+        window.resize(1500, 920)
+        return take_screenshot(app, window, args.screenshot, args.run_for or 10.0)
     # Ctrl-C in the terminal closes the window (and so stops the robot) like Quit does.
     previous = signal.signal(signal.SIGINT, lambda *_: window.close())
     ticker = QTimer()

@@ -8,7 +8,7 @@ from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """--world | --port, --baud, --options."""
+    """--world | --port, --baud, --options, and the presets (level, rules, goal, start)."""
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--world", type=Path, help="world TOML file for the twin "
                        "(default: the built-in empty box)")
@@ -18,13 +18,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the robot's baud rate (default: the options file's)")
     parser.add_argument("--options", type=Path, default=None,
                         help="options file (default: the one in your config folder)")
+    parser.add_argument("--level", choices=("avoid", "forward", "map", "goal"),
+                        help="the level to run")
+    parser.add_argument("--rules", type=Path,
+                        help="rule file (or .fcl) for the chosen level's controller")
+    parser.add_argument("--goal", metavar="X,Y[,H]", help="the goal, relative to the start")
+    parser.add_argument("--start", action="store_true", help="start the run at once")
+    parser.add_argument("--run-for", type=float, metavar="SECONDS",
+                        help="with --screenshot: how long to run first (simulated seconds)")
+    parser.add_argument("--screenshot", type=Path, metavar="FILE.png",
+                        help="run headless for --run-for seconds, save the window as a "
+                             "picture and quit (for docs, handouts and tests)")
 
 
 def to_argv(args: argparse.Namespace) -> list[str]:
     """The parsed options back as arguments, to hand to `exmor.gui.app.main`."""
     argv: list[str] = []
-    for flag in ("world", "port", "baud", "options"):
+    for flag in ("world", "port", "baud", "options", "level", "rules", "goal", "run_for",
+                 "screenshot"):
         value = getattr(args, flag, None)
         if value is not None:
-            argv += [f"--{flag}", str(value)]
+            argv += [f"--{flag.replace('_', '-')}", str(value)]
+    if getattr(args, "start", False):
+        argv.append("--start")
     return argv

@@ -91,3 +91,40 @@ def test_a_session_left_running_is_stopped_by_closing(qtbot, host):
     host.close()
     assert session.state is State.FINISHED and not runner.alive
     assert QApplication.instance() is not None
+
+
+def test_exmor_gui_screenshot_runs_headless_and_saves_the_picture(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    shot = tmp_path / "shot.png"
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "exmor", "gui", "--level", "goal", "--goal", "200,-100",
+         "--rules", str(ROOT / "examples" / "rules" / "fig7a_turn_then_go.rules"),
+         "--options", str(tmp_path / "options.toml"), "--run-for", "2",
+         "--screenshot", str(shot)],
+        capture_output=True, text=True, cwd=ROOT, timeout=120, env=env)
+    assert proc.returncode == 0, proc.stderr
+    assert shot.read_bytes().startswith(b"\x89PNG")
+
+
+def test_exmor_gui_refuses_a_broken_rule_file(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    bad = tmp_path / "bad.rules"
+    bad.write_text("0: ir0 < farr; v=fast\n")
+    env = {**os.environ, "QT_QPA_PLATFORM": "offscreen"}
+    proc = subprocess.run(
+        [sys.executable, "-m", "exmor", "gui", "--rules", str(bad), "--options",
+         str(tmp_path / "options.toml"), "--screenshot", str(tmp_path / "x.png")],
+        capture_output=True, text=True, cwd=ROOT, timeout=120, env=env)
+    assert proc.returncode != 0
+    assert f"{bad}:1:10: error: unknown named value `farr`" in proc.stderr
