@@ -18,6 +18,7 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QGroupBox, QMainWindow,
 
 from exmor.body import Body
 from exmor.session.session import State
+from exmor.gui.gc_guard import MainThreadCollector
 from exmor.gui.adapters import start_pose
 from exmor.gui.connect_dialog import ConnectDialog, LinkChoice
 from exmor.gui.controls import RunControls
@@ -42,6 +43,7 @@ _NEVER = object()
 class MainWindow(QMainWindow):
     def __init__(self, host: SessionHost, parent: QWidget | None = None) -> None:
         super().__init__(parent)
+        self._collector = MainThreadCollector(self)  # no GC on the loop's thread
         self.host = host
         self.setWindowTitle("ExmoR")
         self.resize(1500, 920)
@@ -262,6 +264,7 @@ class MainWindow(QMainWindow):
         """Every way the window ends stops the run and the motors and closes the link."""
         self.timer.stop()
         self.host.close()
+        self._collector.release()
         event.accept()
         super().closeEvent(event)
 

@@ -62,3 +62,18 @@ def run_until(qtbot, host, n: int) -> None:
     target = ticks(host) + n
     host.start()
     qtbot.waitUntil(lambda: ticks(host) >= target, timeout=WAIT_MS)
+
+
+@pytest.fixture(autouse=True)
+def collect_garbage_on_the_gui_thread():
+    """Qt objects must not be destroyed by a collection that happens to run on the loop's
+    thread: during a GUI test, collect only here, on the main thread (as the window does
+    with exmor.gui.gc_guard)."""
+    import gc
+
+    enabled = gc.isenabled()
+    gc.disable()
+    yield
+    gc.collect()
+    if enabled:
+        gc.enable()

@@ -128,3 +128,26 @@ def test_exmor_gui_refuses_a_broken_rule_file(tmp_path):
         capture_output=True, text=True, cwd=ROOT, timeout=120, env=env)
     assert proc.returncode != 0
     assert f"{bad}:1:10: error: unknown named value `farr`" in proc.stderr
+
+
+def test_the_window_collects_garbage_on_the_gui_thread_only(qtbot):
+    import gc
+
+    from PySide6.QtWidgets import QWidget
+
+    from exmor.gui.gc_guard import MainThreadCollector
+
+    gc.enable()
+    owner = QWidget()
+    qtbot.addWidget(owner)
+    collector = MainThreadCollector(owner, interval_ms=10)
+    assert not gc.isenabled()  # no automatic collection, e.g. on the loop's thread
+    before = gc.get_count()[0]
+    garbage = [[] for _ in range(2000)]
+    for item in garbage:
+        item.append(item)  # cycles that only the collector frees
+    del garbage
+    qtbot.waitUntil(lambda: gc.get_count()[0] < before + 100, timeout=5000)
+    collector.release()
+    assert gc.isenabled()
+    gc.disable()  # this test module's autouse fixture expects it off
