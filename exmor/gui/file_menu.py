@@ -54,6 +54,9 @@ class FileMenu:
         self.save_map = QAction("Save map…", window)
         self.save_map.triggered.connect(self._save_map)
         menu.addAction(self.save_map)
+        self.save_screenshot = menu.addAction("Save screenshot…")
+        self.save_screenshot.setToolTip("save a picture of the window as it is now (PNG)")
+        self.save_screenshot.triggered.connect(self._save_screenshot)
         menu.addSeparator()
         menu.addAction(window.quit_action)
         self.update_map_action()
@@ -74,6 +77,12 @@ class FileMenu:
         if editor._may_discard():
             editor.open_file(path)
             self.window.rules_dock.raise_()
+
+    def _save_screenshot(self) -> None:
+        name, _ = QFileDialog.getSaveFileName(self.window, "Save a screenshot",
+                                              "exmor.png", "PNG picture (*.png)")
+        if name and not self.window.grab().save(name, "PNG"):
+            QMessageBox.warning(self.window, "Save screenshot", f"Cannot write {name}.")
 
     def update_map_action(self) -> None:
         session = self.window.host.session

@@ -173,3 +173,12 @@ def test_choosing_a_map_method_builds_a_real_grid_map_as_the_robot_runs(qtbot, w
     panel.mapping.setCurrentIndex(off)
     panel.mapping.activated.emit(off)
     assert host.session.map_sink is None
+
+
+def test_save_screenshot_writes_a_picture_of_the_window(qtbot, window, host, tmp_path,
+                                                        monkeypatch):
+    target = tmp_path / "window.png"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
+    window.file_menu.save_screenshot.trigger()
+    picture = QImage(str(target))
+    assert (picture.width(), picture.height()) == (window.width(), window.height())
