@@ -97,7 +97,7 @@ class WallClock:
         return f"WallClock(rate={self._rate})"
 
 
-class PacedClock:
+class PacedClock(SimClock):
     """Simulated time, paced against the wall clock at a rate that may change while running.
 
     Time moves only when someone waits (`sleep_until`), as with `SimClock`, so runs stay
@@ -107,8 +107,7 @@ class PacedClock:
     """
 
     def __init__(self, rate: float | None = 1.0, start: float = 0.0) -> None:
-        self._t = float(start)
-        self._lock = threading.Lock()
+        super().__init__(start)
         self.rate = rate
 
     @property
@@ -121,23 +120,12 @@ class PacedClock:
             raise ValueError(f"clock rate must be positive or None, got {rate}")
         self._rate = rate
 
-    def now(self) -> float:
-        return self._t
-
     def sleep_until(self, t: float) -> None:
         left = t - self._t
-        if left <= 0:
-            return
         rate = self._rate
-        if rate is not None:
+        if left > 0 and rate is not None:
             time.sleep(left / rate)
-        with self._lock:
-            if t > self._t:
-                self._t = float(t)
-
-    def sleep(self, seconds: float) -> None:
-        if seconds > 0:
-            self.sleep_until(self._t + seconds)
+        super().sleep_until(t)
 
     def __repr__(self) -> str:
         return f"PacedClock(t={self._t:.6f}, rate={self._rate})"

@@ -1,4 +1,4 @@
-"""Controllers: what turns a level's inputs into a command (decision tree, later fuzzy).
+"""Controllers: what turns a level's inputs into a command (decision tree or fuzzy).
 
 A controller knows nothing of levels, so a student swaps the controller of a movement
 level without touching the level, as the paper's option dialog allows. It gets the rule
@@ -40,25 +40,32 @@ class Controller(Protocol):
         ...
 
 
-class DecisionTreeController:
-    """Runs the program in a ProgramSlot; the slot's program may be swapped between ticks
-    (the GUI edits the rules while the robot runs) and the next `decide` uses the new one."""
+class SlotController:
+    """A controller whose program lives in a slot, so it may be swapped between ticks (the
+    GUI edits it while the robot runs) and the next `decide` uses the new one.
+
+    Subclasses name their language: the loader of a file (`_load`, returning a check
+    result) and the slot that holds its programs (`_slot_class`).
+    """
+
+    _load = staticmethod(load_rules)
+    _slot_class = ProgramSlot
 
     def __init__(self, slot: ProgramSlot, name: str = "rules") -> None:
         self.slot = slot
         self.name = name
         self.diagnostics: tuple[Diagnostic, ...] = ()
-        """Warnings the rules had when loaded by `from_file` (errors raise instead)."""
+        """Warnings the file had when loaded by `from_file` (errors raise instead)."""
 
     @classmethod
     def from_file(cls, path: str | os.PathLike[str], *, level: str,
-                  names: NamedValues = DEFAULT_NAMES) -> DecisionTreeController:
-        """Load and check a rule file for `level`; RulesError with every diagnostic when
-        it has errors (warnings are kept in `diagnostics`)."""
-        result = load_rules(path, names=names, level=level)
+                  names: NamedValues = DEFAULT_NAMES):
+        """Load and check a file for `level`; RulesError with every diagnostic when it has
+        errors (warnings are kept in `diagnostics`)."""
+        result = cls._load(path, names=names, level=level)
         if result.program is None:
             raise RulesError(result.diagnostics)
-        controller = cls(ProgramSlot(result.program, names=names, level=level),
+        controller = cls(cls._slot_class(result.program, names=names, level=level),
                          name=Path(path).name)
         controller.diagnostics = result.diagnostics
         return controller
@@ -71,7 +78,14 @@ class DecisionTreeController:
     @property
     def rule_count(self) -> int:
         program = self.slot.current
-        return 0 if program is None else len(program.rules)
+        return 0 if program is None else program.rule_count
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.name!r}: {self.rule_count} rules>"
+
+
+class DecisionTreeController(SlotController):
+    """Runs the decision tree in a ProgramSlot."""
 
     def decide(self, inputs: Mapping[str, float]) -> ControlOutput | None:
         decision = self.slot.evaluate(inputs)
@@ -79,6 +93,3 @@ class DecisionTreeController:
             return None
         return ControlOutput(MotionCommand(decision.v, decision.phi), str(decision.fired),
                              tuple(str(number) for number in decision.visited))
-
-    def __repr__(self) -> str:
-        return f"<DecisionTreeController {self.name!r}: {self.rule_count} rules>"

@@ -16,32 +16,19 @@ from exmor.fuzzy.checker import check
 from exmor.fuzzy.parser import parse
 from exmor.fuzzy.program import FuzzyProgram
 from exmor.fuzzy.syntax import FclFile
-from exmor.rules.compiler import read_rules_text
+from exmor.rules.compiler import CheckResult, read_rules_text
 from exmor.rules.diagnostics import Diagnostic, has_errors, sort_diagnostics
 from exmor.rules.names import DEFAULT_NAMES, NamedValues
 from exmor.rules.vocabulary import level_variables
 
 
 @dataclass(frozen=True)
-class FuzzyCheckResult:
-    """A controller (None when there are errors) and every diagnostic, in reading order."""
+class FuzzyCheckResult(CheckResult):
+    """A controller (None when there are errors) and every diagnostic, in reading order:
+    the rule language's `CheckResult`, holding a `FuzzyProgram` and an `FclFile`."""
 
     program: FuzzyProgram | None
-    diagnostics: tuple[Diagnostic, ...]
     syntax: FclFile | None = None
-    text: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.program is not None
-
-    @property
-    def errors(self) -> tuple[Diagnostic, ...]:
-        return tuple(d for d in self.diagnostics if d.is_error)
-
-    @property
-    def warnings(self) -> tuple[Diagnostic, ...]:
-        return tuple(d for d in self.diagnostics if not d.is_error)
 
 
 def compile_fcl(text: str, source: str = "<fcl>", *, names: NamedValues = DEFAULT_NAMES,

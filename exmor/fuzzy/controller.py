@@ -11,53 +11,26 @@ whole evaluation of the last tick (every rule's strength, DEFAULT used or not) f
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping
-from pathlib import Path
 
 from exmor.behaviours.command import MotionCommand
-from exmor.behaviours.controllers import ControlOutput
+from exmor.behaviours.controllers import ControlOutput, SlotController
 from exmor.fuzzy.compiler import load_fcl
 from exmor.fuzzy.program import FuzzyTrace
 from exmor.fuzzy.slot import FuzzySlot
-from exmor.rules.diagnostics import Diagnostic, RulesError
-from exmor.rules.names import DEFAULT_NAMES, NamedValues
 
 
-class FuzzyController:
+class FuzzyController(SlotController):
     """A level's fuzzy controller; the slot's controller may be swapped between ticks."""
 
+    _load = staticmethod(load_fcl)
+    _slot_class = FuzzySlot
+
     def __init__(self, slot: FuzzySlot, name: str = "fuzzy") -> None:
-        self.slot = slot
-        self.name = name
-        self.diagnostics: tuple[Diagnostic, ...] = ()
-        """Warnings the file had when loaded by `from_file` (errors raise instead)."""
+        super().__init__(slot, name)
         self.last_trace: FuzzyTrace | None = None
         """The evaluation of the last tick (None before the first, or with no controller)."""
         self._previous: dict[str, float] = {}
-
-    @classmethod
-    def from_file(cls, path: str | os.PathLike[str], *, level: str,
-                  names: NamedValues = DEFAULT_NAMES) -> FuzzyController:
-        """Load and check an FCL file for `level`; RulesError with every diagnostic when
-        it has errors (warnings are kept in `diagnostics`)."""
-        result = load_fcl(path, names=names, level=level)
-        if result.program is None:
-            raise RulesError(result.diagnostics)
-        controller = cls(FuzzySlot(result.program, names=names, level=level),
-                         name=Path(path).name)
-        controller.diagnostics = result.diagnostics
-        return controller
-
-    @property
-    def reads(self) -> frozenset[str]:
-        program = self.slot.current
-        return frozenset() if program is None else program.reads
-
-    @property
-    def rule_count(self) -> int:
-        program = self.slot.current
-        return 0 if program is None else program.rule_count
 
     def decide(self, inputs: Mapping[str, float]) -> ControlOutput | None:
         """This tick's command, or None when no rule fires (or there is no controller).
@@ -72,6 +45,3 @@ class FuzzyController:
             return None
         self._previous = {"v": trace.v, "phi": trace.phi}
         return ControlOutput(MotionCommand(trace.v, trace.phi), trace.fired, trace.visited)
-
-    def __repr__(self) -> str:
-        return f"<FuzzyController {self.name!r}: {self.rule_count} rules>"

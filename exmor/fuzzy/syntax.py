@@ -9,22 +9,11 @@ where they were.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import NamedTuple, Union
+from typing import Union
 
+from exmor.rules.syntax import NOWHERE, Span, span_field
 
-class Span(NamedTuple):
-    """Where a part sits: 1-based line, columns [col, end_col)."""
-
-    line: int
-    col: int
-    end_col: int
-
-
-NOWHERE = Span(0, 0, 0)
-
-
-def _span() -> Span:
-    return field(default=NOWHERE, compare=False, repr=False)
+_span = span_field
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,7 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, Signal
 
-from exmor.behaviours.controllers import DecisionTreeController
-from exmor.fuzzy.controller import FuzzyController
+from exmor.behaviours.controllers import DecisionTreeController, SlotController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
@@ -253,7 +252,7 @@ class SessionHost(QObject):
         if self._session is not None and self._session.state is State.IDLE:
             self._session.max_time = seconds
 
-    def controller(self, level: str) -> DecisionTreeController | None:
+    def controller(self, level: str) -> SlotController | None:
         """The running controller of a movement level whose program the editor can swap:
         a decision tree or a fuzzy controller (both keep it in a slot)."""
         if self._session is None:
@@ -261,7 +260,7 @@ class SessionHost(QObject):
         for lv in self._session.levels:
             if lv.name == level:
                 controller = getattr(lv, "controller", None)
-                if isinstance(controller, (DecisionTreeController, FuzzyController)):
+                if isinstance(controller, SlotController):
                     return controller
         return None
 

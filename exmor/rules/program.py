@@ -74,6 +74,10 @@ class Program:
         return self.syntax.source
 
     @property
+    def rule_count(self) -> int:
+        return len(self.rules)
+
+    @property
     def start(self) -> int:
         """The number of the rule where every evaluation starts (the lowest)."""
         return self.rules[0].number

@@ -18,11 +18,16 @@ class Span(NamedTuple):
     end_col: int
 
 
-_NOWHERE = Span(0, 0, 0)
+NOWHERE = Span(0, 0, 0)
 
 
-def _span() -> Span:
-    return field(default=_NOWHERE, compare=False, repr=False)
+def span_field() -> Span:
+    """A dataclass field for a position: it never counts for equality or repr, so a tree
+    parsed from reformatted text equals the original."""
+    return field(default=NOWHERE, compare=False, repr=False)
+
+
+_span = span_field
 
 
 @dataclass(frozen=True)
