@@ -212,10 +212,10 @@ class TwinPort(SerialBase):
         return 0
 
     def _update_dtr_state(self) -> None:
-        pass
+        """The twin has no modem lines: DTR is accepted and ignored."""
 
     def _update_rts_state(self) -> None:
-        pass
+        """RTS is accepted and ignored."""
 
     def _update_break_state(self) -> None:
-        pass
+        """A break condition is accepted and ignored."""
