@@ -25,14 +25,19 @@ from PySide6.QtWidgets import QApplication  # noqa: E402
 from exmor.clock import PacedClock  # noqa: E402
 from exmor.maps.base import MapImage  # noqa: E402
 from exmor.session.experiment import Experiment, build_session  # noqa: E402
+from exmor.session.mapping import MapSettings  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 WORLD = ROOT / "examples" / "worlds" / "one_obstacle.toml"
 
 
-def paint_time(app: QApplication) -> float:
+def paint_times(app: QApplication) -> dict[str, float]:
+    """Processor seconds of the map view's paints, with a 400 x 400 cell map and paths of
+    50,000 points each: from scratch (after a zoom), when a new map image arrives, and a
+    usual frame (the robot moved, 100 new path points)."""
     from dataclasses import replace
 
+    from exmor.behaviours.percept import Pose
     from exmor.gui.host import SessionHost
     from exmor.gui.main_window import MainWindow
 
@@ -40,6 +45,7 @@ def paint_time(app: QApplication) -> float:
     window = MainWindow(host)
     window.resize(1500, 920)
     window.show()
+    window.timer.stop()  # the benchmark hands the view its snapshots itself
     host.connect_twin(WORLD)
     host.start()
     deadline = time.monotonic() + 30
@@ -49,27 +55,52 @@ def paint_time(app: QApplication) -> float:
             raise RuntimeError("the run did not start")
     host.pause()
     snap = host.snapshot()
-    t = np.linspace(0, 40 * math.pi, 50_000)
+    t = np.linspace(0, 40 * math.pi, 50_100)
     path = list(zip(250 + 200 * np.cos(t) * (1 + t / 400), 200 * np.sin(t)))
-    prob = np.clip(np.random.default_rng(0).random((400, 400)), 0, 1)
-    big = replace(snap, odometry_path=path, true_path=path, version=snap.version + 1,
-                  map_image=MapImage(prob, -500.0, -500.0, 2.5))
+    rng = np.random.default_rng(0)
+
+    def grid() -> MapImage:
+        return MapImage(np.clip(rng.random((400, 400)), 0, 1), -500.0, -500.0, 2.5)
+
     view = window.map_view
-    view.set_snapshot(big)
-    times = []
-    for _ in range(15):
-        view.set_snapshot(replace(big, version=big.version + len(times) + 1))
-        t0 = time.perf_counter()
+    figures: dict[str, list[float]] = {"from scratch": [], "new map image": [], "frame": []}
+    version = snap.version
+    for _ in range(9):
+        version += 1
+        big = replace(snap, odometry_path=path[:50_000], true_path=path[:50_000],
+                      version=version, map_image=grid())
+        view.set_snapshot(big)
+        view.paths.invalidate()
+        t0 = time.thread_time()
         view.repaint()
-        times.append(time.perf_counter() - t0)
+        figures["from scratch"].append(time.thread_time() - t0)
+        version += 1
+        view.set_snapshot(replace(big, version=version, map_image=grid()))
+        t0 = time.thread_time()
+        view.repaint()
+        figures["new map image"].append(time.thread_time() - t0)
+        for k in range(1, 11):
+            version += 1
+            end = 50_000 + 10 * k
+            x, y = path[end - 1]
+            record = replace(snap.record, pose=Pose(x, y, 0.1 * k), true_pose=Pose(x, y, 0.1 * k))
+            moved = replace(big, version=version, record=record, odometry_path=path[:end],
+                            true_path=path[:end], map_image=big.map_image)
+            t0 = time.thread_time()
+            view.set_snapshot(moved)
+            app.processEvents()  # the partial repaint the snapshot asked for
+            figures["frame"].append(time.thread_time() - t0)
     window.close()
-    return statistics.median(times)
+    return {name: statistics.median(values) for name, values in figures.items()}
 
 
-def loop_rate(app: QApplication | None, seconds: float = 40.0) -> float:
-    """Ticks per wall second over `seconds` of simulated time at the fastest speed."""
+def loop_rate(app: QApplication | None, seconds: float = 300.0, mapping: bool = False) -> float:
+    """Ticks per wall second over `seconds` of simulated time at the fastest speed, with
+    or without a grid map being built."""
+    map_settings = MapSettings(method="elfes") if mapping else None
     if app is None:
-        session = build_session(Experiment(level="forward", world=WORLD, max_time=seconds),
+        session = build_session(Experiment(level="forward", world=WORLD, max_time=seconds,
+                                           map=map_settings),
                                 clock=PacedClock(None))
         t0 = time.perf_counter()
         result = session.run()
@@ -85,14 +116,22 @@ def loop_rate(app: QApplication | None, seconds: float = 40.0) -> float:
     window.show()
     host.set_rate(None)
     host.connect_twin(WORLD)
+    host.set_mapping(map_settings.method if map_settings else None)
     host.set_max_time(seconds)
     host.reset()
+    # Wait in Qt's own event loop, as the program does: a polling loop here would wake
+    # the GUI thread a thousand times a second and cost the control loop the GIL.
+    from PySide6.QtCore import QEventLoop, QTimer
+
+    waiting = QEventLoop()
+    check = QTimer()
+    check.timeout.connect(lambda: host.session.result is not None and waiting.quit())
+    check.start(100)
     t0 = time.perf_counter()
     host.start()
-    while host.session.result is None:
-        app.processEvents()
-        time.sleep(0.001)
+    waiting.exec()
     wall = time.perf_counter() - t0
+    check.stop()
     ticks = host.session.ticks
     window.close()
     return ticks / wall
@@ -100,13 +139,19 @@ def loop_rate(app: QApplication | None, seconds: float = 40.0) -> float:
 
 def main() -> None:
     app = QApplication.instance() or QApplication([])
-    paint = paint_time(app)
-    print(f"map view repaint, 400 x 400 cells + 50,000-point paths: {paint * 1e3:.1f} ms")
-    headless = loop_rate(None)
-    windowed = loop_rate(app)
-    print(f"loop at the twin's fastest speed: headless {headless:.0f} ticks/s, "
-          f"with the window {windowed:.0f} ticks/s ({windowed / headless:.0%} of headless; "
-          "limit 90 %)")
+    print("map view paint (processor time, median), 400 x 400 cells, 50,000-point paths:")
+    for name, seconds in paint_times(app).items():
+        print(f"  {name:14s} {seconds * 1e3:6.2f} ms")
+    print("loop at the twin's fastest speed, 300 s simulated, median of 5 alternating runs")
+    for mapping in (False, True):
+        headless, windowed = [], []
+        for _ in range(5):
+            headless.append(loop_rate(None, mapping=mapping))
+            windowed.append(loop_rate(app, mapping=mapping))
+        h, w = statistics.median(headless), statistics.median(windowed)
+        what = "forward + Elfes map" if mapping else "forward, no map    "
+        print(f"  {what}: headless {h:.0f} ticks/s, with the window {w:.0f} ticks/s "
+              f"({w / h:.0%} of headless; limit 90 %)")
 
 
 if __name__ == "__main__":

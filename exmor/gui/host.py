@@ -103,6 +103,12 @@ class SessionHost(QObject):
         """Whether the twin's speed can be changed (the twin on our own paced clock)."""
         return self._clock is not None and self._session is not None
 
+    @property
+    def free_running(self) -> bool:
+        """Whether the twin runs as fast as it can right now (the window then draws less
+        often, so as not to take the loop's time)."""
+        return self.paced and self.choices.rate is None and self.state() is State.RUNNING
+
     def state(self) -> State | None:
         return None if self._session is None else self._session.state
 

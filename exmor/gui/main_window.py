@@ -2,13 +2,15 @@
 
 The window holds no control logic: the host (injected) owns the session, the panels
 forward the user's choices to it, and a 30 Hz timer pulls the runner's latest snapshot
-and hands it to the map, the sensors panel, the editor and the status bar. So the
-window's drawing never slows the control loop, whatever the loop's rate: at most 30
-frames a second are drawn, and only when something changed.
+and hands it to the map, the sensors panel, the editor and the status bar. At most 30
+frames a second are drawn, and only when something changed; when the twin runs as fast as
+it can, a `FramePacer` spaces the frames so that drawing (which holds the GIL the loop
+needs) takes a small, fixed share of the time.
 """
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 
 from PySide6.QtCore import Qt, QTimer
@@ -23,6 +25,7 @@ from exmor.gui.adapters import start_pose
 from exmor.gui.connect_dialog import ConnectDialog, LinkChoice
 from exmor.gui.controls import RunControls
 from exmor.gui.file_menu import build_file_menu
+from exmor.gui.frame_pacer import FRAME_S, FramePacer
 from exmor.gui.goal_panel import GoalPanel
 from exmor.gui.host import SessionHost
 from exmor.gui.levels_panel import LevelsPanel
@@ -32,9 +35,6 @@ from exmor.gui.resources import examples_dir
 from exmor.gui.rule_editor import RuleEditor
 from exmor.gui.sensors_panel import SensorsPanel
 from exmor.gui.status import StatusBar
-
-FRAME_MS = 33
-"""The frame timer: about 30 frames a second, whatever the loop's rate."""
 
 _NEVER = object()
 """The last frame's key before any frame: the next frame always draws."""
@@ -68,8 +68,9 @@ class MainWindow(QMainWindow):
         host.message.connect(lambda text: self.status.showMessage(text, 6000))
         host.error.connect(self.status.set_error)
         self.map_view.goal_picked.connect(host.set_goal)
+        self.pacer = FramePacer()
         self.timer = QTimer(self)
-        self.timer.setInterval(FRAME_MS)
+        self.timer.setInterval(round(FRAME_S * 1000))
         self.timer.timeout.connect(self.frame)
         self.timer.start()
         if host.startup_problem():
@@ -188,24 +189,31 @@ class MainWindow(QMainWindow):
 
     def frame(self) -> None:
         """Pull the latest state and draw it, if it changed since the last frame."""
+        started = time.thread_time()
+        painted = self.map_view.take_paint_cost()
         host = self.host
         state = host.state()
         self.controls.update_state(state)
         self.levels.update_state(state)
         snap = host.snapshot()
         key = None if snap is None else (snap.version, snap.state, snap.ticks)
-        if key == self._last_frame:
-            return
-        self._last_frame = key
-        session = host.session
+        if key != self._last_frame:
+            self._draw(snap, force_text=snap is None or snap.state is not State.RUNNING)
+            self._last_frame = key
+        self.pacer.record(painted + time.thread_time() - started)
+        self.timer.setInterval(round(self.pacer.interval(host.free_running) * 1000))
+
+    def _draw(self, snap, *, force_text: bool) -> None:
+        session = self.host.session
         if session is not None:
             self.map_view.set_start(start_pose(session))
         self.map_view.set_snapshot(snap)
-        self.status.show_snapshot(snap)
-        record = snap.record if snap is not None else None
-        self.sensors.show_record(record)
-        self.editor.show_fired(record.level if record else None,
-                               record.fired if record else None)
+        if self.pacer.text_due(time.monotonic(), force=force_text):
+            self.status.show_snapshot(snap)
+            record = snap.record if snap is not None else None
+            self.sensors.show_record(record)
+            self.editor.show_fired(record.level if record else None,
+                                   record.fired if record else None)
         self.file_menu.update_map_action()
         if snap is not None and snap.result is not None \
                 and snap.result is not self._reported_result:

@@ -5,7 +5,12 @@ the twin's arena lives in the world frame. The view draws in the world frame and
 the start frame at the twin's start pose, so the odometry drifting off the true path is
 visible against the walls. On a real robot there is no arena: the view is the start frame.
 
-The view never repaints per tick: the window hands it a snapshot at its frame rate.
+The view never repaints per tick: the window hands it a snapshot at its frame rate. Every
+painter call holds the GIL, which the control loop needs too, so a frame draws as little as
+it can: what changes seldom (floor, arena, grid map, legend) is kept in cached images, the
+paths grow in their own layer, and a frame only repaints the pixels around the robot's old
+and new poses and the new path segments. The whole view is redrawn when the view moves or a
+new map image arrives (a few times a second).
 Mouse: click sets the goal, dragging from there sets its heading; right or middle drag
 pans; the wheel zooms about the cursor; F (or the Fit action) fits the arena.
 """
@@ -13,9 +18,10 @@ pans; the wheel zooms about the cursor; F (or the Fit action) fits the arena.
 from __future__ import annotations
 
 import math
+import time
 
-from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QImage, QPainter, QTransform
+from PySide6.QtCore import QPointF, QRect, QRectF, Qt, Signal
+from PySide6.QtGui import QColor, QImage, QPainter, QRegion, QTransform
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from exmor.behaviours.percept import Goal, Pose
@@ -60,6 +66,14 @@ class MapView(QWidget):
         self.paths = PathLayer([(paint.TRUE_COLOUR, 2.2), (paint.ODOMETRY_COLOUR, 1.4)])
         self._map_source: object = None
         self._map_image: QImage | None = None
+        self._base: QImage | None = None  # floor, arena, grid map, start
+        self._base_key: tuple | None = None
+        self._overlay: QImage | None = None  # legend, scale bar, hint
+        self._overlay_key: tuple | None = None
+        self._dirty: QRect | None = None  # where the moving things were last drawn
+        self._path_lengths: tuple[int, int] = (0, 0)
+        self.full_repaints = 0  # how often the whole view was redrawn (for tests)
+        self._paint_cost = 0.0  # processor seconds spent painting since last asked
 
     # -- what to draw -------------------------------------------------------------
 
@@ -78,10 +92,19 @@ class MapView(QWidget):
             self.update()
 
     def set_snapshot(self, snapshot: Snapshot | None) -> None:
+        previous = self.snapshot
         self.snapshot = snapshot
         if self.world is None and self._auto_fit:
             self.fit()  # on a robot there is no arena: keep the whole path in view
-        self.update()
+        if (previous is None or snapshot is None or self._base_key != self._layer_key()
+                or snapshot.map_image is not previous.map_image):
+            self.update()
+            return
+        region = QRegion(self._moving_rect(snapshot))
+        if self._dirty is not None:
+            region += self._dirty
+        region += self._new_path_rect(snapshot)
+        self.update(region)
 
     def set_goal(self, goal: Goal | None, *, active: bool, tolerance: float) -> None:
         self.goal, self.goal_active, self.goal_tolerance = goal, active, tolerance
@@ -144,37 +167,124 @@ class MapView(QWidget):
     # -- painting -------------------------------------------------------------------
 
     def paintEvent(self, event) -> None:  # noqa: N802 - Qt's name
+        """Cached layers, then the moving things; Qt clips it all to the dirty region."""
+        started = time.thread_time()
+        if event.rect() == self.rect():
+            self.full_repaints += 1
         painter = QPainter(self)
+        painter.drawImage(0, 0, self._base_layer())
+        snap = self.snapshot
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        painter.fillRect(self.rect(), BACKGROUND)
-        scene = self.scene_transform()
-        if self.world is not None:
-            painter.setTransform(scene)
-            has_map = self.snapshot is not None and self.snapshot.map_image is not None
-            paint.draw_arena(painter, self.world, under_map=has_map)
-        painter.setTransform(self.start_transform() * scene)
-        self._paint_run(painter)
+        transform = self.start_transform() * self.scene_transform()
+        if snap is not None:
+            layer = self.paths.render(self.size(), self.devicePixelRatioF(), transform,
+                                      (snap.true_path, snap.odometry_path))
+            painter.drawImage(0, 0, layer)
+            self._path_lengths = (len(snap.true_path), len(snap.odometry_path))
+        painter.setTransform(transform)
+        self._paint_moving(painter)
         painter.resetTransform()
-        self._paint_overlay(painter)
+        painter.drawImage(0, 0, self._overlay_layer())
         painter.end()
+        self._dirty = self._moving_rect(snap)
+        self._paint_cost += time.thread_time() - started
 
-    def _paint_run(self, painter: QPainter) -> None:
+    def take_paint_cost(self) -> float:
+        """Processor seconds spent painting since the last call (for the frame pacer)."""
+        cost, self._paint_cost = self._paint_cost, 0.0
+        return cost
+
+    # -- cached layers ----------------------------------------------------------------
+
+    def _layer_key(self) -> tuple:
         snap = self.snapshot
         image = snap.map_image if snap is not None else None
-        if image is not None:
-            if image is not self._map_source:
-                self._map_source = image
-                self._map_image = paint.map_qimage(image.prob)
-            paint.draw_map_image(painter, self._map_image, image.x0, image.y0, image.cell)
+        return (self.width(), self.height(), self.devicePixelRatioF(), self.scene_transform(),
+                self.start, id(self.world), id(image))
+
+    def _new_image(self) -> QImage:
+        ratio = self.devicePixelRatioF()
+        image = QImage(max(1, int(self.width() * ratio)), max(1, int(self.height() * ratio)),
+                       QImage.Format.Format_ARGB32_Premultiplied)
+        image.setDevicePixelRatio(ratio)
+        return image
+
+    def _base_layer(self) -> QImage:
+        """Floor, arena, grid map and start mark: redrawn only when one of them changes."""
+        key = self._layer_key()
+        if self._base is not None and key == self._base_key:
+            return self._base
+        image = self._new_image()
+        image.fill(BACKGROUND)
+        painter = QPainter(image)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        scene = self.scene_transform()
+        snap = self.snapshot
+        grid = snap.map_image if snap is not None else None
+        if self.world is not None:
+            painter.setTransform(scene)
+            paint.draw_arena(painter, self.world, under_map=grid is not None)
+        painter.setTransform(self.start_transform() * scene)
+        if grid is not None:
+            if grid is not self._map_source:
+                self._map_source = grid
+                self._map_image = paint.map_qimage(grid.prob)
+            paint.draw_map_image(painter, self._map_image, grid.x0, grid.y0, grid.cell)
         paint.draw_start(painter)
-        if snap is not None:
-            layer = self.paths.render(self.size(), self.devicePixelRatioF(),
-                                      painter.transform(),
-                                      (snap.true_path, snap.odometry_path))
-            painter.save()
-            painter.resetTransform()
-            painter.drawImage(0, 0, layer)
-            painter.restore()
+        painter.end()
+        self._base, self._base_key = image, key
+        return image
+
+    def _overlay_layer(self) -> QImage:
+        """Legend, scale bar and hint, on a transparent image."""
+        key = (self.width(), self.height(), self.devicePixelRatioF(), self._scale,
+               self.world is None)
+        if self._overlay is not None and key == self._overlay_key:
+            return self._overlay
+        image = self._new_image()
+        image.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(image)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        self._paint_overlay(painter)
+        painter.end()
+        self._overlay, self._overlay_key = image, key
+        return image
+
+    # -- what moves -----------------------------------------------------------------
+
+    def _moving_rect(self, snap: Snapshot | None) -> QRect:
+        """The widget pixels the robot, its cones and the goal cover (with a margin)."""
+        reach = self.body.radius + paint.CONE_REACH_MM + 8.0
+        transform = self.start_transform() * self.scene_transform()
+        rect = QRectF()
+        record = snap.record if snap is not None else None
+        poses = [Pose()] if record is None else [p for p in (record.pose, record.true_pose)
+                                                 if p is not None]
+        for pose in poses:
+            rect = rect.united(transform.mapRect(QRectF(pose.x - reach, pose.y - reach,
+                                                        2 * reach, 2 * reach)))
+        if self.goal is not None:
+            ring = max(self.goal_tolerance, 5.0 / self._scale)
+            r = max(40.0, 3 * ring) * 1.3  # the heading arrow is the farthest part
+            rect = rect.united(transform.mapRect(QRectF(self.goal.x - r, self.goal.y - r,
+                                                        2 * r, 2 * r)))
+        return rect.toAlignedRect().adjusted(-4, -4, 4, 4)
+
+    def _new_path_rect(self, snap: Snapshot) -> QRect:
+        """The widget pixels the path points added since the last paint cover."""
+        points = []
+        for path, drawn in zip((snap.true_path, snap.odometry_path), self._path_lengths):
+            points += path[max(drawn - 1, 0):]
+        if not points:
+            return QRect()
+        xs = [x for x, _ in points]
+        ys = [y for _, y in points]
+        box = QRectF(QPointF(min(xs), min(ys)), QPointF(max(xs), max(ys)))
+        transform = self.start_transform() * self.scene_transform()
+        return transform.mapRect(box).toAlignedRect().adjusted(-4, -4, 4, 4)
+
+    def _paint_moving(self, painter: QPainter) -> None:
+        snap = self.snapshot
         if self.goal is not None:
             paint.draw_goal(painter, self.goal, self.goal_tolerance, active=self.goal_active,
                             min_radius=5.0 / self._scale)

@@ -1,20 +1,68 @@
 """The paths travelled, drawn once into an image and then extended by their new points.
 
-Stroking a long antialiased polyline is the most expensive thing the map view draws (tens
-of milliseconds for a few thousand points), and while the GUI thread holds the GIL the
-control loop waits. Paths only grow during a run, so the view keeps them in an image in
-widget pixels and draws only the segments added since the last frame; the image is
-redrawn whole only when the view moves (zoom, pan, resize) or a new run begins.
+Stroking a long antialiased polyline is the most expensive thing the map view draws (about
+7 µs a segment), and while the GUI thread holds the GIL the control loop waits. Paths only
+grow during a run, so the view keeps them in an image in widget pixels and draws only the
+segments added since the last frame; the image is redrawn whole only when the view moves
+(zoom, pan, resize) or a new run begins. Before stroking, the new points are simplified in
+pixel space (a point is dropped when it lies within `TOLERANCE_PX` of the line the kept
+points run along), which leaves straight stretches a few segments long and the picture the
+same to the eye.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
+from dataclasses import dataclass, field
 
+import numpy as np
 from PySide6.QtCore import QPointF, QSize, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPolygonF, QTransform
 
 from exmor.gui.map_paint import pen
+
+TOLERANCE_PX = 0.4
+"""How far (pixels) a dropped point may lie from the line drawn instead."""
+
+
+@dataclass
+class _Trace:
+    """One path's drawing state: how many points were seen, the kept ones' tail."""
+
+    seen: int = 0
+    anchor: tuple[float, float] | None = None  # the last point drawn to
+    direction: tuple[float, float] | None = None  # a later point fixing the line's way
+    pending: tuple[float, float] | None = None  # the last point seen, not yet kept
+    kept: list[tuple[float, float]] = field(default_factory=list)
+
+
+def simplify(points: np.ndarray, trace: _Trace, tolerance: float = TOLERANCE_PX) -> None:
+    """Feed pixel points (n x 2) to `trace`, appending those that must be kept to
+    `trace.kept` (a streaming Reumann-Witkam simplification)."""
+    for x, y in points.tolist():
+        if trace.anchor is None:
+            trace.anchor = (x, y)
+            trace.kept.append((x, y))
+            continue
+        if trace.direction is None:
+            ax, ay = trace.anchor
+            if math.hypot(x - ax, y - ay) > tolerance:
+                trace.direction = (x, y)
+            trace.pending = (x, y)
+            continue
+        ax, ay = trace.anchor
+        dx, dy = trace.direction[0] - ax, trace.direction[1] - ay
+        off = abs((x - ax) * dy - (y - ay) * dx) / math.hypot(dx, dy)
+        last = trace.pending if trace.pending is not None else trace.anchor
+        behind = (x - last[0]) * dx + (y - last[1]) * dy < 0  # turned back
+        if off > tolerance or behind:
+            corner = trace.pending if trace.pending is not None else (x, y)
+            trace.kept.append(corner)
+            trace.anchor = corner
+            trace.direction = (x, y) if math.hypot(x - corner[0], y - corner[1]) > tolerance \
+                else None
+        trace.pending = (x, y)
 
 
 class PathLayer:
@@ -23,8 +71,9 @@ class PathLayer:
     def __init__(self, styles: Sequence[tuple[QColor, float]]) -> None:
         self.styles = list(styles)
         self.image: QImage | None = None
+        self.segments_drawn = 0  # since the last full redraw (for tests and benchmarks)
         self._key: tuple | None = None
-        self._drawn = [0] * len(self.styles)  # points of each path already drawn
+        self._traces = [_Trace() for _ in self.styles]
         self._firsts: list[tuple[float, float] | None] = [None] * len(self.styles)
 
     def invalidate(self) -> None:
@@ -36,7 +85,7 @@ class PathLayer:
         key = (size.width(), size.height(), ratio, transform)
         firsts = [path[0] if path else None for path in paths]
         restart = (key != self._key or self.image is None or firsts != self._firsts
-                   or any(len(p) < n for p, n in zip(paths, self._drawn)))
+                   or any(len(p) < t.seen for p, t in zip(paths, self._traces)))
         if restart:
             self.image = QImage(max(1, int(size.width() * ratio)),
                                 max(1, int(size.height() * ratio)),
@@ -44,15 +93,29 @@ class PathLayer:
             self.image.setDevicePixelRatio(ratio)
             self.image.fill(Qt.GlobalColor.transparent)
             self._key, self._firsts = key, firsts
-            self._drawn = [0] * len(self.styles)
+            self._traces = [_Trace() for _ in self.styles]
+            self.segments_drawn = 0
         painter = QPainter(self.image)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        painter.setTransform(transform)
-        for i, ((colour, width), path) in enumerate(zip(self.styles, paths)):
-            start = max(self._drawn[i] - 1, 0)  # join on to the last point drawn
-            if len(path) - start >= 2:
+        m = (transform.m11(), transform.m21(), transform.dx(),
+             transform.m12(), transform.m22(), transform.dy())
+        for (colour, width), path, trace in zip(self.styles, paths, self._traces):
+            new = path[trace.seen:]
+            trace.seen = len(path)
+            if not new:
+                continue
+            xy = np.asarray(new, dtype=float).reshape(-1, 2)
+            px = np.column_stack((m[0] * xy[:, 0] + m[1] * xy[:, 1] + m[2],
+                                  m[3] * xy[:, 0] + m[4] * xy[:, 1] + m[5]))
+            start = trace.kept[-1] if trace.kept else None
+            trace.kept = [start] if start is not None else []
+            simplify(px, trace)
+            line = trace.kept[:]
+            if trace.pending is not None and trace.pending != line[-1]:
+                line.append(trace.pending)  # reach the robot; redrawn when it is kept
+            if len(line) >= 2:
                 painter.setPen(pen(colour, width))
-                painter.drawPolyline(QPolygonF([QPointF(x, y) for x, y in path[start:]]))
-            self._drawn[i] = len(path)
+                painter.drawPolyline(QPolygonF([QPointF(x, y) for x, y in line]))
+                self.segments_drawn += len(line) - 1
         painter.end()
         return self.image

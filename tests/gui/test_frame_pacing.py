@@ -1,0 +1,105 @@
+"""Drawing cheaply: the frame pacer, path simplification, and partial repaints."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from exmor.behaviours.percept import Pose
+from exmor.gui.frame_pacer import FramePacer
+from exmor.gui.path_layer import _Trace, simplify
+from tests.gui.conftest import run_until
+
+pytestmark = pytest.mark.gui
+
+
+def test_a_paced_loop_gets_thirty_frames_a_second_however_costly():
+    pacer = FramePacer()
+    pacer.record(0.02)
+    assert pacer.interval(free_running=False) == pytest.approx(0.033)
+
+
+def test_a_free_running_loop_gets_frames_spaced_by_their_cost():
+    pacer = FramePacer(budget=0.05)
+    for _ in range(50):
+        pacer.record(0.008)  # 8 ms a frame: within 5 % only every 160 ms
+    assert pacer.interval(free_running=True) == pytest.approx(0.16, rel=0.01)
+    cheap = FramePacer()
+    cheap.record(0.0001)
+    assert cheap.interval(free_running=True) == pytest.approx(cheap.free_run_frame_s)
+    dear = FramePacer()
+    dear.record(1.0)
+    assert dear.interval(free_running=True) == dear.slowest_s
+
+
+def test_text_panels_are_refreshed_at_most_ten_times_a_second_unless_forced():
+    pacer = FramePacer()
+    assert pacer.text_due(10.0)
+    assert not pacer.text_due(10.05)
+    assert pacer.text_due(10.05, force=True)
+    assert pacer.text_due(10.16)
+
+
+def _distance_to_polyline(point, line):
+    px, py = point
+    best = math.inf
+    for (ax, ay), (bx, by) in zip(line, line[1:]):
+        dx, dy = bx - ax, by - ay
+        t = 0.0 if dx == dy == 0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy)
+                                                   / (dx * dx + dy * dy)))
+        best = min(best, math.hypot(px - ax - t * dx, py - ay - t * dy))
+    return best
+
+
+def _simplified(points, tolerance=0.4):
+    trace = _Trace()
+    simplify(np.asarray(points, dtype=float), trace, tolerance)
+    line = list(trace.kept)
+    if trace.pending is not None and trace.pending != line[-1]:
+        line.append(trace.pending)
+    return line
+
+
+def test_a_straight_stretch_becomes_one_segment():
+    points = [(10 + 0.7 * i, 20 + 0.3 * i) for i in range(500)]
+    line = _simplified(points)
+    assert len(line) == 2
+    assert line[0] == points[0] and line[-1] == points[-1]
+
+
+def test_a_simplified_curve_stays_within_the_tolerance_of_every_point():
+    t = np.linspace(0, 6 * math.pi, 3000)
+    points = list(zip(300 + 120 * np.cos(t) * (1 + t / 30), 300 + 120 * np.sin(t)))
+    line = _simplified(points, tolerance=0.4)
+    assert len(line) < len(points) / 3  # far fewer segments to stroke
+    worst = max(_distance_to_polyline(p, line) for p in points[::7])
+    assert worst <= 0.4 + 1e-9
+
+
+def test_turning_back_keeps_the_turning_point():
+    points = [(float(i), 0.0) for i in range(20)] + [(float(19 - i), 0.0) for i in range(1, 10)]
+    line = _simplified(points)
+    assert (19.0, 0.0) in line and line[-1] == (10.0, 0.0)
+
+
+def test_a_usual_frame_repaints_only_around_the_robot(qtbot, window, host):
+    run_until(qtbot, host, 20)
+    host.pause()
+    window.frame()
+    view = window.map_view
+    view.repaint()
+    snap = view.snapshot
+    full = view.full_repaints
+    pose = snap.record.pose
+    moved = replace(snap.record, pose=Pose(pose.x + 30, pose.y, pose.heading),
+                    true_pose=Pose(pose.x + 30, pose.y, pose.heading))
+    view.set_snapshot(replace(snap, record=moved, version=snap.version + 1))
+    qtbot.wait(50)  # let the asked-for repaint happen
+    assert view.full_repaints == full  # only a region was redrawn
+    image = view.grab().toImage()  # a fresh, complete picture: the robot is at its new place
+    where = view.widget_point(pose.x + 30, pose.y).toPoint()
+    colour = image.pixelColor(where)
+    assert colour.green() > colour.red()  # the green true pose is drawn there
