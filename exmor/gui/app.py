@@ -12,6 +12,7 @@ from PySide6.QtWidgets import QApplication
 
 from exmor.behaviours.percept import Goal
 from exmor.session.options import default_options_path
+from exmor.session.run_folder import default_runs_dir
 from exmor.gui.arguments import add_arguments
 from exmor.gui.host import SessionHost
 from exmor.gui.main_window import MainWindow
@@ -19,7 +20,7 @@ from exmor.gui.main_window import MainWindow
 
 def make_window(args: argparse.Namespace) -> MainWindow:
     """The window with its host, connected and preset as the arguments say."""
-    host = SessionHost(args.options or default_options_path())
+    host = SessionHost(args.options or default_options_path(), runs_dir=default_runs_dir())
     window = MainWindow(host)
     if args.screenshot is not None:
         host.set_rate(None)  # a picture for the docs need not wait for real time

@@ -1,4 +1,5 @@
-"""The File menu: connect, worlds and rules (with the shipped examples), the map, quit.
+"""The File menu: connect, worlds and rules (with the shipped examples), the map, the run
+log, a screenshot, quit.
 
 Saving the map waits for the map package: the action stays disabled, with a tooltip
 saying why, while the session builds no map (`session.map_sink` is None).
@@ -54,6 +55,9 @@ class FileMenu:
         self.save_map = QAction("Save map…", window)
         self.save_map.triggered.connect(self._save_map)
         menu.addAction(self.save_map)
+        self.save_log = QAction("Save run log…", window)
+        self.save_log.triggered.connect(self._save_log)
+        menu.addAction(self.save_log)
         self.save_screenshot = menu.addAction("Save screenshot…")
         self.save_screenshot.setToolTip("save a picture of the window as it is now (PNG)")
         self.save_screenshot.triggered.connect(self._save_screenshot)
@@ -89,6 +93,30 @@ class FileMenu:
         has_map = session is not None and session.map_sink is not None
         self.save_map.setEnabled(has_map)
         self.save_map.setToolTip("save the map as a PNG image" if has_map else NO_MAP_TIP)
+        runlog = session.runlog if session is not None else None
+        self.save_log.setEnabled(runlog is not None)
+        self.save_log.setToolTip(
+            f"save this run's log (one CSV row per tick, and a JSON file of the settings "
+            f"and result); the window keeps its runs' logs in {runlog.path.parent}"
+            if runlog is not None else "this session keeps no log")
+
+    def _save_log(self) -> None:
+        session = self.window.host.session
+        if session is None or session.runlog is None:
+            return
+        name, _ = QFileDialog.getSaveFileName(self.window, "Save the run log",
+                                              session.runlog.path.name,
+                                              "Run log, CSV with a JSON sidecar (*.csv)")
+        if not name:
+            return
+        try:
+            saved = session.save_log(name)
+        except (OSError, ValueError) as exc:
+            QMessageBox.warning(self.window, "Save run log", f"Cannot write {name}: {exc}")
+            return
+        self.window.status.showMessage(
+            f"saved {session.runlog.rows} ticks to {saved} (and {saved.with_suffix('.json').name})",
+            8000)
 
     def _save_map(self) -> None:
         session = self.window.host.session

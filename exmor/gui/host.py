@@ -23,6 +23,7 @@ from exmor.session.experiment import (Experiment, ExperimentError, build_session
                                       default_rules)
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
+from exmor.session.run_folder import KEEP, new_log_path, prune
 from exmor.session.session import Session, State
 from exmor.gui.adapters import (apply_options_live, controller_message, install_forward_rules,
                                 kind_refusal)
@@ -57,9 +58,11 @@ class SessionHost(QObject):
     goal_changed = Signal()
     commanded = Signal()  # start, pause, step or stop was asked: redraw the controls now
 
-    def __init__(self, options_path: Path | None = None, parent: QObject | None = None) -> None:
+    def __init__(self, options_path: Path | None = None, parent: QObject | None = None, *,
+                 runs_dir: Path | None = None) -> None:
         super().__init__(parent)
         self.options_path = options_path
+        self.runs_dir = runs_dir  # each session's log is streamed there (None: no logs)
         self.choices = Choices()
         self._session: Session | None = None
         self._runner: SessionRunner | None = None
@@ -148,6 +151,15 @@ class SessionHost(QObject):
         if exp.level != "goal":
             exp = exp.with_(goal=None)
         self._clock = PacedClock(self.choices.rate) if exp.port is None else None
+        log_problem = None
+        if self.runs_dir is not None:
+            try:
+                self.runs_dir.mkdir(parents=True, exist_ok=True)
+                prune(self.runs_dir, KEEP - 1)
+                exp = exp.with_(log_path=new_log_path(self.runs_dir))
+            except OSError as exc:
+                log_problem = (f"{self.runs_dir}: cannot keep run logs there "
+                               f"({exc.strerror or exc}); this run is not logged")
         try:
             session = build_session(exp, clock=self._clock)
         except ExperimentError as exc:
@@ -160,6 +172,8 @@ class SessionHost(QObject):
         self._runner = SessionRunner(session)
         self.session_changed.emit()
         self.message.emit(f"connected: {session.link.description}")
+        if log_problem:
+            problems.insert(0, log_problem)
         for problem in problems:
             self.error.emit(problem)
         return True

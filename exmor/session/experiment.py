@@ -142,7 +142,12 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     except ExperimentError:
         link.close()
         raise
-    runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
+    try:
+        runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
+    except OSError as exc:
+        link.close()
+        raise ExperimentError(f"{exp.log_path}: cannot write the run log: "
+                              f"{exc.strerror or exc}") from exc
     return Session(link, levels, options=options, profile=profile, max_time=exp.max_time,
                    runlog=runlog, controllers=controllers, map_sink=sink,
                    map_settings=exp.map)

@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from exmor.atomic import write_text_atomically
+from exmor.atomic import write_bytes_atomically, write_text_atomically
 from exmor.session.records import RunResult, TickRecord
 
 SENSORS = range(8)
@@ -44,6 +44,7 @@ class RunLog:
         self.meta_path = self.path.with_suffix(".json")
         self.settings = settings
         self.rows = 0
+        self.result: RunResult | None = None
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = self.path.open("w", newline="", encoding="utf-8")
         self._csv = csv.writer(self._file)
@@ -71,7 +72,25 @@ class RunLog:
     def finish(self, result: RunResult) -> None:
         self._file.flush()
         self._file.close()
+        self.result = result
         self._write_meta(result)
+
+    def save_copy(self, target: str | Path) -> Path:
+        """Copy the log as it is now (every row written so far) to `target` (.csv), with
+        its JSON sidecar; both written atomically. Returns the CSV's path."""
+        target = Path(target)
+        if target.suffix.lower() != ".csv":
+            target = target.with_name(target.name + ".csv")
+        if target.resolve() == self.path.resolve():
+            raise ValueError(f"{target} is the log being written: choose another name")
+        if not self._file.closed:
+            self._file.flush()
+        target.parent.mkdir(parents=True, exist_ok=True)
+        write_bytes_atomically(target, self.path.read_bytes())
+        data = {"log": target.name, "columns": COLUMNS, "settings": self.settings,
+                "result": None if self.result is None else self.result.to_json()}
+        write_text_atomically(target.with_suffix(".json"), json.dumps(data, indent=2) + "\n")
+        return target
 
     def _write_meta(self, result: RunResult | None) -> None:
         data = {"log": self.path.name, "columns": COLUMNS, "settings": self.settings,

@@ -13,6 +13,7 @@ import logging
 import math
 import threading
 import time
+from pathlib import Path
 from collections.abc import Callable, Sequence
 from enum import Enum
 from typing import Any
@@ -287,6 +288,14 @@ class Session:
             self._finish_map()
         if self.runlog is not None:
             self.runlog.finish(self.result)
+
+    def save_log(self, path: str | Path) -> Path:
+        """Copy the run log so far (CSV and JSON sidecar) between two ticks; ValueError
+        when this run keeps no log, OSError when the copy cannot be written."""
+        if self.runlog is None:
+            raise ValueError("this run keeps no log")
+        with self._lock:
+            return self.runlog.save_copy(path)
 
     def save_map(self, path) -> None:
         """Write the map (.png, .pgm + .yaml, .npz) between two ticks; ValueError for other

@@ -1,8 +1,8 @@
 """GUI fixtures: the window on the twin, offscreen, at "as fast as possible".
 
 QT_QPA_PLATFORM is set before anything imports Qt, so the tests run without a display.
-Each test gets its own options file in a temporary folder: nothing is written to the
-user's config folder.
+Each test gets its own options file and runs folder in a temporary folder: nothing is
+written to the user's config or state folders.
 """
 
 from __future__ import annotations
@@ -28,12 +28,24 @@ def options_path(tmp_path: Path) -> Path:
     return tmp_path / "config" / "options.toml"
 
 
+@pytest.fixture(autouse=True)
+def _private_state_folder(tmp_path: Path, monkeypatch) -> None:
+    """The program's own runs folder (`exmor gui`) lands in the test's folder."""
+    monkeypatch.setenv("XDG_STATE_HOME", str(tmp_path / "state"))
+
+
 @pytest.fixture
-def host(qtbot, options_path):
-    """A host on the twin (built-in box), as fast as possible, closed at the end."""
+def runs_dir(tmp_path: Path) -> Path:
+    return tmp_path / "runs"
+
+
+@pytest.fixture
+def host(qtbot, options_path, runs_dir):
+    """A host on the twin (built-in box), as fast as possible, logging every run to
+    `runs_dir`, closed at the end."""
     from exmor.gui.host import SessionHost
 
-    host = SessionHost(options_path)
+    host = SessionHost(options_path, runs_dir=runs_dir)
     host.set_rate(None)
     assert host.connect_twin(None)
     yield host

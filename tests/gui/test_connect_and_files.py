@@ -8,7 +8,7 @@ from PySide6.QtGui import QWheelEvent
 from PySide6.QtWidgets import QApplication
 
 from exmor.gui.connect_dialog import ConnectDialog, LinkChoice, baud_choices
-from tests.gui.conftest import RULES, WORLDS, run_until
+from tests.gui.conftest import RULES, WAIT_MS, WORLDS, run_until
 
 pytestmark = pytest.mark.gui
 
@@ -75,3 +75,51 @@ def test_the_wheel_zooms_about_the_cursor(qtbot, window):
     after = view.start_point(where)
     assert after.x() == pytest.approx(under.x(), abs=0.5)
     assert after.y() == pytest.approx(under.y(), abs=0.5)
+
+
+def test_save_run_log_copies_every_tick_so_far_while_the_robot_runs(qtbot, window, host,
+                                                                     runs_dir, tmp_path,
+                                                                     monkeypatch):
+    from PySide6.QtWidgets import QFileDialog
+
+    run_until(qtbot, host, 40)
+    live = host.session.runlog.path
+    assert live.parent == runs_dir  # every session streams its log to the runs folder
+    window.frame()
+    assert window.file_menu.save_log.isEnabled()
+    target = tmp_path / "mine.csv"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
+    window.file_menu.save_log.trigger()  # while running: taken between two ticks
+    rows = target.read_text().splitlines()
+    assert rows[0].startswith("tick,time,raw0") and len(rows) >= 41
+    ticks = [int(row.split(",")[0]) for row in rows[1:]]
+    assert ticks == list(range(ticks[0], ticks[0] + len(ticks)))  # no row lost or torn
+    assert target.with_suffix(".json").exists()
+    assert "saved" in window.status.currentMessage()
+    host.stop()
+    qtbot.waitUntil(lambda: host.session.result is not None, timeout=WAIT_MS)
+    host.reset()  # a new session: a new log, the old one kept
+    assert host.session.runlog.path != live and live.exists()
+
+
+def test_an_unusable_runs_folder_is_said_and_the_run_goes_on_unlogged(qtbot, tmp_path,
+                                                                      options_path):
+    from exmor.gui.host import SessionHost
+    from exmor.gui.main_window import MainWindow
+
+    blocker = tmp_path / "runs"
+    blocker.write_text("a file where the folder should be")
+    host = SessionHost(options_path, runs_dir=blocker)
+    errors = []
+    host.error.connect(errors.append)
+    window = MainWindow(host)
+    qtbot.addWidget(window)
+    host.set_rate(None)
+    assert host.connect_twin(None)
+    assert any("cannot keep run logs there" in e and str(blocker) in e for e in errors)
+    assert host.session.runlog is None
+    window.frame()
+    assert not window.file_menu.save_log.isEnabled()
+    run_until(qtbot, host, 5)
+    host.stop()
+    window.close()
