@@ -256,14 +256,20 @@ class SessionHost(QObject):
         return self.reset()
 
     def set_mapping(self, method: str | None) -> bool:
-        """Build a grid map with `method` while the run goes (None: no map); a new session."""
+        """Build a grid map with `method` while the run goes (None: no map); a new session.
+        The method becomes the options' [map] method (saved); the rest of the map's
+        settings come from there too."""
         current = self.experiment.map.method if self.experiment.map else None
         if method == current:
             return True
         if self.state() in (State.RUNNING, State.PAUSED, State.STOPPING):
             self.error.emit("stop the run before changing the map")
             return False
-        self._set_experiment(map=MapSettings(method=method) if method else None)
+        if method is not None and method != self.options.map.method:
+            options = self.options
+            self.apply_options(options.replace(map=options.map.replace(method=method)))
+        self._set_experiment(map=MapSettings.from_options(self.options.map)
+                             if method else None)
         return self.reset()
 
     def set_max_time(self, seconds: float | None) -> None:
@@ -400,6 +406,8 @@ class SessionHost(QObject):
         problems: list[str] = []
         old = self.options
         self._set_experiment(options=options)
+        if self.experiment.map is not None and old.map != options.map:
+            self._set_experiment(map=MapSettings.from_options(options.map))
         if save and self.options_path is not None:
             try:
                 save_options(self.options_path, options)
@@ -409,7 +417,7 @@ class SessionHost(QObject):
         if session is not None:
             controllers = [c for c in map(self.controller, RULE_LEVELS) if c is not None]
             problems += apply_options_live(session, options, controllers)
-            later = [t for t in ("robot", "link", "loop", "sensors")
+            later = [t for t in ("robot", "link", "loop", "sensors", "map")
                      if getattr(old, t) != getattr(options, t)]
             if later:
                 self.message.emit(f"{', '.join(later)} settings take effect at the next reset")

@@ -146,6 +146,7 @@ class LevelsPanel(QWidget):
         form.addRow("map", self.mapping)
         form.addRow("time limit", self.time_limit)
         host.session_changed.connect(self.refresh)
+        host.options_changed.connect(self.refresh)  # the [map] method may have changed
         host.rules_changed.connect(lambda level: self.rows[level].refresh()
                                    if level in self.rows else None)
         self.refresh()

@@ -24,12 +24,18 @@ from exmor.gui.host import SessionHost
 from exmor.gui.names_table import NamesEditor
 
 TAB_TITLES = {"motor": "Motor", "goal": "Goal", "robot": "Robot", "link": "Link",
-              "loop": "Control loop", "sensors": "Calibration"}
+              "loop": "Control loop", "sensors": "Calibration", "map": "Map"}
 
 
 def _parse(setting: Setting, text: str) -> Any:
     """The value a field's text stands for, as TOML would read it."""
     text = text.strip()
+    if setting.kind == "sensors":  # "0, 1, 2" (or "0 1 2"): a list of sensor numbers
+        parts = text.replace(",", " ").split()
+        try:
+            return [int(part) for part in parts]
+        except ValueError:
+            return text
     if setting.kind in ("int", "float", "speed"):
         try:
             return int(text)
@@ -52,6 +58,8 @@ def _profile_problem(value: str, options_path: Path | None) -> str | None:
 
 
 def _shown(value: Any) -> str:
+    if isinstance(value, (list, tuple)):
+        return ", ".join(str(v) for v in value)
     if isinstance(value, float) and value.is_integer():
         return f"{value:g}"
     return str(value)

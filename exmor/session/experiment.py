@@ -124,7 +124,7 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     except ValueError as exc:
         raise ExperimentError(str(exc)) from None
     if exp.level == "map" and exp.map is None:
-        exp = exp.with_(map=MapSettings())
+        exp = exp.with_(map=MapSettings.from_options(options.map))
     if exp.map is not None and exp.level == "avoid":
         raise ExperimentError("mapping runs with the levels forward and above, not avoid alone")
     link = _open_link(exp, clock)

@@ -12,6 +12,7 @@ import numpy as np
 from exmor.body import KHEPERA_I
 from exmor.maps import METHODS, MapSink, SensorModel, make_map
 from exmor.maps.scoring import observable_mask, score_map, truth_image
+from exmor.session.options import MapOptions
 
 
 @dataclass(frozen=True)
@@ -34,6 +35,14 @@ class MapSettings:
             raise ValueError(f"map sensors are 0..7, got {list(self.sensors)}")
         if self.out is not None and self.out.suffix.lower() not in (".png", ".pgm", ".npz"):
             raise ValueError(f"--map-out {self.out}: the name must end in .png, .pgm or .npz")
+
+    @classmethod
+    def from_options(cls, options: MapOptions, **overrides: Any) -> MapSettings:
+        """The settings of the options file's [map] table, some replaced (e.g. by flags)."""
+        values: dict[str, Any] = {"method": options.method, "storage": options.storage,
+                                  "cell": options.cell, "sensors": tuple(options.sensors)}
+        values.update({k: v for k, v in overrides.items() if v is not None})
+        return cls(**values)
 
     def make_sink(self, world_extent: tuple[float, float] | None = None) -> MapSink:
         """A map and its sink; a static map without an extent covers the world around the

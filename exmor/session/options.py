@@ -39,7 +39,8 @@ class Setting:
     """One key of a table: its kind, unit and allowed values, for checks, files and docs."""
 
     key: str
-    kind: str  # "int", "float", "choice", "speed" (a named v value or mm/s), "profile"
+    kind: str  # "int", "float", "choice", "speed" (a named v value or mm/s), "profile",
+    # "sensors" (a list of distinct sensor numbers 0..7)
     unit: str
     help: str  # what it is, for file comments
     low: float | None = None
@@ -54,6 +55,8 @@ class Setting:
             return ", ".join(_show(c) for c in self.choices)
         if self.kind == "profile":
             return '"darkness", "daylight" or the path of a profile file'
+        if self.kind == "sensors":
+            return "a list of distinct sensor numbers 0..7, at least one"
         if self.above_low:
             span = f"more than {_number(self.low)}"
             return span + (f", at most {_number(self.high)}" if self.high is not None else "")
@@ -80,6 +83,12 @@ class Setting:
             if isinstance(value, str) and value.strip() and "\0" not in value:
                 return None
             return f"expected {self.allowed()}, got {_show(value)}"
+        if self.kind == "sensors":
+            ok = (isinstance(value, (list, tuple)) and value
+                  and all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 7
+                          for v in value)
+                  and len(set(value)) == len(value))
+            return None if ok else f"expected {self.allowed()}, got {_show(value)}"
         if self.kind == "speed" and isinstance(value, str):
             return None if value else "expected a named speed or a number (mm/s), got \"\""
         whole = self.kind == "int"
@@ -110,6 +119,8 @@ class _Section:
                 problems.append(f"{self.TABLE}.{setting.key}: {reason}")
             elif setting.kind in ("float", "speed") and not isinstance(value, str):
                 object.__setattr__(self, setting.key, float(value))
+            elif setting.kind == "sensors":
+                object.__setattr__(self, setting.key, tuple(value))
         if problems:
             raise OptionsError(problems)
 
@@ -200,8 +211,33 @@ class SensorOptions(_Section):
                         "IR calibration (a relative path starts at this file's folder)"),)
 
 
+MAP_METHODS = ("elfes", "beckerman-oblow", "borenstein-koren", "log-odds")
+"""The map methods (exmor.maps.METHODS; a test keeps the two the same)."""
+
+
+@dataclass(frozen=True)
+class MapOptions(_Section):
+    method: str = "elfes"
+    storage: str = "dynamic"
+    cell: float = 5.0
+    sensors: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
+
+    TABLE = "map"
+    SETTINGS = (
+        Setting("method", "choice", "", "how a grid map is built, when one is built",
+                choices=MAP_METHODS),
+        Setting("storage", "choice", "",
+                "dynamic: grows in tiles as the robot goes; static: one fixed array",
+                choices=("dynamic", "static")),
+        Setting("cell", "float", "mm", "side of a grid cell", 0.5, 100),
+        Setting("sensors", "sensors", "",
+                "the IR sensors that feed the map (0 left 90° ... 5 right 90°, 6 and 7 "
+                "behind)"))
+
+
 SECTIONS: dict[str, type[_Section]] = {cls.TABLE: cls for cls in (
-    MotorOptions, GoalOptions, RobotOptions, LinkOptions, LoopOptions, SensorOptions)}
+    MotorOptions, GoalOptions, RobotOptions, LinkOptions, LoopOptions, SensorOptions,
+    MapOptions)}
 """The tables of the file besides [names], in the order the file is written."""
 
 
@@ -216,6 +252,7 @@ class Options:
     link: LinkOptions = field(default_factory=LinkOptions)
     loop: LoopOptions = field(default_factory=LoopOptions)
     sensors: SensorOptions = field(default_factory=SensorOptions)
+    map: MapOptions = field(default_factory=MapOptions)
 
     def __post_init__(self) -> None:
         if not isinstance(self.names, NamedValues):
@@ -465,7 +502,7 @@ def _show(value: Any, limit: int | None = 60) -> str:
         text = repr(value) if math.isfinite(value) else str(value)
     elif isinstance(value, str):
         text = json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
-    elif isinstance(value, list):
+    elif isinstance(value, (list, tuple)):
         text = "[" + ", ".join(_show(v) for v in value) + "]"
     elif isinstance(value, dict):
         text = "{ " + ", ".join(f"{_key(k)} = {_show(v)}" for k, v in value.items()) + " }"

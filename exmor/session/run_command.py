@@ -47,11 +47,14 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
                    help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g})")
     m = p.add_argument_group("mapping (level 3; runs with any level from forward up)")
     m.add_argument("--map", choices=METHODS, help="build a grid map with this method")
-    m.add_argument("--map-storage", choices=STORAGES, default="dynamic",
-                   help="static (a fixed extent) or dynamic (grows; default)")
-    m.add_argument("--map-sensors", default="0,1,2,3,4,5",
-                   help="the sensors that feed the map (default 0,1,2,3,4,5)")
-    m.add_argument("--cell", type=float, default=5.0, help="cell size in mm (default 5)")
+    m.add_argument("--map-storage", choices=STORAGES,
+                   help="static (a fixed extent) or dynamic (grows); default: the options "
+                   "file's [map], else dynamic")
+    m.add_argument("--map-sensors",
+                   help="the sensors that feed the map, like 0,1,2,3,4,5; default: the "
+                   "options file's [map], else 0..5")
+    m.add_argument("--cell", type=float,
+                   help="cell size in mm; default: the options file's [map], else 5")
     m.add_argument("--map-out", type=Path,
                    help="save the map: .png (a picture), .pgm (+ .yaml for ROS) or .npz")
     p.add_argument("--options", type=Path, help="options file (default: the one in your "
@@ -85,14 +88,17 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     options, options_path = read_options(args.options)
     map_settings = None
     if args.map or args.map_out or level == "map":
+        sensors = None
+        if args.map_sensors is not None:
+            try:
+                sensors = tuple(int(s) for s in args.map_sensors.split(","))
+            except ValueError:
+                raise ExperimentError(f"--map-sensors: expected sensor numbers like 0,1,2, "
+                                      f"got {args.map_sensors!r}") from None
         try:
-            sensors = tuple(int(s) for s in args.map_sensors.split(","))
-        except ValueError:
-            raise ExperimentError(f"--map-sensors: expected sensor numbers like 0,1,2, got "
-                                  f"{args.map_sensors!r}") from None
-        try:
-            map_settings = MapSettings(method=args.map or "elfes", storage=args.map_storage,
-                                       cell=args.cell, sensors=sensors, out=args.map_out)
+            map_settings = MapSettings.from_options(
+                options.map, method=args.map, storage=args.map_storage, cell=args.cell,
+                sensors=sensors, out=args.map_out)
         except ValueError as exc:
             raise ExperimentError(str(exc)) from None
     return Experiment(level=level, world=args.world, port=args.port, seed=args.seed,

@@ -83,7 +83,7 @@ def test_a_forward_speed_must_be_a_named_speed(dialog):
 def test_every_table_of_the_options_file_has_a_tab(dialog):
     titles = [dialog.tabs.tabText(i) for i in range(dialog.tabs.count())]
     assert titles == ["Named values", "Motor", "Goal", "Robot", "Link", "Control loop",
-                      "Calibration"]
+                      "Calibration", "Map"]
     assert dialog.field("sensors.profile").text() == "darkness"
     assert dialog.field("link.baud").value() == 9600
 
@@ -121,3 +121,30 @@ def test_a_calibration_profile_file_is_checked_on_entry(dialog, tmp_path):
     assert not dialog.ok_button.isEnabled()
     field.set_text("daylight")
     assert field.problem.text() == "" and dialog.ok_button.isEnabled()
+
+
+def test_map_settings_are_checked_saved_and_used_by_the_next_map(qtbot, dialog, host,
+                                                                 options_path):
+    sensors = dialog.field("map.sensors")
+    assert sensors.text() == "0, 1, 2, 3, 4, 5"
+    sensors.set_text("0, 9")
+    assert "sensor numbers 0..7" in sensors.problem.text()
+    assert not dialog.ok_button.isEnabled()
+    sensors.set_text("1, 2, 3, 4")
+    dialog.field("map.cell").set_text("200")
+    assert "0.5..100" in dialog.field("map.cell").problem.text()
+    dialog.field("map.cell").set_text("10")
+    dialog.field("map.storage").set_text("static")
+    dialog.field("map.method").set_text("log-odds")
+    assert dialog.apply()
+    saved = load_options(options_path).map
+    assert (saved.method, saved.storage, saved.cell, saved.sensors) == \
+        ("log-odds", "static", 10.0, (1, 2, 3, 4))
+    assert host.experiment.map is None  # settings alone do not switch mapping on
+    assert host.set_mapping("log-odds")
+    sink = host.session.map_sink
+    assert sink.grid_map.cell == 10.0 and tuple(sink.sensors) == (1, 2, 3, 4)
+    assert host.session.map_settings.storage == "static"
+    assert host.set_mapping("elfes")  # the chooser's method becomes the options' method
+    assert load_options(options_path).map.method == "elfes"
+    assert host.session.map_settings.cell == 10.0

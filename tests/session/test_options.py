@@ -197,14 +197,14 @@ UNKNOWN = [
      "are speed_limit, forward_speed"),
     ("[moter]\nspeed_limit = 3\n",
      "opts.toml:1:2: moter: unknown table (did you mean motor?); the tables are names, motor, "
-     "goal, robot, link, loop, sensors"),
+     "goal, robot, link, loop, sensors, map"),
     ("[colours]\n",
      "opts.toml:1:2: colours: unknown table; the tables are names, motor, goal, robot, link, "
-     "loop, sensors"),
+     "loop, sensors, map"),
     ("speed_limit = 3\n",
      "opts.toml:1:1: speed_limit: unknown key at the top level (did you mean "
      "motor.speed_limit?); keys belong in the tables names, motor, goal, robot, link, loop, "
-     "sensors"),
+     "sensors, map"),
     ("motor = 5\n", "opts.toml:1:9: motor: expected a table [motor], got 5"),
     ("[link]\n\"bad key\" = 1\n",
      'opts.toml:2:1: link."bad key": unknown key; the keys of [link] are baud, timeout, '
@@ -405,3 +405,40 @@ def test_any_mix_of_plausible_lines_gives_options_or_an_options_error(lines):
         return
     assert parse_options(dump_options(options)) == options
     assert math.isfinite(options.forward_speed_mm_s())
+
+
+def test_the_map_table_is_read_checked_and_written_back(tmp_path):
+    from exmor.maps import METHODS
+    from exmor.session.options import MAP_METHODS
+
+    assert MAP_METHODS == METHODS
+    options = parse_options("[map]\nmethod = \"log-odds\"\ncell = 2.5\nsensors = [0, 5]\n",
+                            "opts.toml")
+    assert options.map.method == "log-odds" and options.map.sensors == (0, 5)
+    assert parse_options(dump_options(options), "again.toml") == options
+    assert problems("[map]\nsensors = [0, 8]\n") == [
+        "opts.toml:2:11: map.sensors: expected a list of distinct sensor numbers 0..7, at "
+        "least one, got [0, 8]"]
+    assert problems("[map]\nsensors = []\n")[0].startswith("opts.toml:2:11: map.sensors:")
+    assert "did you mean \"elfes\"" in problems("[map]\nmethod = \"elfs\"\n")[0]
+
+
+def test_exmor_run_maps_with_the_options_files_settings_unless_flags_say_otherwise(tmp_path):
+    import json
+    import subprocess
+    import sys
+
+    from tests.conftest import ROOT
+
+    opts = tmp_path / "o.toml"
+    opts.write_text("[map]\nmethod = \"log-odds\"\ncell = 10\n")
+    def run(*flags):
+        out = subprocess.run([sys.executable, "-m", "exmor", "run", "--level", "map",
+                              "--max-time", "3", "--json", "--options", str(opts), *flags],
+                             capture_output=True, text=True, cwd=ROOT, timeout=120)
+        assert out.returncode == 0, out.stderr
+        return json.loads(out.stdout)["map"]
+    from_file = run()
+    assert from_file["method"] == "log-odds" and from_file["cell"] == 10
+    flagged = run("--map", "elfes", "--cell", "5")
+    assert flagged["method"] == "elfes" and flagged["cell"] == 5
