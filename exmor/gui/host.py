@@ -53,6 +53,7 @@ class SessionHost(QObject):
     session_changed = Signal()  # a new session (or none) replaced the old one
     message = Signal(str)  # something the status bar should say
     error = Signal(str)  # something that went wrong, for the status bar and dialogs
+    session_failed = Signal(str)  # no session could be made (a link, a file)
     rules_changed = Signal(str)  # a level's rule file or applied text changed
     options_changed = Signal()
     goal_changed = Signal()
@@ -166,6 +167,7 @@ class SessionHost(QObject):
             self._clock = None
             self.session_changed.emit()
             self.error.emit(str(exc))
+            self.session_failed.emit(str(exc))
             return False
         self._session = session
         problems = self._install_extras(session)

@@ -29,6 +29,7 @@ from exmor.gui.frame_pacer import FRAME_S, FramePacer
 from exmor.gui.goal_panel import GoalPanel
 from exmor.gui.host import SessionHost
 from exmor.gui.levels_panel import LevelsPanel
+from exmor.gui.link_banner import LinkBanner
 from exmor.gui.map_view import MapView
 from exmor.gui.options_dialog import OptionsDialog
 from exmor.gui.resources import examples_dir
@@ -48,7 +49,14 @@ class MainWindow(QMainWindow):
         self.setWindowTitle("ExmoR")
         self.resize(1500, 920)
         self.map_view = MapView()
-        self.setCentralWidget(self.map_view)
+        self.link_banner = LinkBanner()
+        centre = QWidget()
+        column = QVBoxLayout(centre)
+        column.setContentsMargins(0, 0, 0, 0)
+        column.setSpacing(0)
+        column.addWidget(self.link_banner)
+        column.addWidget(self.map_view, 1)
+        self.setCentralWidget(centre)
         self.status = StatusBar()
         self.setStatusBar(self.status)
         self.controls = RunControls(host, self)
@@ -67,6 +75,9 @@ class MainWindow(QMainWindow):
         host.options_changed.connect(self._options_changed)
         host.message.connect(lambda text: self.status.showMessage(text, 6000))
         host.error.connect(self.status.set_error)
+        host.session_failed.connect(self._session_failed)
+        self.link_banner.reconnect_asked.connect(self.reconnect)
+        self.link_banner.connect_asked.connect(self.ask_connect)
         self.map_view.goal_picked.connect(host.set_goal)
         self.pacer = FramePacer()
         self.timer = QTimer(self)
@@ -155,6 +166,8 @@ class MainWindow(QMainWindow):
         session = self.host.session
         self._last_frame = _NEVER
         self._reported_result = None
+        if session is not None:
+            self.link_banner.hide()
         if session is None:
             self.map_view.set_scene(None, None)
             self.status.set_link(None, False)
@@ -221,6 +234,27 @@ class MainWindow(QMainWindow):
             self.status.showMessage(f"run ended: {snap.result.message} "
                                     f"({snap.result.sim_time:.1f} s, "
                                     f"{snap.result.ticks} ticks)", 15000)
+            if snap.result.link_failed:
+                self._link_lost(snap.result)
+
+    # -- a failed link ----------------------------------------------------------------
+
+    def _link_lost(self, result) -> None:
+        session = self.host.session
+        where = session.link.description if session is not None else "the robot"
+        detail = result.message.removeprefix("link failure: ")
+        self.link_banner.show_failure(
+            f"The link to {where} failed after {result.ticks} ticks; the run has ended and "
+            "the motors were stopped where the link still allowed it.",
+            f"{detail} — check the cable and the robot's power, then Reconnect.")
+
+    def _session_failed(self, message: str) -> None:
+        self.link_banner.show_failure("Could not start a session.", message)
+
+    def reconnect(self) -> bool:
+        """Open the same link again (a new session, the robot ready to start)."""
+        self.link_banner.hide()
+        return self.host.reset()
 
     # -- dialogs --------------------------------------------------------------------
 

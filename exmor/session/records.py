@@ -58,6 +58,7 @@ class RunResult:
     goal_error: dict[str, float | None] | None = None
     controllers: dict[str, dict[str, Any]] = field(default_factory=dict)
     message: str = ""  # why the run ended, in plain words
+    link_failed: bool = False  # ended because the link to the robot failed
     extra: dict[str, Any] = field(default_factory=dict)  # later levels add map, exploration
 
     def to_json(self) -> dict[str, Any]:
@@ -67,6 +68,7 @@ class RunResult:
         data: dict[str, Any] = {
             "outcome": self.outcome.value,
             "message": self.message,
+            "link_failed": self.link_failed,
             "sim_time": round(self.sim_time, 4),
             "wall_time": round(self.wall_time, 4),
             "ticks": self.ticks,

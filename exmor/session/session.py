@@ -90,6 +90,7 @@ class Session:
         self._command: MotionCommand = STOP
         self._ambient: tuple[int, ...] = (0,) * 8
         self._stop_request: str | None = None
+        self._link_failed = False
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
         self._t0 = 0.0
         self._wall0 = 0.0
@@ -171,6 +172,7 @@ class Session:
                     return None
                 record = self._tick()
         except KheperaError as exc:
+            self._link_failed = True
             self._end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         except Exception as exc:  # a user's controller or level failed
@@ -349,6 +351,7 @@ class Session:
             goal_error=goal_error,
             controllers=self.controllers,
             message=message,
+            link_failed=self._link_failed,
         )
 
     def close(self) -> None:

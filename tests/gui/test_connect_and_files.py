@@ -123,3 +123,36 @@ def test_an_unusable_runs_folder_is_said_and_the_run_goes_on_unlogged(qtbot, tmp
     run_until(qtbot, host, 5)
     host.stop()
     window.close()
+
+
+def test_a_lost_link_says_so_in_plain_words_and_reconnects(qtbot, window, host):
+    assert window.connect_to(LinkChoice(False, port="ksim://?disconnect=120", baud=9600))
+    host.start()
+    qtbot.waitUntil(lambda: host.session.result is not None, timeout=WAIT_MS)
+    result = host.session.result
+    assert result.link_failed and result.outcome.value == "error"
+    window.frame()
+    banner = window.link_banner
+    assert banner.isVisible()
+    text = banner.text.text()
+    assert "link to twin: ksim://?disconnect=120 failed" in text and "motors" in text
+    assert "Traceback" not in text
+    first = host.session
+    qtbot.mouseClick(banner.reconnect, Qt.MouseButton.LeftButton)
+    assert host.session is not first and host.session.result is None
+    assert not banner.isVisible()
+    run_until(qtbot, host, 5)  # the new link works
+    host.stop()
+
+
+def test_a_port_that_is_not_there_offers_to_try_again(qtbot, window, host, tmp_path):
+    missing = str(tmp_path / "ttyUSB9")
+    assert not window.connect_to(LinkChoice(False, port=missing, baud=9600))
+    banner = window.link_banner
+    assert banner.isVisible()
+    assert "Could not start a session" in banner.text.text() and "ttyUSB9" in banner.text.text()
+    assert host.session is None
+    qtbot.mouseClick(banner.dismiss, Qt.MouseButton.LeftButton)
+    assert not banner.isVisible()
+    assert window.connect_to(LinkChoice(True))  # back on the twin
+    assert not banner.isVisible()
