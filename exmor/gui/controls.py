@@ -45,6 +45,7 @@ class RunControls(QObject):
         self.speed.currentIndexChanged.connect(
             lambda i: host.set_rate(self.speed.itemData(i)))
         self.select_rate(host.choices.rate)
+        host.rate_changed.connect(self.select_rate)  # also when set by a preset or a test
         self.update_state(host.state())
 
     @staticmethod
@@ -74,7 +75,8 @@ class RunControls(QObject):
         """Show (and use) one of the speeds."""
         for i in range(self.speed.count()):
             if self.speed.itemData(i) == rate:
-                self.speed.setCurrentIndex(i)
+                if i != self.speed.currentIndex():
+                    self.speed.setCurrentIndex(i)
                 return
 
     def update_state(self, state: State | None) -> None:

@@ -57,6 +57,7 @@ class SessionHost(QObject):
     rules_changed = Signal(str)  # a level's rule file or applied text changed
     options_changed = Signal()
     goal_changed = Signal()
+    rate_changed = Signal(object)  # the twin's speed (a float, or None: as fast as possible)
     commanded = Signal()  # start, pause, step or stop was asked: redraw the controls now
 
     def __init__(self, options_path: Path | None = None, parent: QObject | None = None, *,
@@ -241,9 +242,12 @@ class SessionHost(QObject):
 
     def set_rate(self, rate: float | None) -> None:
         """The twin's speed, changed live: 1 real time, 2, 10, None as fast as possible."""
+        changed = rate != self.choices.rate
         self.choices.rate = rate
         if self._clock is not None:
             self._clock.rate = rate
+        if changed:
+            self.rate_changed.emit(rate)
 
     # -- levels, controllers, goal --------------------------------------------------
 

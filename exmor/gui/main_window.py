@@ -266,9 +266,13 @@ class MainWindow(QMainWindow):
 
     def ask_connect(self) -> None:
         dialog = ConnectDialog(self.link_choice(), self)
-        if dialog.exec() != ConnectDialog.DialogCode.Accepted:
-            return
-        self.connect_to(dialog.choice())
+        try:
+            if dialog.exec() != ConnectDialog.DialogCode.Accepted:
+                return
+            choice = dialog.choice()
+        finally:
+            dialog.deleteLater()  # a dialog per click must not pile up under the window
+        self.connect_to(choice)
 
     def connect_to(self, choice: LinkChoice) -> bool:
         if choice.twin:
@@ -279,7 +283,11 @@ class MainWindow(QMainWindow):
         return self.host.connect_port(choice.port, choice.baud)
 
     def ask_options(self) -> None:
-        OptionsDialog(self.host, self).exec()
+        dialog = OptionsDialog(self.host, self)
+        try:
+            dialog.exec()
+        finally:
+            dialog.deleteLater()  # a dialog per click must not pile up under the window
 
     def ask_world(self) -> None:
         name, _ = QFileDialog.getOpenFileName(self, "Open a world",

@@ -115,6 +115,13 @@ def test_the_speed_box_changes_the_twin_clock_while_it_runs(qtbot, window, host)
     run_until(qtbot, host, 5)
 
 
+def test_the_speed_box_shows_a_speed_set_without_it(qtbot, window, host):
+    speed = window.controls.speed
+    assert speed.currentData() is None  # the fixture runs as fast as possible
+    host.set_rate(2.0)
+    assert speed.currentData() == 2.0 and host.session.link.clock.rate == 2.0
+
+
 def test_closing_the_window_stops_the_run_and_closes_the_link(qtbot, window, host):
     run_until(qtbot, host, 30)
     session, runner = host.session, host.runner
