@@ -45,8 +45,9 @@ def controller_message(experiment: Experiment, level: str, path: Path) -> str | 
     The core should offer `load_controller_file(path, level, names)` (or
     `controller_kinds()`), so the window can ask without building a session.
     """
-    changes = ({"level": "avoid", "avoid_file": path} if level == "avoid"
-               else {"level": "goal", "goal_file": path, "goal": PROBE_GOAL})
+    changes = {"avoid": {"level": "avoid", "avoid_file": path},
+               "forward": {"level": "forward", "forward_file": path},
+               "goal": {"level": "goal", "goal_file": path, "goal": PROBE_GOAL}}[level]
     try:
         build_session(experiment.with_(world=None, port=PROBE_PORT, **changes))
     except ExperimentError as exc:
@@ -57,25 +58,13 @@ def controller_message(experiment: Experiment, level: str, path: Path) -> str | 
 def kind_refusal(experiment: Experiment, level: str, suffix: str) -> str | None:
     """The core's message when it cannot run controllers of a kind (`.fcl`) for a level,
     None when it can."""
-    if level not in ("avoid", "goal"):
-        return f"the {level} level takes only rule files (.rules) here"
+    if level not in ("avoid", "forward", "goal"):
+        return f"the {level} level has no controller of its own"
     probe = Path(f"<probe>{suffix}")
     message = controller_message(experiment, level, probe)
     if message is None or "not supported" not in message:
         return None  # the core got past the kind (it only missed the probe's file)
     return message.replace(f"{probe}: ", "")
-
-
-def install_forward_rules(session: Session, path: Path, options: Options) -> None:
-    """Give the forward level a rule file (a wall follower), which `Experiment` cannot
-    say yet; RulesError or OSError when the file cannot be used.
-
-    The core should offer `Experiment.forward_file`, as it has `avoid_file`.
-    """
-    for level in session.levels:
-        if isinstance(level, ForwardLevel):
-            level.controller = DecisionTreeController.from_file(path, level="forward",
-                                                                names=options.names)
 
 
 def apply_options_live(session: Session, options: Options,

@@ -25,8 +25,7 @@ from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
 from exmor.session.run_folder import KEEP, new_log_path, prune
 from exmor.session.session import Session, State
-from exmor.gui.adapters import (apply_options_live, controller_message, install_forward_rules,
-                                kind_refusal)
+from exmor.gui.adapters import apply_options_live, controller_message, kind_refusal
 from exmor.gui.runner import SessionRunner, Snapshot
 
 DEFAULT_GOAL = Goal(300.0, -200.0)
@@ -42,7 +41,6 @@ class Choices:
 
     experiment: Experiment = field(default_factory=lambda: Experiment(
         level="forward", max_time=None, goal=DEFAULT_GOAL))
-    forward_file: Path | None = None  # None: the forward level drives straight
     rate: float | None = 1.0  # the twin's speed: 1, 2, 10, None = as fast as possible
     applied: dict[str, tuple[str, str]] = field(default_factory=dict)  # level: (text, source)
 
@@ -182,15 +180,9 @@ class SessionHost(QObject):
         return True
 
     def _install_extras(self, session: Session) -> list[str]:
-        """What build_session cannot do yet: the forward level's rule file, and the texts
-        the user applied in the editor (so a reset keeps them). Returns the problems."""
+        """The texts the user applied in the editor, so that a reset keeps them. Returns
+        the problems."""
         problems = []
-        forward_file = self.choices.forward_file
-        if forward_file is not None:
-            try:
-                install_forward_rules(session, forward_file, self.options)
-            except Exception as exc:  # RulesError, OSError: say so, drive straight
-                problems.append(f"{forward_file}: {exc}")
         for name, (text, source) in self.choices.applied.items():
             controller = self.controller(name)
             if controller is not None:
@@ -304,7 +296,7 @@ class SessionHost(QObject):
         if level == "goal":
             return exp.goal_file or default_rules("goal.rules")
         if level == "forward":
-            return self.choices.forward_file
+            return exp.forward_file
         return None
 
     def set_rules_file(self, level: str, path: Path | None) -> list[Diagnostic] | str:
@@ -349,13 +341,11 @@ class SessionHost(QObject):
         elif level == "goal":
             self._set_experiment(goal_file=path)
         else:
-            self.choices.forward_file = path
+            self._set_experiment(forward_file=path)
 
     def _use_other_controller(self, level: str, path: Path) -> list[Diagnostic] | str:
         """A controller that is not a rule file (a fuzzy controller, .fcl): the core
         decides whether it can run it; it then takes over at the next reset."""
-        if level not in ("avoid", "goal"):
-            return f"{path}: the {level} level takes only rule files (.rules) here"
         message = controller_message(self.experiment, level, path)
         if message is not None:  # refused before the link was even opened
             return message

@@ -2,8 +2,8 @@
 
 A level runs with all the levels below it (docs/behaviours.md). Each movement level has a
 controller: a decision tree from a rule file, or a fuzzy controller from an .fcl file
-once the core runs those; until then the fuzzy choice is shown disabled, with the core's
-own message saying why.
+(the forward level may also have none: it then drives straight). Should the core refuse a
+kind for a level, the choice is shown disabled, with the core's own message saying why.
 """
 
 from __future__ import annotations

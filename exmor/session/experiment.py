@@ -44,6 +44,7 @@ class Experiment:
     seed: int = 0
     ideal: bool = False
     avoid_file: Path | None = None  # None: the shipped avoid rules; or a plugin controller's name
+    forward_file: Path | None = None  # None: the forward level drives straight (e.g. a wall follower)
     goal_file: Path | None = None  # None: the shipped goal rules; or a plugin controller's name
     plugin_levels: tuple[str, ...] = ()  # registered levels stacked on top, in this order
     goal: Goal | None = None
@@ -65,6 +66,7 @@ class Experiment:
             "seed": self.seed,
             "ideal": self.ideal,
             "avoid": str(self.avoid_file or default_rules("avoid.rules")),
+            "forward_controller": str(self.forward_file) if self.forward_file else None,
             "goal_controller": str(self.goal_file or default_rules("goal.rules"))
             if self.level in ("goal", "explore") else None,
             "plugin_levels": list(self.plugin_levels),
@@ -115,6 +117,10 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         raise ExperimentError(str(exc)) from None
     avoid = _controller(exp.avoid_file or default_rules("avoid.rules"), "avoid", options)
     controllers = {"avoid": _describe(avoid)}
+    forward_controller = None
+    if exp.forward_file is not None and exp.level != "avoid":
+        forward_controller = _controller(exp.forward_file, "forward", options)
+        controllers["forward"] = _describe(forward_controller)
     goal_controller = None
     if exp.level == "goal":
         goal_controller = _controller(exp.goal_file or default_rules("goal.rules"), "goal", options)
@@ -136,7 +142,8 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         exp.level, avoid=avoid, forward_speed=forward_speed, goal_controller=goal_controller,
         goal=exp.goal, mapping=sink is not None, map_sink=sink,
         distance_tolerance=options.goal.distance_tolerance,
-        heading_tolerance=options.goal.heading_tolerance)
+        heading_tolerance=options.goal.heading_tolerance,
+        forward_controller=forward_controller)
     try:
         levels += _plugin_levels(exp.plugin_levels, levels)
     except ExperimentError:

@@ -37,6 +37,9 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
                         "given, else forward)")
     p.add_argument("--avoid", type=Path, help="rule file (.rules) or fuzzy controller (.fcl) "
                    "for the avoid level, or the name of a controller a plugin registered")
+    p.add_argument("--forward", type=Path, metavar="FILE",
+                   help="rule file or fuzzy controller (.fcl) for the forward level (e.g. a "
+                   "wall follower); default: drive straight")
     p.add_argument("--goal-controller", type=Path, help="rule file or fuzzy controller (.fcl) for "
                    "the goal level, or a registered controller's name")
     p.add_argument("--add-level", action="append", default=[], metavar="NAME",
@@ -102,7 +105,8 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
         except ValueError as exc:
             raise ExperimentError(str(exc)) from None
     return Experiment(level=level, world=args.world, port=args.port, seed=args.seed,
-                      ideal=args.ideal, avoid_file=args.avoid, goal_file=args.goal_controller,
+                      ideal=args.ideal, avoid_file=args.avoid, forward_file=args.forward,
+                      goal_file=args.goal_controller,
                       goal=goal, plugin_levels=tuple(args.add_level), map=map_settings,
                       max_time=args.max_time, options=options,
                       options_path=options_path, log_path=args.log)

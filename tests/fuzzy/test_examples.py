@@ -8,8 +8,7 @@ import math
 import pytest
 
 from exmor.behaviours.arbitration import Arbiter
-from exmor.behaviours.controllers import DecisionTreeController
-from exmor.behaviours.levels import AvoidLevel, ForwardLevel
+from exmor.behaviours.levels import AvoidLevel
 from exmor.behaviours.percept import Goal
 from exmor.fuzzy import FuzzyController, format_fcl, load_fcl
 from exmor.session.experiment import Experiment, build_session
@@ -79,11 +78,10 @@ def test_the_fuzzy_goal_approach_reaches_the_goal(goal):
 
 def test_the_fuzzy_wall_follower_keeps_a_wall_on_its_left():
     session = build_session(Experiment(level="forward", world=WORLDS / "empty.toml",
-                                       max_time=120, seed=0))
-    follower = FuzzyController.from_file(EXAMPLES / "wall_follow_left.fcl", level="forward")
-    avoid = DecisionTreeController.from_file(ROOT / "examples" / "rules" / "avoid.rules",
-                                             level="avoid")
-    session.arbiter = Arbiter([AvoidLevel(avoid), ForwardLevel(40.0, controller=follower)])
+                                       max_time=120, seed=0,
+                                       forward_file=EXAMPLES / "wall_follow_left.fcl"))
+    forward = next(level for level in session.levels if level.name == "forward")
+    assert isinstance(forward.controller, FuzzyController)
     left_wall_seen: list[bool] = []
     session.listeners.append(lambda record: left_wall_seen.append(record.distances[0] < 60))
     result = run(session)

@@ -201,3 +201,22 @@ def test_the_editor_follows_the_level_chosen(qtbot, window, host):
     editor.edit.setPlainText(editor.text + "// mine\n")
     assert host.set_level("forward")
     assert editor.level == "goal" and editor.modified  # the user's changes stay
+
+
+def test_the_forward_level_takes_a_fuzzy_wall_follower_and_the_editor_shows_it(qtbot, window,
+                                                                             host):
+    row = window.levels.rows["forward"]
+    assert row.kind.model().item(1).isEnabled() and row.fuzzy_refusal is None
+    fcl = ROOT / "examples" / "fuzzy" / "wall_follow_left.fcl"
+    assert host.set_rules_file("forward", fcl) == []
+    controller = host.controller("forward")
+    assert type(controller).__name__ == "FuzzyController"
+    assert host.rules_path("forward") == fcl
+    run_until(qtbot, host, 30)
+    window.frame()
+    assert "wall_follow_left" in row.file.text()
+    host.stop()
+    host.reset()  # the choice survives a reset
+    assert type(host.controller("forward")).__name__ == "FuzzyController"
+    assert host.set_rules_file("forward", None) == []  # Default: straight again
+    assert host.controller("forward") is None

@@ -316,3 +316,31 @@ def test_a_signal_ends_a_run_cleanly_and_the_log_records_it(sig, tmp_path):
     assert ("interrupted" if sig == "SIGINT" else "SIGTERM") in data["message"]
     meta = json.loads(log.with_suffix(".json").read_text())
     assert meta["result"]["outcome"] == "stopped"
+
+
+def test_exmor_run_gives_the_forward_level_a_wall_follower(tmp_path):
+    log = tmp_path / "wall.csv"
+    out = exmor("run", "--world", str(WORLDS / "empty.toml"), "--level", "forward",
+                "--forward", str(RULES / "wall_follow_left.rules"), "--max-time", "60",
+                "--json", "--log", str(log))
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result["controllers"]["forward"]["file"].endswith("wall_follow_left.rules")
+    rows = log.read_text().splitlines()
+    header = rows[0].split(",")
+    levels = [row.split(",")[header.index("level")] for row in rows[1:]]
+    fired = [row.split(",")[header.index("fired")] for row in rows[1:]
+             if row.split(",")[header.index("level")] == "forward"]
+    assert levels.count("forward") > len(levels) / 2 and len(set(fired)) > 1
+    left = [float(row.split(",")[header.index("ir0")]) for row in rows[len(rows) // 2:]]
+    assert sum(d < 80 for d in left) / len(left) > 0.7  # the wall stays on its left
+    assert json.loads(log.with_suffix(".json").read_text())["settings"][
+        "forward_controller"].endswith("wall_follow_left.rules")
+
+
+def test_a_broken_forward_controller_is_refused_before_the_robot_moves(tmp_path):
+    broken = tmp_path / "f.rules"
+    broken.write_text("0: ir0<clse; v=fast, phi=0\n")
+    out = exmor("run", "--level", "forward", "--forward", str(broken), "--max-time", "1")
+    assert out.returncode == 2
+    assert f"{broken}:1:" in out.stderr and "clse" in out.stderr
