@@ -15,7 +15,8 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
-from exmor.gui.map_paint import map_qimage
+from exmor.rules import declared_level, read_rules_text
+from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
 
 if TYPE_CHECKING:
@@ -44,7 +45,9 @@ class FileMenu:
         open_rules.setShortcut(QKeySequence.StandardKey.Open)
         open_rules.triggered.connect(window.editor._ask_open)
         self.rules = self._examples(menu, "Example rules", "rules", "*.rules",
-                                    self._open_rules)
+                                    self.use_example)
+        self.fuzzy = self._examples(menu, "Example fuzzy controllers", "fuzzy", "*.fcl",
+                                    self.use_example)
         save_rules = menu.addAction("Save rules")
         save_rules.setShortcut(QKeySequence.StandardKey.Save)
         save_rules.triggered.connect(window.editor.save)
@@ -76,11 +79,31 @@ class FileMenu:
         sub.setEnabled(bool(files))
         return sub
 
-    def _open_rules(self, path: Path) -> None:
-        editor = self.window.editor
-        if editor._may_discard():
-            editor.open_file(path)
-            self.window.rules_dock.raise_()
+    def use_example(self, path: Path) -> bool:
+        """Put a shipped example to work for the level it names (`level: avoid` in its
+        header; else the editor's level) and show it in the editor. False, with the reason
+        in the status bar, when it cannot be used."""
+        window = self.window
+        editor = window.editor
+        if not editor._may_discard():
+            return False
+        text, problems = read_rules_text(path)
+        if text is None:
+            window.status.set_error("; ".join(d.render() for d in problems))
+            return False
+        level = declared_level(text)
+        if level not in CONTROLLED:
+            level = editor.level
+        outcome = window.host.set_rules_file(level, path)
+        if outcome:
+            message = outcome if isinstance(outcome, str) else \
+                "; ".join(d.render() for d in outcome if d.is_error)
+            window.status.set_error(message)
+            return False
+        editor.show_level(level)
+        window.rules_dock.raise_()
+        window.status.showMessage(f"{path.name} is now the {level} level's controller", 8000)
+        return True
 
     def _save_screenshot(self) -> None:
         name, _ = QFileDialog.getSaveFileName(self.window, "Save a screenshot",

@@ -316,8 +316,9 @@ class RuleEditor(QWidget):
 
     def _ask_open(self) -> None:
         start = str(self.path.parent if self.path else examples_dir() / "rules")
-        name, _ = QFileDialog.getOpenFileName(self, "Open rules", start,
-                                              "Rule files (*.rules);;All files (*)")
+        name, _ = QFileDialog.getOpenFileName(
+            self, "Open rules", start, "Controllers (*.rules *.fcl);;Rule files (*.rules);;"
+            "Fuzzy controllers (*.fcl);;All files (*)")
         if name and self._may_discard():
             self.open_file(Path(name))
 

@@ -19,6 +19,7 @@ from exmor.rules.compiler import CheckResult, compile_rules, load_rules, read_ru
 from exmor.rules.diagnostics import (CODES, ERROR, WARNING, Diagnostic, RulesError,
                                      render_all, render_for_terminal)
 from exmor.rules.formatter import format_program, format_rules
+from exmor.rules.header import declared_level
 from exmor.rules.names import DEFAULT_NAMES, DEFAULT_VALUES, NamedValues
 from exmor.rules.names_file import NamesFileError, dump_names, load_names, parse_names, save_names
 from exmor.rules.parser import parse
@@ -31,7 +32,8 @@ __all__ = [
     "CATEGORIES", "CODES", "DEFAULT_NAMES", "DEFAULT_VALUES", "ERROR", "LEVELS_WITH_GOAL",
     "SILENCE", "VARIABLES", "WARNING", "CheckResult", "Decision", "Diagnostic",
     "MissingInputError", "NamedValues", "NamesFileError", "Program", "ProgramSlot",
-    "RulesError", "available_variables", "compile_rules", "dump_names", "format_program",
+    "RulesError", "available_variables", "compile_rules", "declared_level", "dump_names",
+    "format_program",
     "format_rules", "level_variables", "load_names", "load_rules", "parse", "parse_names",
     "read_rules_text", "render_all", "render_for_terminal", "save_names",
 ]

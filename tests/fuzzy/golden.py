@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
-import re
 from pathlib import Path
 
 from exmor.fuzzy import FuzzyCheckResult, compile_fcl
+from exmor.rules import declared_level as header_level
 from exmor.rules import read_rules_text
 
 HERE = Path(__file__).parent
@@ -16,13 +16,9 @@ INVALID = HERE / "invalid"
 EXAMPLES = ROOT / "examples" / "fuzzy"
 WORLDS = ROOT / "examples" / "worlds"
 
-_LEVEL = re.compile(r"\blevel:\s*(\w+)")
-
-
 def declared_level(path: Path) -> str | None:
     """The level a test or example file names in a comment: `level: avoid`."""
-    found = _LEVEL.search(path.read_bytes().decode("utf-8", errors="replace"))
-    return found.group(1) if found else None
+    return header_level(path.read_bytes().decode("utf-8", errors="replace"))
 
 
 def check_golden(path: Path) -> FuzzyCheckResult:

@@ -57,8 +57,17 @@ def test_the_example_worlds_and_rules_are_in_the_file_menu(qtbot, window, host):
     worlds["l_room.toml"].trigger()
     assert host.session.link.world.name == "L-shaped room"
     rules = {a.text(): a for a in menu.rules.actions()}
-    rules["wall_follow_left.rules"].trigger()
+    rules["wall_follow_left.rules"].trigger()  # "level: forward" in its header
     assert window.editor.path == RULES / "wall_follow_left.rules"
+    assert window.editor.level == "forward"
+    assert host.rules_path("forward") == RULES / "wall_follow_left.rules"
+    assert host.controller("forward") is not None
+    fuzzy = {a.text(): a for a in menu.fuzzy.actions()}
+    assert set(fuzzy) >= {"avoid.fcl", "goal_approach.fcl", "wall_follow_left.fcl"}
+    fuzzy["avoid.fcl"].trigger()
+    assert type(host.controller("avoid")).__name__ == "FuzzyController"
+    assert window.editor.level == "avoid" and window.editor.path.name == "avoid.fcl"
+    assert "avoid.fcl is now the avoid level's controller" in window.status.currentMessage()
 
 
 def test_the_wheel_zooms_about_the_cursor(qtbot, window):
