@@ -3,10 +3,13 @@
 Run on demand: `QT_QPA_PLATFORM=offscreen python benchmarks/bench_gui.py`. Prints figures;
 asserts nothing.
 
-1. Paint time of the map view with a 400 x 400 cell map and a 50,000-point path (median
-   of repeated full repaints, offscreen).
+1. Paint time of the map view with a 400 x 400 cell map and 50,000-point paths: from
+   scratch (after a zoom or pan), when a new map image arrives, and a usual frame.
 2. Ticks per wall second of a run on the twin at its fastest speed, headless against with
-   the window open and drawing (the issue's limit: the window may cost at most 10 %).
+   the window open and drawing (the issue's limit: the window may cost at most 10 %), and
+   the share of the wall time the loop's thread was running: on a shared machine the tick
+   rate swings by a fifth between runs, while the running share shows what the window's
+   GIL takes from the loop.
 """
 
 from __future__ import annotations
@@ -94,19 +97,47 @@ def paint_times(app: QApplication) -> dict[str, float]:
     return {name: statistics.median(values) for name, values in figures.items()}
 
 
-def loop_rate(app: QApplication | None, seconds: float = 300.0, mapping: bool = False) -> float:
-    """Ticks per wall second over `seconds` of simulated time at the fastest speed, with
-    or without a grid map being built."""
+class LoopClock:
+    """A session listener (it runs on the loop's thread) that notes, from the first tick
+    to the last, the wall time and the processor time the loop's thread got. Their ratio
+    says how much of the time the loop could run: what the window takes from it shows
+    there even when other programs on a shared machine slow both runs alike."""
+
+    def __init__(self) -> None:
+        self.first: tuple[float, float] | None = None
+        self.last: tuple[float, float] | None = None
+        self.ticks = 0
+
+    def __call__(self, record) -> None:
+        now = (time.perf_counter(), time.thread_time())
+        if self.first is None:
+            self.first = now
+        self.last = now
+        self.ticks += 1
+
+    def rate(self) -> float:
+        return (self.ticks - 1) / (self.last[0] - self.first[0])
+
+    def running_share(self) -> float:
+        return (self.last[1] - self.first[1]) / (self.last[0] - self.first[0])
+
+
+def loop_rate(app: QApplication | None, seconds: float = 300.0,
+              mapping: bool = False) -> LoopClock:
+    """A run of `seconds` simulated time at the fastest speed, headless (`app` None) or
+    with the window open, with or without a grid map being built."""
     map_settings = MapSettings(method="elfes") if mapping else None
+    clock = LoopClock()
     if app is None:
         session = build_session(Experiment(level="forward", world=WORLD, max_time=seconds,
                                            map=map_settings),
                                 clock=PacedClock(None))
-        t0 = time.perf_counter()
-        result = session.run()
-        wall = time.perf_counter() - t0
+        session.listeners.append(clock)
+        session.run()
         session.close()
-        return result.ticks / wall
+        return clock
+    from PySide6.QtCore import QEventLoop, QTimer
+
     from exmor.gui.host import SessionHost
     from exmor.gui.main_window import MainWindow
 
@@ -119,22 +150,21 @@ def loop_rate(app: QApplication | None, seconds: float = 300.0, mapping: bool = 
     host.set_mapping(map_settings.method if map_settings else None)
     host.set_max_time(seconds)
     host.reset()
+    host.session.listeners.append(clock)
+    settle = QEventLoop()  # as a user would: the window is up and drawn before Start
+    QTimer.singleShot(500, settle.quit)
+    settle.exec()
     # Wait in Qt's own event loop, as the program does: a polling loop here would wake
     # the GUI thread a thousand times a second and cost the control loop the GIL.
-    from PySide6.QtCore import QEventLoop, QTimer
-
     waiting = QEventLoop()
     check = QTimer()
     check.timeout.connect(lambda: host.session.result is not None and waiting.quit())
     check.start(100)
-    t0 = time.perf_counter()
     host.start()
     waiting.exec()
-    wall = time.perf_counter() - t0
     check.stop()
-    ticks = host.session.ticks
     window.close()
-    return ticks / wall
+    return clock
 
 
 def main() -> None:
@@ -142,16 +172,21 @@ def main() -> None:
     print("map view paint (processor time, median), 400 x 400 cells, 50,000-point paths:")
     for name, seconds in paint_times(app).items():
         print(f"  {name:14s} {seconds * 1e3:6.2f} ms")
-    print("loop at the twin's fastest speed, 300 s simulated, median of 5 alternating runs")
+    print("loop at the twin's fastest speed, 300 s simulated, median of 5 alternating runs;")
+    print("'running' = share of the wall time the loop's thread was on a processor")
     for mapping in (False, True):
-        headless, windowed = [], []
+        runs: dict[str, list[LoopClock]] = {"headless": [], "window": []}
         for _ in range(5):
-            headless.append(loop_rate(None, mapping=mapping))
-            windowed.append(loop_rate(app, mapping=mapping))
-        h, w = statistics.median(headless), statistics.median(windowed)
-        what = "forward + Elfes map" if mapping else "forward, no map    "
-        print(f"  {what}: headless {h:.0f} ticks/s, with the window {w:.0f} ticks/s "
-              f"({w / h:.0%} of headless; limit 90 %)")
+            runs["headless"].append(loop_rate(None, mapping=mapping))
+            runs["window"].append(loop_rate(app, mapping=mapping))
+        rate = {k: statistics.median(c.rate() for c in v) for k, v in runs.items()}
+        share = {k: statistics.median(c.running_share() for c in v) for k, v in runs.items()}
+        what = "forward + Elfes map" if mapping else "forward, no map"
+        print(f"  {what}:")
+        print(f"    headless     {rate['headless']:5.0f} ticks/s, running {share['headless']:.0%}")
+        print(f"    with window  {rate['window']:5.0f} ticks/s, running {share['window']:.0%}")
+        print(f"    window/headless: rate {rate['window'] / rate['headless']:.0%}, running "
+              f"{share['window'] / share['headless']:.0%} (limit 90 %)")
 
 
 if __name__ == "__main__":

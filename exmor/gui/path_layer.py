@@ -39,30 +39,38 @@ class _Trace:
 
 def simplify(points: np.ndarray, trace: _Trace, tolerance: float = TOLERANCE_PX) -> None:
     """Feed pixel points (n x 2) to `trace`, appending those that must be kept to
-    `trace.kept` (a streaming Reumann-Witkam simplification)."""
+    `trace.kept` (a streaming Reumann-Witkam simplification). The state lives in locals
+    while the points stream by: this loop is most of a frame's Python work."""
+    kept = trace.kept
+    anchor, direction, pending = trace.anchor, trace.direction, trace.pending
+    ux = uy = 0.0  # the unit vector from the anchor towards `direction`
+    if anchor is not None and direction is not None:
+        norm = math.hypot(direction[0] - anchor[0], direction[1] - anchor[1])
+        ux, uy = (direction[0] - anchor[0]) / norm, (direction[1] - anchor[1]) / norm
     for x, y in points.tolist():
-        if trace.anchor is None:
-            trace.anchor = (x, y)
-            trace.kept.append((x, y))
+        if anchor is None:
+            anchor = (x, y)
+            kept.append(anchor)
             continue
-        if trace.direction is None:
-            ax, ay = trace.anchor
-            if math.hypot(x - ax, y - ay) > tolerance:
-                trace.direction = (x, y)
-            trace.pending = (x, y)
+        ax, ay = anchor
+        if direction is None:
+            norm = math.hypot(x - ax, y - ay)
+            if norm > tolerance:
+                direction = (x, y)
+                ux, uy = (x - ax) / norm, (y - ay) / norm
+            pending = (x, y)
             continue
-        ax, ay = trace.anchor
-        dx, dy = trace.direction[0] - ax, trace.direction[1] - ay
-        off = abs((x - ax) * dy - (y - ay) * dx) / math.hypot(dx, dy)
-        last = trace.pending if trace.pending is not None else trace.anchor
-        behind = (x - last[0]) * dx + (y - last[1]) * dy < 0  # turned back
-        if off > tolerance or behind:
-            corner = trace.pending if trace.pending is not None else (x, y)
-            trace.kept.append(corner)
-            trace.anchor = corner
-            trace.direction = (x, y) if math.hypot(x - corner[0], y - corner[1]) > tolerance \
-                else None
-        trace.pending = (x, y)
+        lx, ly = pending if pending is not None else anchor
+        if abs((x - ax) * uy - (y - ay) * ux) > tolerance or (x - lx) * ux + (y - ly) * uy < 0:
+            corner = pending if pending is not None else (x, y)  # off the line, or turned back
+            kept.append(corner)
+            anchor = corner
+            norm = math.hypot(x - corner[0], y - corner[1])
+            direction = (x, y) if norm > tolerance else None
+            if direction is not None:
+                ux, uy = (x - corner[0]) / norm, (y - corner[1]) / norm
+        pending = (x, y)
+    trace.anchor, trace.direction, trace.pending = anchor, direction, pending
 
 
 class PathLayer:

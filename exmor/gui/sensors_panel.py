@@ -91,6 +91,26 @@ class SensorsPanel(QWidget):
             return
         table = self.names.table("ir")
         near_mm = self.names.get("ir", "near")
+        # Forty cells change at once: tell the view once, not per cell (each cell's own
+        # change signal costs more than the text; the GIL is the control loop's too).
+        model = self.table.model()
+        model.blockSignals(True)
+        try:
+            self._fill(record, table, near_mm)
+        finally:
+            model.blockSignals(False)
+        self.table.viewport().update()
+        level = record.level or "none (stopped)"
+        self._label(self.level_label, f"level: {level}")
+        visited = " → ".join(record.visited)
+        fired = record.fired or "silent"
+        trace = f"   (visited {visited})" if visited else ""
+        self._label(self.fired_label, f"rule: {fired}{trace}")
+        left, right = record.wheels
+        self._label(self.command_label, f"command: v = {record.command.v:.0f} mm/s, phi = "
+                                        f"{record.command.phi:.0f} °/s  (D,{left},{right})")
+
+    def _fill(self, record: TickRecord, table, near_mm: float | None) -> None:
         for row in range(SENSOR_COUNT):
             distance = record.distances[row]
             band = named_band(distance, table)
@@ -98,19 +118,15 @@ class SensorsPanel(QWidget):
             self._set(row, 2, f"{distance:.0f}" if math.isfinite(distance) else "∞")
             item = self._set(row, 3, band, align=Qt.AlignmentFlag.AlignLeft)
             near = near_mm is not None and distance < near_mm
-            item.setForeground(QColor("#c00000") if near else
-                               QColor("#202020") if math.isfinite(distance) else
-                               QColor("#909090"))
+            colour = "#c00000" if near else "#202020" if math.isfinite(distance) else "#909090"
+            if item.foreground().color().name() != colour:
+                item.setForeground(QColor(colour))
             self._set(row, 4, str(record.ambient[row]))
-        level = record.level or "none (stopped)"
-        self.level_label.setText(f"level: {level}")
-        visited = " → ".join(record.visited)
-        fired = record.fired or "silent"
-        trace = f"   (visited {visited})" if visited else ""
-        self.fired_label.setText(f"rule: {fired}{trace}")
-        left, right = record.wheels
-        self.command_label.setText(f"command: v = {record.command.v:.0f} mm/s, phi = "
-                                   f"{record.command.phi:.0f} °/s  (D,{left},{right})")
+
+    @staticmethod
+    def _label(label: QLabel, text: str) -> None:
+        if label.text() != text:
+            label.setText(text)
 
     def cell(self, row: int, col: int) -> str:
         item = self.table.item(row, col)
