@@ -172,11 +172,11 @@ def main() -> None:
     print("map view paint (processor time, median), 400 x 400 cells, 50,000-point paths:")
     for name, seconds in paint_times(app).items():
         print(f"  {name:14s} {seconds * 1e3:6.2f} ms")
-    print("loop at the twin's fastest speed, 300 s simulated, median of 5 alternating runs;")
+    print("loop at the twin's fastest speed, 300 s simulated, median of 7 alternating runs;")
     print("'running' = share of the wall time the loop's thread was on a processor")
     for mapping in (False, True):
         runs: dict[str, list[LoopClock]] = {"headless": [], "window": []}
-        for _ in range(5):
+        for _ in range(7):
             runs["headless"].append(loop_rate(None, mapping=mapping))
             runs["window"].append(loop_rate(app, mapping=mapping))
         rate = {k: statistics.median(c.rate() for c in v) for k, v in runs.items()}

@@ -16,6 +16,8 @@ from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import Controller
 from exmor.behaviours.levels import (LEVEL_ORDER, AvoidLevel, ForwardLevel, GoalLevel, Level,
                                      MapLevel, MapSink, Proposal)
+from exmor.behaviours.explore.following import default_wall_follower
+from exmor.behaviours.explore.level import ExploreLevel, ExploreSettings
 from exmor.behaviours.percept import Goal, Percept
 
 AVOID = "avoid"
@@ -83,14 +85,16 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
                 goal_controller: Controller | None = None, goal: Goal | None = None,
                 map_sink: MapSink | None = None, mapping: bool = False,
                 distance_tolerance: float = 10.0, heading_tolerance: float = 5.0,
-                forward_controller: Controller | None = None) -> list[Level]:
+                forward_controller: Controller | None = None,
+                wall_follower: Controller | None = None,
+                explore_settings: ExploreSettings | None = None) -> list[Level]:
     """The levels that choosing `top` runs, bottom first: a level always comes with all
     the levels below it ("every upper level uses the data and functionality of the lower
-    levels"). The map level joins the forward and goal levels only when `mapping` is on."""
+    levels"). The map level joins the forward and goal levels only when `mapping` is on; the
+    exploration always maps. It steers the goal level (whose `goal` it sets) and drives
+    `wall_follower` (default: the shipped left-hand wall follower) along walls."""
     if top not in LEVEL_ORDER:
         raise ValueError(f"unknown level {top!r}; the levels are {', '.join(LEVEL_ORDER)}")
-    if top == "explore":
-        raise ValueError("the explore level arrives with the exploration issue")
     stack: list[Level] = [AvoidLevel(avoid)]
     if top == "avoid":
         return stack
@@ -99,14 +103,21 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
         if mapping:  # mapping runs with any level from 2 up
             stack.append(MapLevel(map_sink))
         return stack
-    if top == "map" or mapping:
+    if top in ("map", "explore") or mapping:
         stack.append(MapLevel(map_sink))
     if top == "map":
         return stack
+    if top == "explore" and goal is None:
+        goal = Goal(0.0, 0.0)  # the exploration sets the goal level's goal as it goes
     if goal_controller is None or goal is None:
         missing = " and ".join(n for n, v in (("a goal controller", goal_controller),
                                                ("a goal", goal)) if v is None)
         raise ValueError(f"the goal level needs {missing}")
-    stack.append(GoalLevel(goal_controller, goal, distance_tolerance=distance_tolerance,
-                           heading_tolerance=heading_tolerance))
+    goal_level = GoalLevel(goal_controller, goal, distance_tolerance=distance_tolerance,
+                           heading_tolerance=heading_tolerance)
+    stack.append(goal_level)
+    if top == "explore":
+        stack.append(ExploreLevel(goal_level, wall_follower or default_wall_follower(),
+                                  forward_speed=forward_speed,
+                                  settings=explore_settings or ExploreSettings()))
     return stack

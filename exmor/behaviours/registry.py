@@ -16,6 +16,7 @@ from __future__ import annotations
 from importlib.metadata import EntryPoint, entry_points
 
 from exmor.behaviours.controllers import DecisionTreeController
+from exmor.behaviours.explore.following import FollowWallLevel
 from exmor.behaviours.levels import AvoidLevel, ForwardLevel, GoalLevel, MapLevel
 
 ENTRY_POINT_LEVELS = "exmor.levels"
@@ -23,6 +24,7 @@ ENTRY_POINT_CONTROLLERS = "exmor.controllers"
 
 BUILTIN_LEVELS: dict[str, type] = {
     "avoid": AvoidLevel, "forward": ForwardLevel, "map": MapLevel, "goal": GoalLevel,
+    "follow-wall": FollowWallLevel,  # wall following on its own: once round, then stop
 }
 BUILTIN_CONTROLLERS: dict[str, type] = {"rules": DecisionTreeController}
 

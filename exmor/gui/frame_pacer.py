@@ -28,6 +28,10 @@ SLOWEST_FRAME_S = 0.25
 FREE_RUN_BUDGET = 0.04
 """The share of wall time the window may spend drawing while the loop runs free."""
 
+FREE_RUN_MAP_S = 1.0
+"""While the loop runs free, the map's picture is taken once a second (taking it is the
+loop thread's work, and drawing a new one is the dearest frame)."""
+
 TEXT_INTERVAL_S = 0.1
 """Tables and labels are refreshed at most ten times a second."""
 
@@ -55,6 +59,10 @@ class FramePacer:
         if not free_running:
             return self.frame_s
         return min(max(self.free_run_frame_s, self.cost_s / self.budget), self.slowest_s)
+
+    def map_interval(self, free_running: bool, paced_s: float) -> float:
+        """Seconds between two pictures of the map (`paced_s` while the loop is paced)."""
+        return max(paced_s, FREE_RUN_MAP_S) if free_running else paced_s
 
     def text_due(self, now: float, *, force: bool = False) -> bool:
         """Whether the text panels should be refreshed at `now` (seconds, any origin)."""

@@ -21,7 +21,8 @@ from exmor.session.session import State
 from exmor.gui.host import SessionHost
 from exmor.gui.resources import examples_dir
 
-EXPLORE_TIP = "arrives with the exploration level"
+EXPLORE_TIP = ("explore the whole closed environment by virtual sectors (the paper's "
+               "level 5): follow the outer wall, then visit every sector")
 LEVEL_TIPS = {
     "avoid": "avoid obstacles only: the robot stands still when nothing is near",
     "forward": "drive ahead, avoiding obstacles",
@@ -117,8 +118,6 @@ class LevelsPanel(QWidget):
         for i, name in enumerate(LEVEL_ORDER):
             self.level.addItem(name, name)
             self.level.setItemData(i, LEVEL_TIPS.get(name, ""), Qt.ItemDataRole.ToolTipRole)
-        explore = self.level.findData("explore")
-        self.level.model().item(explore).setEnabled(False)
         self.level.activated.connect(self._level_chosen)
         self.rows = {level: ControllerRow(host, level) for level in CONTROLLED}
         self.mapping = QComboBox()

@@ -20,12 +20,14 @@ from PySide6.QtWidgets import (QDockWidget, QFileDialog, QGroupBox, QMainWindow,
 
 from exmor.body import Body
 from exmor.session.session import State
+from exmor.gui import switch_interval
 from exmor.gui.gc_guard import MainThreadCollector
 from exmor.gui.adapters import start_pose
 from exmor.gui.connect_dialog import ConnectDialog, LinkChoice
 from exmor.gui.controls import RunControls
 from exmor.gui.file_menu import build_file_menu
 from exmor.gui.frame_pacer import FRAME_S, FramePacer
+from exmor.gui.runner import MAP_IMAGE_EVERY_S
 from exmor.gui.goal_panel import GoalPanel
 from exmor.gui.host import SessionHost
 from exmor.gui.levels_panel import LevelsPanel
@@ -45,6 +47,8 @@ class MainWindow(QMainWindow):
     def __init__(self, host: SessionHost, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self._collector = MainThreadCollector(self)  # no GC on the loop's thread
+        switch_interval.acquire()  # the GUI thread breaks into the loop less often
+        self._switch_released = False
         self.host = host
         self.setWindowTitle("ExmoR")
         self.resize(1500, 920)
@@ -214,7 +218,10 @@ class MainWindow(QMainWindow):
             self._draw(snap, force_text=snap is None or snap.state is not State.RUNNING)
             self._last_frame = key
         self.pacer.record(painted + time.thread_time() - started)
-        self.timer.setInterval(round(self.pacer.interval(host.free_running) * 1000))
+        free = host.free_running
+        self.timer.setInterval(round(self.pacer.interval(free) * 1000))
+        if host.runner is not None:
+            host.runner.map_every_s = self.pacer.map_interval(free, MAP_IMAGE_EVERY_S)
 
     def _draw(self, snap, *, force_text: bool) -> None:
         session = self.host.session
@@ -315,6 +322,9 @@ class MainWindow(QMainWindow):
         self.timer.stop()
         self.host.close()
         self._collector.release()
+        if not self._switch_released:
+            self._switch_released = True
+            switch_interval.release()
         event.accept()
         super().closeEvent(event)
 

@@ -92,6 +92,7 @@ class SessionRunner:
         self._thread: threading.Thread | None = None
         self._data_lock = threading.Lock()
         self._latest = _Latest()
+        self.map_every_s = MAP_IMAGE_EVERY_S  # the window lengthens it while the loop runs free
         session.listeners.append(self._on_tick)
 
     # -- commands (GUI thread) ------------------------------------------------------
@@ -284,7 +285,7 @@ class SessionRunner:
         take_map = False
         with self._data_lock:
             latest = self._latest
-            if wall - latest.map_taken >= MAP_IMAGE_EVERY_S:
+            if wall - latest.map_taken >= self.map_every_s:
                 take_map = True
                 latest.map_taken = wall
         if take_map:

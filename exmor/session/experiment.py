@@ -16,6 +16,7 @@ from exmor.fuzzy.integration import controller_from_file
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.registry import ENTRY_POINT_CONTROLLERS
 from exmor.behaviours.arbitration import build_stack
+from exmor.behaviours.explore.level import ExploreSettings
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
 from exmor.session.link import Link, open_target, open_twin
@@ -32,7 +33,8 @@ class ExperimentError(ValueError):
 
 
 def default_rules(name: str) -> Path:
-    """A rule file shipped with the program (`avoid.rules`, `goal.rules`)."""
+    """A rule file shipped with the program (`avoid.rules`, `goal.rules`,
+    `wall_follow_left.rules`)."""
     return Path(str(resources.files("exmor") / "data" / "rules" / name))
 
 
@@ -104,8 +106,6 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     """Open the link and stack the levels; ExperimentError for anything the user set wrong."""
     if exp.level not in LEVEL_ORDER:
         raise ExperimentError(f"unknown level {exp.level!r}; levels are {', '.join(LEVEL_ORDER)}")
-    if exp.level == "explore":
-        raise ExperimentError("the explore level is not available yet")
     if exp.level == "goal" and exp.goal is None:
         raise ExperimentError("the goal level needs a goal: --goal X,Y[,HEADING]")
     if exp.world is not None and exp.port is not None:
@@ -118,18 +118,21 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     avoid = _controller(exp.avoid_file or default_rules("avoid.rules"), "avoid", options)
     controllers = {"avoid": _describe(avoid)}
     forward_controller = None
-    if exp.forward_file is not None and exp.level != "avoid":
-        forward_controller = _controller(exp.forward_file, "forward", options)
+    forward_file = exp.forward_file
+    if exp.level == "explore" and forward_file is None:  # exploring follows walls
+        forward_file = default_rules("wall_follow_left.rules")
+    if forward_file is not None and exp.level != "avoid":
+        forward_controller = _controller(forward_file, "forward", options)
         controllers["forward"] = _describe(forward_controller)
     goal_controller = None
-    if exp.level == "goal":
+    if exp.level in ("goal", "explore"):
         goal_controller = _controller(exp.goal_file or default_rules("goal.rules"), "goal", options)
         controllers["goal"] = _describe(goal_controller)
     try:
         forward_speed = options.forward_speed_mm_s()
     except ValueError as exc:
         raise ExperimentError(str(exc)) from None
-    if exp.level == "map" and exp.map is None:
+    if exp.level in ("map", "explore") and exp.map is None:
         exp = exp.with_(map=MapSettings.from_options(options.map))
     if exp.map is not None and exp.level == "avoid":
         raise ExperimentError("mapping runs with the levels forward and above, not avoid alone")
@@ -143,7 +146,9 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         goal=exp.goal, mapping=sink is not None, map_sink=sink,
         distance_tolerance=options.goal.distance_tolerance,
         heading_tolerance=options.goal.heading_tolerance,
-        forward_controller=forward_controller)
+        forward_controller=forward_controller, wall_follower=forward_controller,
+        explore_settings=ExploreSettings(sector=options.explore.sector,
+                                         time_limit=options.explore.time_limit))
     try:
         levels += _plugin_levels(exp.plugin_levels, levels)
     except ExperimentError:

@@ -86,3 +86,65 @@ def map_report(settings: MapSettings, sink: MapSink, *, world=None,
     scores = score_map(image.prob, truth, observable, grid.known_mask())
     report["scores"] = scores.to_json()
     return report
+
+
+FOUND_SHARE = 0.5
+"""An obstacle counts as found when the map marks this share of its outline occupied..."""
+
+FOUND_TOLERANCE_MM = 20.0
+"""...within this distance: about what the IR sensors get wrong (a dark surface reads
+farther than it is, so its walls land inside it)."""
+
+
+def exploration_coverage(sink: MapSink, world, start_world_pose: tuple[float, float, float],
+                         ) -> dict[str, Any]:
+    """How much of the arena an exploration saw, against the twin's truth.
+
+    `coverage`: the share of the reachable free area (the free cells connected to the
+    start, on a raster of the map's cell size over the arena) that the map knows.
+    `obstacles`: per obstacle the share of its outline the map marks occupied (within
+    `FOUND_TOLERANCE_MM`), and how many reach `FOUND_SHARE`.
+    """
+    from scipy import ndimage
+
+    from exmor.geometry import Scene
+
+    grid = sink.grid_map
+    image = grid.probability_image()
+    known = np.asarray(grid.known_mask(), dtype=bool)
+    occupied_map = (np.nan_to_num(image.prob, nan=0.5) > 0.5) & known
+    cell = image.cell
+    nx, ny = max(1, int(math.ceil(world.width / cell))), max(1, int(math.ceil(world.height / cell)))
+    wx, wy = np.meshgrid((np.arange(nx) + 0.5) * cell, (np.arange(ny) + 0.5) * cell)
+    x0, y0, h0 = start_world_pose
+    c, s = math.cos(h0), math.sin(h0)
+    mx = c * (wx - x0) + s * (wy - y0)  # world -> start (map) frame
+    my = -s * (wx - x0) + c * (wy - y0)
+    col = np.floor((mx - image.x0) / cell).astype(int)
+    row = np.floor((my - image.y0) / cell).astype(int)
+    inside = (col >= 0) & (row >= 0) & (col < known.shape[1]) & (row < known.shape[0])
+
+    def lookup(mask: np.ndarray) -> np.ndarray:
+        out = np.zeros(wx.shape, dtype=bool)
+        out[inside] = mask[row[inside], col[inside]]
+        return out
+
+    seen = lookup(known)
+    solid = world.occupied(wx, wy)
+    labels, _ = ndimage.label(~solid)
+    si = min(max(int(y0 // cell), 0), ny - 1), min(max(int(x0 // cell), 0), nx - 1)
+    reachable = labels == labels[si] if labels[si] else np.zeros_like(solid)
+    total = int(reachable.sum())
+    coverage = round(float((seen & reachable).sum()) / total, 4) if total else None
+
+    marked = ndimage.binary_dilation(lookup(occupied_map),
+                                     iterations=max(1, math.ceil(FOUND_TOLERANCE_MM / cell)))
+    shares = []
+    for obstacle in world.obstacles:
+        own = Scene([obstacle.primitive()]).occupied(wx, wy)
+        outline = own & ndimage.binary_dilation(reachable, iterations=1)
+        n = int(outline.sum())
+        shares.append(round(float((outline & marked).sum()) / n, 3) if n else None)
+    found = sum(1 for share in shares if share is not None and share >= FOUND_SHARE)
+    return {"coverage": coverage,
+            "obstacles": {"total": len(shares), "found": found, "outline_marked": shares}}

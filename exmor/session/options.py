@@ -235,9 +235,23 @@ class MapOptions(_Section):
                 "behind)"))
 
 
+@dataclass(frozen=True)
+class ExploreOptions(_Section):
+    sector: float = 80.0
+    time_limit: float = 1200.0
+
+    TABLE = "explore"
+    SETTINGS = (
+        Setting("sector", "float", "mm",
+                "side of a virtual sector: smaller sectors, more to visit, a finer map",
+                30, 500),
+        Setting("time_limit", "float", "s",
+                "the exploration gives up after this long (on the run's clock)", 10, 36000))
+
+
 SECTIONS: dict[str, type[_Section]] = {cls.TABLE: cls for cls in (
     MotorOptions, GoalOptions, RobotOptions, LinkOptions, LoopOptions, SensorOptions,
-    MapOptions)}
+    MapOptions, ExploreOptions)}
 """The tables of the file besides [names], in the order the file is written."""
 
 
@@ -253,6 +267,7 @@ class Options:
     loop: LoopOptions = field(default_factory=LoopOptions)
     sensors: SensorOptions = field(default_factory=SensorOptions)
     map: MapOptions = field(default_factory=MapOptions)
+    explore: ExploreOptions = field(default_factory=ExploreOptions)
 
     def __post_init__(self) -> None:
         if not isinstance(self.names, NamedValues):

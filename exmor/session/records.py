@@ -15,6 +15,7 @@ class Outcome(str, Enum):
     GOAL_REACHED = "goal_reached"
     TIME_LIMIT = "time_limit"
     EXPLORED = "explored"
+    LOOP_CLOSED = "loop_closed"  # a wall-following level went once round
     STOPPED = "stopped"
     ERROR = "error"
 

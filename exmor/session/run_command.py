@@ -46,8 +46,9 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="a level a plugin registered, stacked on top (may be repeated)")
     p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "
                    "the heading at the goal in degrees counter-clockwise")
-    p.add_argument("--max-time", type=float, default=DEFAULT_MAX_TIME,
-                   help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g})")
+    p.add_argument("--max-time", type=float,
+                   help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g}; the "
+                   "explore level: none, it gives up after the options' explore.time_limit)")
     m = p.add_argument_group("mapping (level 3; runs with any level from forward up)")
     m.add_argument("--map", choices=METHODS, help="build a grid map with this method")
     m.add_argument("--map-storage", choices=STORAGES,
@@ -108,7 +109,8 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
                       ideal=args.ideal, avoid_file=args.avoid, forward_file=args.forward,
                       goal_file=args.goal_controller,
                       goal=goal, plugin_levels=tuple(args.add_level), map=map_settings,
-                      max_time=args.max_time, options=options,
+                      max_time=args.max_time if args.max_time is not None else
+                      (None if level == "explore" else DEFAULT_MAX_TIME), options=options,
                       options_path=options_path, log_path=args.log)
 
 

@@ -81,6 +81,12 @@ class Session:
         self.map_settings = map_settings  # exmor.session.mapping.MapSettings
         self.true_path: list[tuple[float, float]] = []  # twin only, start frame, thinned
         self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
+        # A level that steers the goal level (exploration) makes its arrivals waypoints;
+        # a level with a `finished` message ends the run (exploration, wall following).
+        self._goal_ends_run = self.goal_level is not None and not any(
+            getattr(lv, "steers_goal", False) for lv in self.levels)
+        self._finishers = [lv for lv in self.levels if hasattr(lv, "finished")]
+        self.explore_level = next((lv for lv in self.levels if lv.name == "explore"), None)
         self.odometry = Odometry(options.robot.wheel_base)
         self.state = State.IDLE
         self.listeners: list[TickListener] = []
@@ -193,7 +199,7 @@ class Session:
         now = self.clock.now() - self._t0
         percept = Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
                           self._command, self.goal)
-        arrived = self.goal_level is not None and self.goal_level.arrived(percept)
+        arrived = self._goal_ends_run and self.goal_level.arrived(percept)
         if arrived:
             decision = TickResult(STOP, "goal", "arrived", (), {})
         else:
@@ -210,8 +216,11 @@ class Session:
         self.last = record
         if self.runlog is not None:
             self.runlog.write(record)
+        finished = next((lv for lv in self._finishers if lv.finished is not None), None)
         if arrived:
             self._end(Outcome.GOAL_REACHED, "the goal was reached")
+        elif finished is not None:
+            self._end(Outcome(finished.finish_outcome), finished.finished)
         elif self.max_time is not None and now >= self.max_time:
             self._end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
         return record
@@ -288,8 +297,38 @@ class Session:
         self.result = self._result(outcome, message)
         if self.map_sink is not None:
             self._finish_map()
+        self._finish_levels()
         if self.runlog is not None:
             self.runlog.finish(self.result)
+
+    def _finish_levels(self) -> None:
+        """The reports of the levels that make one (the exploration's, with its coverage
+        of the reachable free area and the map's scores on the twin)."""
+        for level in self._finishers:
+            key = getattr(level, "report_key", None)
+            if key is None or not hasattr(level, "report"):
+                continue
+            try:
+                report = level.report()
+                if level is self.explore_level:
+                    report.update(self._exploration_extras())
+            except Exception:  # a report must never lose the run's result
+                log.exception("the %s level's report failed", level.name)
+                continue
+            self.result.extra[key] = report
+
+    def _exploration_extras(self) -> dict:
+        from exmor.session.mapping import exploration_coverage
+
+        extras: dict = {"coverage": None, "obstacles": None, "map_scores": None}
+        map_report = self.result.extra.get("map")
+        if map_report:
+            extras["map_scores"] = map_report.get("scores")
+        if self.map_sink is not None and self.link.world is not None \
+                and self._start_true is not None:
+            extras.update(exploration_coverage(self.map_sink, self.link.world,
+                                               self._start_true))
+        return extras
 
     def save_log(self, path: str | Path) -> Path:
         """Copy the run log so far (CSV and JSON sidecar) between two ticks; ValueError

@@ -158,9 +158,11 @@ def test_the_goal_level_needs_a_goal_and_a_controller():
         build_stack("goal", avoid=silent(), forward_speed=1.0, goal_controller=silent())
 
 
-def test_explore_is_not_there_yet_and_unknown_levels_are_named():
-    with pytest.raises(ValueError, match="the explore level arrives with the exploration"):
-        build_stack("explore", avoid=silent(), forward_speed=1.0)
+def test_explore_stacks_every_level_below_it_and_unknown_levels_are_named():
+    stack = build_stack("explore", avoid=silent(), forward_speed=40.0,
+                        goal_controller=silent(), map_sink=RecordingSink())
+    assert [level.name for level in stack] == ["avoid", "forward", "map", "goal", "explore"]
+    assert stack[-1].goal_level is stack[3]  # the exploration steers the goal level
     with pytest.raises(ValueError, match="unknown level 'fly'; the levels are avoid, forward"):
         build_stack("fly", avoid=silent(), forward_speed=1.0)
 

@@ -61,8 +61,11 @@ WANDER = """
 
 
 def test_the_built_ins_are_there():
+    from exmor.behaviours.explore.following import FollowWallLevel
+
     assert available_levels() == {"avoid": AvoidLevel, "forward": ForwardLevel,
-                                  "map": MapLevel, "goal": GoalLevel}
+                                  "map": MapLevel, "goal": GoalLevel,
+                                  "follow-wall": FollowWallLevel}
     assert available_controllers() == {"rules": DecisionTreeController}
     assert load_level("goal") is GoalLevel and load_controller("rules") is DecisionTreeController
 
@@ -78,7 +81,8 @@ def test_a_registered_level_and_controller_are_found_and_loaded(install):
     assert wander.__name__ == "WanderLevel"
     assert wander().propose(percept()).fired == "wander"
     assert available_levels()["wander"] is wander
-    assert set(available_levels()) == {"avoid", "forward", "map", "goal", "wander"}
+    assert set(available_levels()) == {"avoid", "forward", "map", "goal", "follow-wall",
+                                       "wander"}
     assert load_controller("steady")().decide({}) is None
     assert "steady" in available_controllers()
     assert registered_names(ENTRY_POINT_LEVELS) == ("wander",)
@@ -88,8 +92,8 @@ def test_an_unknown_name_lists_what_exists(install):
     install(f"[{ENTRY_POINT_LEVELS}]\nwander = {{module}}:WanderLevel\n", WANDER)
     with pytest.raises(ValueError) as info:
         load_level("fly")
-    assert str(info.value) == ("there is no level 'fly'; the levels are avoid, forward, "
-                               "goal, map, wander")
+    assert str(info.value) == ("there is no level 'fly'; the levels are avoid, follow-wall, "
+                               "forward, goal, map, wander")
     with pytest.raises(ValueError, match="there is no controller 'fuzzy'; the controllers "
                                          "are rules"):
         load_controller("fuzzy")

@@ -103,3 +103,26 @@ def test_a_usual_frame_repaints_only_around_the_robot(qtbot, window, host):
     where = view.widget_point(pose.x + 30, pose.y).toPoint()
     colour = image.pixelColor(where)
     assert colour.green() > colour.red()  # the green true pose is drawn there
+
+
+def test_an_open_window_lengthens_the_gil_switch_interval_and_closing_restores_it(qtbot,
+                                                                                   host):
+    import sys
+
+    from exmor.gui.main_window import MainWindow
+    from exmor.gui.switch_interval import WINDOW_SWITCH_INTERVAL_S
+
+    before = sys.getswitchinterval()
+    first, second = MainWindow(host), MainWindow(host)
+    assert sys.getswitchinterval() == pytest.approx(WINDOW_SWITCH_INTERVAL_S)
+    first.close()
+    first.close()  # closing twice releases once
+    assert sys.getswitchinterval() == pytest.approx(WINDOW_SWITCH_INTERVAL_S)
+    second.close()
+    assert sys.getswitchinterval() == pytest.approx(before)
+
+
+def test_a_free_running_loop_pictures_its_map_once_a_second():
+    pacer = FramePacer()
+    assert pacer.map_interval(False, 0.25) == 0.25
+    assert pacer.map_interval(True, 0.25) == 1.0

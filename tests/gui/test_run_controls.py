@@ -152,11 +152,14 @@ def test_the_level_cannot_change_while_a_run_goes(qtbot, window, host):
     assert [lv.name for lv in host.session.levels] == ["avoid"]
 
 
-def test_explore_is_shown_but_disabled_with_a_reason(window):
+def test_every_level_can_be_chosen_and_explore_runs_with_all_below_it(qtbot, window, host):
     combo = window.levels.level
-    index = combo.findData("explore")
     assert [combo.itemData(i) for i in range(combo.count())] == [
         "avoid", "forward", "map", "goal", "explore"]
-    assert not combo.model().item(index).isEnabled()
-    tip = combo.itemData(index, Qt.ItemDataRole.ToolTipRole)
-    assert tip == "arrives with the exploration level"
+    assert all(combo.model().item(i).isEnabled() for i in range(combo.count()))
+    assert host.set_level("explore")
+    assert [lv.name for lv in host.session.levels] == ["avoid", "forward", "map", "goal",
+                                                      "explore"]
+    assert host.session.map_sink is not None  # exploring always maps
+    run_until(qtbot, host, 20)
+    host.stop()

@@ -197,14 +197,14 @@ UNKNOWN = [
      "are speed_limit, forward_speed"),
     ("[moter]\nspeed_limit = 3\n",
      "opts.toml:1:2: moter: unknown table (did you mean motor?); the tables are names, motor, "
-     "goal, robot, link, loop, sensors, map"),
+     "goal, robot, link, loop, sensors, map, explore"),
     ("[colours]\n",
      "opts.toml:1:2: colours: unknown table; the tables are names, motor, goal, robot, link, "
-     "loop, sensors, map"),
+     "loop, sensors, map, explore"),
     ("speed_limit = 3\n",
      "opts.toml:1:1: speed_limit: unknown key at the top level (did you mean "
      "motor.speed_limit?); keys belong in the tables names, motor, goal, robot, link, loop, "
-     "sensors, map"),
+     "sensors, map, explore"),
     ("motor = 5\n", "opts.toml:1:9: motor: expected a table [motor], got 5"),
     ("[link]\n\"bad key\" = 1\n",
      'opts.toml:2:1: link."bad key": unknown key; the keys of [link] are baud, timeout, '

@@ -148,8 +148,6 @@ def test_bad_settings_are_clear_errors(tmp_path):
     assert str(err.value).startswith(f"{bad}:1:10: error: unknown named value `farr`")
     with pytest.raises(ExperimentError, match="needs a goal"):
         build_session(Experiment(level="goal"))
-    with pytest.raises(ExperimentError, match="not available yet"):
-        build_session(Experiment(level="explore"))
 
 
 def test_the_log_has_a_row_per_tick_and_its_settings(tmp_path):
@@ -200,6 +198,8 @@ def test_the_shipped_default_rules_are_the_examples():
 
     assert default_rules("avoid.rules").read_text() == (RULES / "avoid.rules").read_text()
     assert default_rules("goal.rules").read_text() == (RULES / "goal_smooth.rules").read_text()
+    assert default_rules("wall_follow_left.rules").read_text() == \
+        (RULES / "wall_follow_left.rules").read_text()
 
 
 def test_exmor_compare_ranks_the_papers_solutions(tmp_path):

@@ -1,0 +1,379 @@
+"""Level 5: explore an unknown closed environment completely (the paper's section 3.3).
+
+The level runs the paper's fourteen steps as phases, on top of the lower levels:
+
+- *seek* (step 1): drive straight until a wall is near (the robot usually starts at one);
+- *outer wall* (step 2): follow the wall on the left once round (`LoopFollower`);
+- steps 3-6 when that loop closes: the sector array over the travelled extent, the loop's
+  sectors "obstacle", what lies outside them "unreachable" (`SectorGrid`);
+- *navigate* (step 7): to the nearest unmarked sector along a path over the sector grid,
+  sector centre by sector centre, through the goal level (it sets the goal level's goal and
+  uses its proposal), marking each sector it enters "free";
+- *circle* (step 8), when a front sensor sees something in a sector not known as obstacle:
+  follow that obstacle once round; steps 9-13 when the loop closes (`enclose_obstacle`);
+  then back to navigating (step 14), until every sector is marked.
+
+The avoid level beneath still overrides every command near an obstacle.
+
+Position accuracy is the paper's known weakness: with odometry drift a known obstacle or the
+outer wall may be taken for a new one and circled again. Such loops are counted as
+`revisits`; a loop that never closes is abandoned at a length bound, a sector that cannot be
+reached in `target_timeout` seconds is marked unreachable, and the whole exploration gives up
+after `time_limit` seconds with the reason — it never loops forever.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from enum import Enum
+
+from exmor.behaviours.command import STOP, MotionCommand
+from exmor.behaviours.controllers import Controller
+from exmor.behaviours.explore.following import LoopFollower
+from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses
+from exmor.behaviours.explore.sectors import SectorGrid, SectorPicture, SectorState
+from exmor.behaviours.levels import ARRIVED, GoalLevel, Proposal
+from exmor.behaviours.percept import Goal, Percept
+from exmor.body import KHEPERA_I, Body
+
+APPROACH_S = 5.0
+"""Seconds to get near an obstacle before circling it from wherever the robot is."""
+
+FRONT_SENSORS = (1, 2, 3, 4)
+"""The sensors that spot an unknown obstacle on the way (45° and 10° left and right)."""
+
+
+class Phase(str, Enum):
+    SEEK = "seek the outer wall"
+    OUTER = "follow the outer wall"
+    NAVIGATE = "navigate to the next sector"
+    CIRCLE = "circle an obstacle"
+    DONE = "done"
+
+
+@dataclass(frozen=True)
+class ExploreSettings:
+    """What a student may change about the exploration (the options' [explore] table)."""
+
+    sector: float = 80.0  # mm, the side of a virtual sector
+    time_limit: float = 1200.0  # s on the run's clock, then the exploration gives up
+    detect: float = 60.0  # mm: an unknown obstacle this near ahead is circled
+    approach: float = 45.0  # mm: before circling, get this near to it
+    seek: float = 60.0  # mm: a wall this near on the left or ahead starts step 2
+    target_timeout: float = 60.0  # s to reach a target sector, else it is unreachable
+    revisit_share: float = 0.6  # a loop whose sectors are this much known is a revisit
+
+    def __post_init__(self) -> None:
+        for name in ("sector", "time_limit", "detect", "approach", "seek", "target_timeout"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"the exploration's {name} must be a positive number, "
+                                 f"got {value}")
+
+
+@dataclass(frozen=True)
+class ExplorePicture:
+    """What the window draws of the exploration at one moment."""
+
+    phase: Phase
+    sectors: SectorPicture | None  # None until the outer wall's loop has closed
+    target: tuple[int, int] | None
+    loop: tuple[tuple[float, float], ...]  # the loop being followed (start frame), if any
+
+
+class ExploreLevel:
+    """The exploration; it steers `goal_level` and drives the wall follower itself."""
+
+    name = "explore"
+    passive = False
+    steers_goal = True  # the goal level's arrivals are waypoints, not the end of the run
+    report_key = "exploration"
+
+    def __init__(self, goal_level: GoalLevel, wall_follower: Controller, *,
+                 forward_speed: float = 40.0, settings: ExploreSettings = ExploreSettings(),
+                 body: Body = KHEPERA_I) -> None:
+        self.goal_level = goal_level
+        self.settings = settings
+        self.body = body
+        self.forward_speed = forward_speed
+        self.follower = LoopFollower(wall_follower, search_speed=forward_speed,
+                                     close_radius=max(40.0, settings.sector / 2),
+                                     leave_radius=max(80.0, settings.sector))
+        self.phase = Phase.SEEK
+        self.grid: SectorGrid | None = None
+        self.finished: str | None = None
+        self.complete = False
+        self.revisits = 0
+        self.given_up = 0  # target sectors marked unreachable after the timeout
+        self.loops: list[dict[str, object]] = []
+        self.finish_time: float | None = None
+        self._target: tuple[int, int] | None = None
+        self._waypoints: list[tuple[int, int]] = []
+        self._target_since = 0.0
+        self._outer_length = 0.0
+        self._early_loops: list[list[tuple[float, float]]] = []  # obstacles met first
+        self._escaping = False
+        self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
+        self._circle_point = (0.0, 0.0)  # where the obstacle being circled was seen
+        self._approach_since = 0.0
+        self._failed: dict[tuple[int, int], int] = {}  # sectors where circling failed
+
+    @property
+    def finish_outcome(self) -> str:
+        """How the run ends once `finished` is set: explored, or stopped (gave up)."""
+        return "explored" if self.complete else "stopped"
+
+    # -- each tick ------------------------------------------------------------------
+
+    def propose(self, percept: Percept) -> Proposal:
+        if self.finished is not None:
+            return Proposal(STOP, fired="explored")
+        if percept.time >= self.settings.time_limit:
+            marked = "" if self.grid is None else \
+                f", {self.grid.counts()['unmarked']} sectors still unmarked"
+            return self._finish(percept, False, f"gave up after {self.settings.time_limit:g} s "
+                                f"({self.phase.value}{marked})")
+        if self.phase is Phase.SEEK:
+            return self._seek(percept)
+        if self.phase is Phase.OUTER:
+            return self._outer(percept)
+        if self.phase is Phase.CIRCLE:
+            return self._circle(percept)
+        return self._navigate(percept)
+
+    def _seek(self, percept: Percept) -> Proposal:
+        d = percept.distances
+        if self._escaping:  # an obstacle was met first: turn away from it, then go straight
+            if min(d[0], d[1], d[2], d[3], d[4], d[5]) < 2 * self.settings.seek:
+                return Proposal(MotionCommand(0.0, 60.0), fired="explore: turn away")
+            self._escaping = False
+        ahead = min(d[2], d[3])
+        if ahead < self.settings.seek or (not self._early_loops and
+                                          min(d[0], d[1]) < self.settings.seek):
+            self.phase = Phase.OUTER
+            self.follower.max_length = 20_000.0
+            self.follower.begin(percept)
+            return self._outer(percept)
+        return Proposal(MotionCommand(self.forward_speed, 0.0), fired="explore: seek a wall")
+
+    def _outer(self, percept: Percept) -> Proposal:
+        proposal = self.follower.propose(percept)
+        tracker = self.follower.tracker
+        assert tracker is not None
+        if not tracker.done:
+            return _labelled(proposal, "outer wall")
+        if tracker.abandoned:
+            return self._finish(percept, False, f"the loop along the outer wall did not close "
+                                f"within {tracker.max_length / 1000:g} m")
+        if tracker.kind == OBSTACLE:  # an inner obstacle was the first wall met
+            self._early_loops.append(list(tracker.points))
+            self.loops.append(tracker.summary())
+            self._escaping = True
+            self.phase = Phase.SEEK
+            return Proposal(STOP, fired="explore: that was an obstacle")
+        self._build_grid(tracker)
+        self.phase = Phase.NAVIGATE
+        return Proposal(STOP, fired="explore: outer wall done")
+
+    def _build_grid(self, tracker: LoopTracker) -> None:
+        """Steps 3-6, and the obstacles met before the outer wall."""
+        points = tracker.points
+        grid = SectorGrid.covering(points, self.settings.sector)
+        loop = grid.sectors_on_path(points)
+        grid.mark(loop, SectorState.OBSTACLE)
+        grid.mark_outside_unreachable()
+        for early in self._early_loops:
+            grid.enclose_obstacle(grid.sectors_on_path(early))
+        self.grid = grid
+        self._outer_length = tracker.length
+        self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
+        if tracker.overshot:
+            self.revisits += 1
+        # a loop round an obstacle is never longer than twice the outer wall's
+        self.follower.max_length = 2 * tracker.length + 500.0
+
+    def _navigate(self, percept: Percept) -> Proposal:
+        grid = self.grid
+        assert grid is not None
+        pose = percept.pose
+        here = self._sector_here(pose.x, pose.y)
+        if grid.state(here) is SectorState.UNMARKED:
+            grid.set_state(here, SectorState.FREE)  # step 7: visited
+        seen = self._unknown_obstacle_ahead(percept)
+        if seen is not None:
+            self.phase = Phase.CIRCLE
+            self._circle_point = seen
+            self._approach_since = percept.time
+            self.follower.tracker = None
+            return self._circle(percept)
+        if self._target is None or grid.state(self._target) is not SectorState.UNMARKED:
+            if not self._plan(here, percept.time):
+                grid.mark_unreachable_from(here)  # what no path reaches: every sector marked
+                return self._finish(percept, True, "every sector is marked")
+        if percept.time - self._target_since > self.settings.target_timeout:
+            assert self._target is not None
+            grid.set_state(self._target, SectorState.UNREACHABLE)
+            self.given_up += 1
+            self._target = None
+            return Proposal(STOP, fired="explore: target given up")
+        while len(self._waypoints) > 1 and self._waypoints[0] == here:
+            self._waypoints.pop(0)  # entering a waypoint's sector is enough on the way
+        cx, cy = grid.centre(self._waypoints[0])
+        if math.hypot(pose.x - cx, pose.y - cy) <= grid.size / 4:
+            self._waypoints.pop(0)  # near the target's centre: its sensors have seen it
+            if not self._waypoints:
+                self._target = None
+            return Proposal(STOP, fired="explore: sector reached")
+        self.goal_level.goal = Goal(cx, cy)
+        proposal = self.goal_level.propose(percept)
+        if proposal is None or proposal.fired == ARRIVED:
+            return Proposal(STOP, fired="explore: sector reached")
+        return _labelled(proposal, "goal")
+
+    def _plan(self, here: tuple[int, int], now: float) -> bool:
+        grid = self.grid
+        assert grid is not None
+        path = grid.path_to_nearest_unmarked(self._way_in(here))
+        if path is None:
+            return False
+        self._target = path[-1]
+        self._waypoints = path[1:] or [path[0]]
+        self._target_since = now
+        return True
+
+    def _circle(self, percept: Percept) -> Proposal:
+        grid = self.grid
+        assert grid is not None
+        if self.follower.tracker is None:  # first up to the obstacle, then round it
+            d = percept.distances
+            near = min(d[1], d[2], d[3], d[4]) < self.settings.approach
+            if not near and percept.time - self._approach_since < APPROACH_S:
+                return Proposal(MotionCommand(self.forward_speed, 0.0),
+                                fired="circle: approach the obstacle")
+            self.follower.begin(percept)
+        proposal = self.follower.propose(percept)
+        tracker = self.follower.tracker
+        assert tracker is not None
+        if not tracker.done:
+            return _labelled(proposal, "circle")
+        loop = grid.sectors_on_path(tracker.points)
+        summary = dict(tracker.summary(), sectors=len(set(loop)))
+        self.loops.append(summary)
+        self.phase = Phase.NAVIGATE
+        self._target = None
+        px, py = self._circle_point
+        round_it = tracker.closed and encloses(tracker.points, px, py)
+        summary["encloses"] = round_it
+        if tracker.kind == OBSTACLE and not round_it and not tracker.abandoned:
+            # it curved about without going round what it saw (or lost it): nothing to
+            # mark, but a sector that keeps showing an obstacle nobody can go round is one
+            where = grid.sector_of(px, py)
+            if where is not None:
+                self._failed[where] = self._failed.get(where, 0) + 1
+                if self._failed[where] >= 2:
+                    grid.set_state(where, SectorState.OBSTACLE)
+            return Proposal(STOP, fired="explore: obstacle lost")
+        seen_before = set(loop) & self._circled
+        revisit = tracker.kind != OBSTACLE or tracker.overshot or (
+            bool(loop) and len(seen_before) >= self.settings.revisit_share * len(set(loop)))
+        if revisit:
+            self.revisits += 1
+        summary["revisit"] = bool(revisit)
+        if tracker.kind == OBSTACLE and not tracker.abandoned:
+            summary["unreachable"] = len(grid.enclose_obstacle(loop)["unreachable"])
+        else:  # the outer wall again, or a loop that never closed: its sectors are walls,
+            grid.mark(loop, SectorState.OBSTACLE)  # and so is what it set out to circle
+            where = grid.sector_of(px, py)
+            if where is not None:
+                grid.set_state(where, SectorState.OBSTACLE)
+        if tracker.kind == OBSTACLE:
+            self._circled |= set(loop)
+        return Proposal(STOP, fired="explore: obstacle done")
+
+    # -- helpers --------------------------------------------------------------------
+
+    def _way_in(self, here: tuple[int, int]) -> tuple[int, int]:
+        """Where a path may start: the robot's sector, unless it lies among wall sectors
+        with no passable neighbour (as after following the outer wall, in a corner); then
+        the nearest passable sector, which the goal level drives to straight."""
+        grid = self.grid
+        assert grid is not None
+        i, j = here
+        around = [(i, j), (i + 1, j), (i, j + 1), (i - 1, j), (i, j - 1)]
+        if any(grid.contains(s) and grid.passable(s) for s in around):
+            return here
+        hx, hy = grid.centre(here)
+        passable = [(a, b) for a in range(grid.columns) for b in range(grid.rows)
+                    if grid.passable((a, b))]
+        if not passable:
+            return here
+        return min(passable, key=lambda s: math.dist(grid.centre(s), (hx, hy)))
+
+    def _sector_here(self, x: float, y: float) -> tuple[int, int]:
+        """The robot's sector; the nearest one when odometry has it outside the array."""
+        grid = self.grid
+        assert grid is not None
+        found = grid.sector_of(x, y)
+        if found is not None:
+            return found
+        i = min(max(int((x - grid.x0) // grid.size), 0), grid.columns - 1)
+        j = min(max(int((y - grid.y0) // grid.size), 0), grid.rows - 1)
+        return (i, j)
+
+    def _unknown_obstacle_ahead(self, percept: Percept) -> tuple[float, float] | None:
+        """Where a front sensor sees something near that no known obstacle or wall
+        explains (None when there is no such thing)."""
+        grid = self.grid
+        assert grid is not None
+        pose = percept.pose
+        c, s = math.cos(pose.heading), math.sin(pose.heading)
+        margin = grid.size / 2
+        for k in FRONT_SENSORS:
+            d = percept.distances[k]
+            if not d <= self.settings.detect:
+                continue
+            sensor = self.body.sensors[k]
+            direction = pose.heading + sensor.direction
+            px = pose.x + c * sensor.x - s * sensor.y + d * math.cos(direction)
+            py = pose.y + s * sensor.x + c * sensor.y + d * math.sin(direction)
+            near = [grid.sector_of(px + dx, py + dy)
+                    for dx, dy in ((0, 0), (margin, 0), (-margin, 0), (0, margin), (0, -margin))]
+            if near[0] is None:
+                continue  # beyond the array: the outer wall
+            if not any(q is not None and grid.state(q) in (SectorState.OBSTACLE,
+                                                           SectorState.UNREACHABLE)
+                       for q in near):
+                return (px, py)
+        return None
+
+    def _finish(self, percept: Percept, complete: bool, reason: str) -> Proposal:
+        self.phase = Phase.DONE
+        self.complete = complete
+        self.finished = ("exploration complete: " if complete else
+                         "exploration incomplete: ") + reason
+        self.finish_time = percept.time
+        return Proposal(STOP, fired="explored" if complete else "explore: gave up")
+
+    # -- what others see ------------------------------------------------------------
+
+    def picture(self) -> ExplorePicture:
+        tracker = self.follower.tracker
+        following = self.phase in (Phase.OUTER, Phase.CIRCLE) and tracker is not None
+        return ExplorePicture(self.phase, self.grid.picture() if self.grid else None,
+                              self._target, tuple(tracker.points) if following else ())
+
+    def report(self) -> dict[str, object]:
+        counts = self.grid.counts() if self.grid is not None else None
+        if counts is not None:
+            counts = {k: v for k, v in counts.items() if k != "temporary"}
+            counts["total"] = self.grid.columns * self.grid.rows
+        return {"complete": self.complete, "reason": self.finished or self.phase.value,
+                "time": None if self.finish_time is None else round(self.finish_time, 2),
+                "sector": self.settings.sector, "sectors": counts,
+                "revisits": self.revisits, "targets_given_up": self.given_up,
+                "loops": list(self.loops)}
+
+
+def _labelled(proposal: Proposal, what: str) -> Proposal:
+    return Proposal(proposal.command, fired=f"{what}: {proposal.fired}", visited=proposal.visited)

@@ -1,0 +1,112 @@
+"""Knowing when a wall-following run has gone once round: back at its start.
+
+The paper's steps 2 and 8 follow a wall "till start position is reached". The tracker
+watches the odometry pose: it counts the path length and the signed turning (the heading
+change summed tick by tick, so a full turn is 360 degrees, not 0), notes when the robot has
+left the start, and calls the loop closed when it comes back within `close_radius` of the
+start after turning at least half a turn. The sign of the turning says what was followed:
+with the wall on the robot's left, going round an obstacle turns counter-clockwise
+(+360 degrees) and going round the inside of the outer wall turns clockwise (-360).
+
+Odometry drifts: the robot may pass its start too far away to recognise it, which is the
+paper's known weakness ("the robot sometimes surrounds already visited obstacles or the
+outer wall"). The tracker then closes the loop anyway once the turning reaches
+`overshoot_deg` (one and a half turns), marking it `overshot`, and gives up when the path
+gets longer than `max_length` (`abandoned`): either way the run goes on and never loops
+forever. A follower that lost its wall (nothing on the left for `lost_after` mm: it curves
+about in free space) ends the loop as `lost`, which is not a loop round anything.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+OBSTACLE, OUTER_WALL = "obstacle", "outer wall"
+
+
+@dataclass
+class LoopTracker:
+    """Follows one loop of wall following, tick by tick (`update`)."""
+
+    start: tuple[float, float, float]  # x, y mm and heading rad where the loop began
+    close_radius: float = 40.0  # mm: this near the start again closes the loop
+    leave_radius: float = 80.0  # mm: first the robot must have been this far away
+    max_length: float = 20_000.0  # mm: longer than this, the loop is abandoned
+    overshoot_deg: float = 540.0  # turned this much without closing: closed, overshot
+    lost_after: float = 300.0  # mm without a wall on the left: the wall is lost
+    points: list[tuple[float, float]] = field(default_factory=list)
+    length: float = 0.0  # mm travelled since the start
+    turning: float = 0.0  # rad, signed, counter-clockwise positive
+    left_start: bool = False
+    closed: bool = False
+    overshot: bool = False
+    abandoned: bool = False
+    lost: bool = False  # the wall was out of sight too long: not a loop round anything
+    contact_length: float = 0.0  # mm travelled with the wall in sight on the left
+
+    def __post_init__(self) -> None:
+        x, y, _ = self.start
+        self.points = [(x, y)]
+        self._last = self.start
+        self._unseen = 0.0
+
+    def update(self, x: float, y: float, heading: float, wall_seen: bool = True) -> bool:
+        """One tick's pose, and whether the wall is in sight on the left; True once the
+        loop has ended (closed, abandoned or lost)."""
+        if self.done:
+            return True
+        lx, ly, lh = self._last
+        step = math.hypot(x - lx, y - ly)
+        self.length += step
+        if wall_seen:
+            self.contact_length += step
+            self._unseen = 0.0
+        else:
+            self._unseen += step
+        self.turning += math.remainder(heading - lh, math.tau)
+        self._last = (x, y, heading)
+        if (x, y) != self.points[-1]:
+            self.points.append((x, y))
+        away = math.hypot(x - self.start[0], y - self.start[1])
+        if away >= self.leave_radius:
+            self.left_start = True
+        if self.left_start and away <= self.close_radius \
+                and abs(self.turning) >= math.pi:
+            self.closed = True
+        elif abs(self.turning) >= math.radians(self.overshoot_deg):
+            self.closed = self.overshot = True
+        elif self.length > self.max_length:
+            self.abandoned = True
+        elif self._unseen > self.lost_after:
+            self.lost = True
+        return self.done
+
+    @property
+    def done(self) -> bool:
+        return self.closed or self.abandoned or self.lost
+
+    @property
+    def kind(self) -> str:
+        """What the loop went round, by its turning: an obstacle (counter-clockwise, the
+        wall on the robot's left) or the outer wall (clockwise)."""
+        return OBSTACLE if self.turning > 0 else OUTER_WALL
+
+    def summary(self) -> dict[str, object]:
+        return {"kind": self.kind, "length_mm": round(self.length, 1),
+                "turning_deg": round(math.degrees(self.turning), 1),
+                "closed": self.closed, "overshot": self.overshot,
+                "abandoned": self.abandoned, "lost": self.lost}
+
+
+def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
+    """Whether the closed polyline `points` goes round the point (x, y) (even-odd rule):
+    a loop that closed without enclosing the obstacle it set out to circle went round
+    nothing."""
+    inside = False
+    n = len(points)
+    for k in range(n):
+        (ax, ay), (bx, by) = points[k], points[(k + 1) % n]
+        if (ay > y) != (by > y) and x < ax + (y - ay) * (bx - ax) / (by - ay):
+            inside = not inside
+    return inside
