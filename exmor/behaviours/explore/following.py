@@ -75,6 +75,7 @@ class FollowWallLevel:
     name = "follow-wall"
     passive = False
     finish_outcome = "loop_closed"
+    report_key = "follow_wall"
 
     def __init__(self, controller: Controller | None = None) -> None:
         self.follower = LoopFollower(controller or default_wall_follower())

@@ -1,0 +1,79 @@
+"""Knowing when a wall-following loop is closed, and what it went round."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from exmor.behaviours.explore.loop import OBSTACLE, OUTER_WALL, LoopTracker, encloses
+
+
+def drive_circle(tracker: LoopTracker, *, cx: float, cy: float, r: float, turns: float,
+                 ccw: bool = True, steps_per_turn: int = 360, wall_seen: bool = True) -> int:
+    """Drive the tracker round a circle; returns the ticks until it reported done."""
+    sign = 1 if ccw else -1
+    a0 = math.atan2(tracker.start[1] - cy, tracker.start[0] - cx)
+    for k in range(1, int(turns * steps_per_turn) + 1):
+        a = a0 + sign * 2 * math.pi * k / steps_per_turn
+        x, y = cx + r * math.cos(a), cy + r * math.sin(a)
+        heading = a + sign * math.pi / 2
+        if tracker.update(x, y, heading, wall_seen=wall_seen):
+            return k
+    return -1
+
+
+def test_going_once_round_an_obstacle_closes_counter_clockwise():
+    tracker = LoopTracker((100.0, 0.0, math.pi / 2))
+    ticks = drive_circle(tracker, cx=0, cy=0, r=100, turns=2)
+    assert tracker.closed and not tracker.overshot and tracker.kind == OBSTACLE
+    assert 330 <= ticks <= 360  # back within 40 mm of the start, not a second time round
+    assert tracker.length == pytest.approx(2 * math.pi * 100 * ticks / 360, rel=0.01)
+    assert math.degrees(tracker.turning) == pytest.approx(ticks, abs=1)
+
+
+def test_going_round_the_inside_of_the_outer_wall_is_clockwise():
+    tracker = LoopTracker((300.0, 0.0, -math.pi / 2))
+    drive_circle(tracker, cx=0, cy=0, r=300, turns=2, ccw=False)
+    assert tracker.closed and tracker.kind == OUTER_WALL and tracker.turning < 0
+
+
+def test_a_start_passed_too_far_away_still_ends_the_loop_as_overshot():
+    tracker = LoopTracker((100.0, 0.0, math.pi / 2), close_radius=1.0)
+    ticks = drive_circle(tracker, cx=-5, cy=0, r=110, turns=3)  # 5 mm outside the start
+    assert tracker.closed and tracker.overshot
+    assert 535 <= ticks <= 545  # one and a half turns: 540 degrees
+
+
+def test_a_loop_that_never_comes_back_is_abandoned_at_its_length_bound():
+    tracker = LoopTracker((0.0, 0.0, 0.0), max_length=500.0)
+    done_at = None
+    for k in range(1, 1000):
+        if tracker.update(float(k), 0.0, 0.0):
+            done_at = k
+            break
+    assert tracker.abandoned and not tracker.closed and done_at == 501
+
+
+def test_curving_about_with_no_wall_in_sight_loses_the_wall():
+    tracker = LoopTracker((100.0, 0.0, math.pi / 2), lost_after=300.0)
+    drive_circle(tracker, cx=0, cy=0, r=100, turns=2, wall_seen=False)
+    assert tracker.lost and not tracker.closed
+    assert tracker.length == pytest.approx(300, abs=3)
+
+
+def test_a_short_back_and_forth_near_the_start_is_not_a_loop():
+    tracker = LoopTracker((0.0, 0.0, 0.0))
+    for x in (10, 20, 30, 20, 10, 0, 10, 20):
+        tracker.update(float(x), 0.0, 0.0)
+    assert not tracker.done and not tracker.left_start
+
+
+def test_encloses_tells_inside_from_outside():
+    square = [(0, 0), (100, 0), (100, 100), (0, 100)]
+    assert encloses(square, 50, 50)
+    assert not encloses(square, 150, 50)
+    assert not encloses(square, -1, 99)
+    circle = [(math.cos(a / 50 * math.tau) * 80, math.sin(a / 50 * math.tau) * 80)
+              for a in range(50)]
+    assert encloses(circle, 0, 0) and not encloses(circle, 0, 85)

@@ -1,0 +1,114 @@
+"""Exploration end to end on the twin: every shipped world, the JSON, the bounds."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from exmor.session.experiment import Experiment, build_session
+from exmor.session.options import ExploreOptions, Options
+from exmor.session.records import Outcome
+from tests.conftest import ROOT, WORLDS
+
+STOP = b"D,0,0"
+SHIPPED = sorted(p.stem for p in WORLDS.glob("*.toml"))
+
+
+def explore(world: str, *, ideal: bool = True, seed: int = 1, options: Options = Options(),
+            max_time: float | None = None):
+    session = build_session(Experiment(level="explore", world=WORLDS / f"{world}.toml",
+                                       ideal=ideal, seed=seed, options=options,
+                                       max_time=max_time))
+    try:
+        return session.run(), session
+    finally:
+        session.close()
+
+
+@pytest.mark.parametrize("world", SHIPPED)
+def test_with_ideal_sensors_exploration_completes_in_every_shipped_world(world):
+    result, session = explore(world)
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    assert report["complete"] and report["sectors"]["unmarked"] == 0
+    assert report["coverage"] >= 0.9
+    obstacles = report["obstacles"]
+    assert obstacles["found"] == obstacles["total"], obstacles  # every obstacle found
+    assert report["time"] == pytest.approx(result.sim_time, abs=0.5)
+    assert report["loops"][0]["kind"] == "outer wall"
+    assert session.link.robot.port.device.transcript[-1].command == STOP
+
+
+def test_the_papers_figure_5_world_is_explored_round_its_obstacle():
+    # one_obstacle.toml is Figure 5's arena: one obstacle in the middle, the start in the
+    # bottom left corner.
+    result, _ = explore("one_obstacle")
+    loops = result.extra["exploration"]["loops"]
+    round_it = [loop for loop in loops if loop["kind"] == "obstacle" and loop.get("encloses")]
+    assert round_it and round_it[0]["unreachable"] > 0  # what it encloses is unreachable
+    sectors = result.extra["exploration"]["sectors"]
+    assert sectors["obstacle"] + sectors["unreachable"] + sectors["free"] == sectors["total"]
+
+
+def test_with_noise_it_still_ends_and_reports_what_it_did():
+    result, _ = explore("several_obstacles", ideal=False, seed=3)
+    report = result.extra["exploration"]
+    assert result.outcome in (Outcome.EXPLORED, Outcome.STOPPED)
+    for key in ("complete", "sectors", "time", "revisits", "coverage", "map_scores",
+                "obstacles", "loops", "reason"):
+        assert key in report
+    assert isinstance(report["revisits"], int) and report["revisits"] >= 0
+    assert 0 <= report["coverage"] <= 1
+
+
+def test_exploration_gives_up_at_its_time_limit_with_the_reason():
+    options = Options(explore=ExploreOptions(time_limit=10))
+    result, session = explore("several_obstacles", options=options)
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.STOPPED and not report["complete"]
+    assert "gave up after 10 s" in result.message and "follow the outer wall" in result.message
+    assert result.sim_time < 11
+    assert session.link.robot.port.device.transcript[-1].command == STOP
+
+
+def test_a_smaller_sector_size_makes_more_sectors():
+    coarse, _ = explore("empty", options=Options(explore=ExploreOptions(sector=120)))
+    fine, _ = explore("empty", options=Options(explore=ExploreOptions(sector=60)))
+    assert fine.extra["exploration"]["sectors"]["total"] > \
+        2 * coarse.extra["exploration"]["sectors"]["total"]
+    assert fine.extra["exploration"]["complete"] and coarse.extra["exploration"]["complete"]
+
+
+def test_exmor_run_level_explore_prints_the_exploration_in_its_json():
+    out = subprocess.run([sys.executable, "-m", "exmor", "run", "--level", "explore",
+                          "--world", str(WORLDS / "l_room.toml"), "--ideal", "--json"],
+                         capture_output=True, text=True, cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    result = json.loads(out.stdout)
+    assert result["outcome"] == "explored"
+    exploration = result["exploration"]
+    assert exploration["complete"] is True
+    assert set(exploration["sectors"]) == {"unmarked", "free", "obstacle", "unreachable",
+                                           "total"}
+    assert exploration["time"] > 0 and exploration["revisits"] >= 0
+    assert exploration["coverage"] >= 0.9 and exploration["map_scores"]["f1_tol"] > 0.5
+    assert result["map"]["method"] == "elfes"  # exploring builds a map
+
+
+def test_wall_following_on_its_own_goes_once_round_and_stops():
+    session = build_session(Experiment(level="forward", world=WORLDS / "empty.toml",
+                                       ideal=True, plugin_levels=("follow-wall",),
+                                       max_time=300))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    assert result.outcome is Outcome.LOOP_CLOSED, result.message
+    assert "outer wall" in result.message
+    loop = result.extra["follow_wall"]["loop"]
+    assert loop["closed"] and loop["kind"] == "outer wall"
+    assert 1200 < loop["length_mm"] < 1800  # once round the 600 x 450 box, not twice
+    assert session.link.robot.port.device.transcript[-1].command == STOP
