@@ -18,7 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="the robot's baud rate (default: the options file's)")
     parser.add_argument("--options", type=Path, default=None,
                         help="options file (default: the one in your config folder)")
-    parser.add_argument("--level", choices=("avoid", "forward", "map", "goal"),
+    parser.add_argument("--level", choices=("avoid", "forward", "map", "goal", "explore"),
                         help="the level to run")
     parser.add_argument("--rules", type=Path,
                         help="rule file (or .fcl) for the chosen level's controller")

@@ -296,6 +296,8 @@ class SessionHost(QObject):
         if level == "goal":
             return exp.goal_file or default_rules("goal.rules")
         if level == "forward":
+            if exp.forward_file is None and exp.level == "explore":
+                return default_rules("wall_follow_left.rules")  # exploring follows walls
             return exp.forward_file
         return None
 

@@ -154,7 +154,10 @@ class LevelsPanel(QWidget):
         index = self.level.findData(self.host.experiment.level)
         self.level.setCurrentIndex(max(index, 0))
         grid = self.host.experiment.map
-        self.mapping.setCurrentIndex(max(self.mapping.findData(grid.method if grid else None), 0))
+        method = grid.method if grid else None
+        if method is None and self.host.experiment.level in ("map", "explore"):
+            method = self.host.options.map.method  # these levels always map
+        self.mapping.setCurrentIndex(max(self.mapping.findData(method), 0))
         max_time = self.host.experiment.max_time
         self.time_limit.blockSignals(True)
         self.time_limit.setValue(max_time or 0)

@@ -191,7 +191,9 @@ class MainWindow(QMainWindow):
         session = self.host.session
         active = session is not None and session.goal_level is not None
         tolerance = self.host.options.goal.distance_tolerance
-        self.map_view.set_goal(self.host.goal, active=active, tolerance=tolerance)
+        exploring = self.host.experiment.level == "explore"  # it sets its own goals
+        self.map_view.set_goal(None if exploring else self.host.goal, active=active,
+                               tolerance=tolerance)
         self.goal_panel.show_goal(self.host.goal)
 
     def _options_changed(self) -> None:

@@ -182,3 +182,40 @@ def draw_start(painter: QPainter) -> None:
     painter.setBrush(Qt.BrushStyle.NoBrush)
     painter.drawEllipse(QPointF(0, 0), 6.0, 6.0)
     draw_arrow(painter, 0.0, 0.0, 0.0, 30.0, grey)
+
+
+SECTOR_FILLS = {  # the exploration's sector states; unmarked sectors are left clear
+    "free": QColor(70, 180, 90, 70),
+    "obstacle": QColor(235, 120, 30, 95),
+    "unreachable": QColor(80, 80, 80, 95),
+}
+SECTOR_GRID = QColor(60, 60, 150, 110)
+SECTOR_TARGET = QColor(30, 90, 220)
+SECTOR_TEMPORARY = QColor(230, 200, 0)
+
+
+def draw_sectors(painter: QPainter, picture, target: tuple[int, int] | None) -> None:
+    """The exploration's virtual sectors in the start frame: a fill per state, the grid,
+    temporary marks outlined yellow and the sector being headed for outlined blue."""
+    size = picture.size
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+    for j, row in enumerate(picture.states):
+        for i, state in enumerate(row):
+            fill = SECTOR_FILLS.get(state.value)
+            if fill is not None:
+                painter.fillRect(QRectF(picture.x0 + i * size, picture.y0 + j * size,
+                                        size, size), fill)
+    painter.setPen(pen(SECTOR_GRID, 1.0, Qt.PenStyle.DotLine))
+    width, height = picture.columns * size, picture.rows * size
+    for i in range(picture.columns + 1):
+        x = picture.x0 + i * size
+        painter.drawLine(QPointF(x, picture.y0), QPointF(x, picture.y0 + height))
+    for j in range(picture.rows + 1):
+        y = picture.y0 + j * size
+        painter.drawLine(QPointF(picture.x0, y), QPointF(picture.x0 + width, y))
+    marks = [(SECTOR_TEMPORARY, s) for s in sorted(picture.temporary)]
+    if target is not None:
+        marks.append((SECTOR_TARGET, target))
+    for colour, (i, j) in marks:
+        painter.setPen(pen(colour, 2.5))
+        painter.drawRect(QRectF(picture.x0 + i * size, picture.y0 + j * size, size, size))

@@ -97,7 +97,8 @@ class MapView(QWidget):
         if self.world is None and self._auto_fit:
             self.fit()  # on a robot there is no arena: keep the whole path in view
         if (previous is None or snapshot is None or self._base_key != self._layer_key()
-                or snapshot.map_image is not previous.map_image):
+                or snapshot.map_image is not previous.map_image
+                or snapshot.exploration is not previous.exploration):
             self.update()
             return
         region = QRegion(self._moving_rect(snapshot))
@@ -199,8 +200,9 @@ class MapView(QWidget):
     def _layer_key(self) -> tuple:
         snap = self.snapshot
         image = snap.map_image if snap is not None else None
+        exploration = snap.exploration if snap is not None else None
         return (self.width(), self.height(), self.devicePixelRatioF(), self.scene_transform(),
-                self.start, id(self.world), id(image))
+                self.start, id(self.world), id(image), id(exploration))
 
     def _new_image(self) -> QImage:
         ratio = self.devicePixelRatioF()
@@ -230,6 +232,9 @@ class MapView(QWidget):
                 self._map_source = grid
                 self._map_image = paint.map_qimage(grid.prob)
             paint.draw_map_image(painter, self._map_image, grid.x0, grid.y0, grid.cell)
+        exploration = snap.exploration if snap is not None else None
+        if exploration is not None and exploration.sectors is not None:
+            paint.draw_sectors(painter, exploration.sectors, exploration.target)
         paint.draw_start(painter)
         painter.end()
         self._base, self._base_key = image, key
@@ -238,7 +243,7 @@ class MapView(QWidget):
     def _overlay_layer(self) -> QImage:
         """Legend, scale bar and hint, on a transparent image."""
         key = (self.width(), self.height(), self.devicePixelRatioF(), self._scale,
-               self.world is None)
+               self.world is None, self._exploring())
         if self._overlay is not None and key == self._overlay_key:
             return self._overlay
         image = self._new_image()
@@ -249,6 +254,10 @@ class MapView(QWidget):
         painter.end()
         self._overlay, self._overlay_key = image, key
         return image
+
+    def _exploring(self) -> bool:
+        snap = self.snapshot
+        return snap is not None and snap.exploration is not None
 
     # -- what moves -----------------------------------------------------------------
 
@@ -321,6 +330,20 @@ class MapView(QWidget):
             painter.drawLine(QPointF(10, y - line / 3), QPointF(34, y - line / 3))
             painter.setPen(QColor(40, 40, 40))
             painter.drawText(QPointF(40, y), label)
+            y += line + 2
+        if self._exploring():
+            painter.drawText(QPointF(10, y), "sectors:")
+            x = 10 + metrics.horizontalAdvance("sectors: ")
+            for state, fill in paint.SECTOR_FILLS.items():
+                swatch = QColor(fill)
+                swatch.setAlpha(min(255, fill.alpha() * 2))
+                painter.fillRect(QRectF(x, y - line * 0.7, 14, line * 0.7), swatch)
+                painter.drawText(QPointF(x + 18, y), state)
+                x += 26 + metrics.horizontalAdvance(state)
+            painter.setPen(paint.pen(paint.SECTOR_TARGET, 2.5))
+            painter.drawRect(QRectF(x, y - line * 0.7, 14, line * 0.7))
+            painter.setPen(QColor(40, 40, 40))
+            painter.drawText(QPointF(x + 18, y), "next")
             y += line + 2
         self._paint_scale_bar(painter)
         painter.setPen(QColor(90, 90, 90))

@@ -67,6 +67,7 @@ class Snapshot:
     error: str | None
     result: RunResult | None
     version: int  # changes whenever something above changed
+    exploration: Any = None  # an ExplorePicture while the explore level runs
 
 
 @dataclass
@@ -75,6 +76,7 @@ class _Latest:
     odometry_path: list[tuple[float, float]] = field(default_factory=list)
     times: deque = field(default_factory=deque)  # (run time, wall time) per tick
     map_image: Any = None
+    exploration: Any = None
     map_taken: float = 0.0
     error: str | None = None
     version: int = 0
@@ -169,9 +171,10 @@ class SessionRunner:
             odometry = list(latest.odometry_path)
             rates = _rates(latest.times, time.perf_counter())
             image, error, version = latest.map_image, latest.error, latest.version
+            exploration = latest.exploration
         return Snapshot(session.state, session.ticks, record, odometry,
                         list(session.true_path), rates, image, error, session.result,
-                        version)
+                        version, exploration)
 
     def _forget_rates(self) -> None:
         """A pause is not part of the loop rate: measure afresh after it."""
@@ -246,7 +249,12 @@ class SessionRunner:
                 self.set_error(f"{type(exc).__name__}: {exc}")
             if session.result is not None and session.result.outcome is Outcome.ERROR:
                 self.set_error(session.result.message)
-            with self._data_lock:
+            image, exploration = _map_image(session), _exploration_picture(session)
+            with self._data_lock:  # the last pictures show the run as it ended
+                if image is not None:
+                    self._latest.map_image = image
+                if exploration is not None:
+                    self._latest.exploration = exploration
                 self._latest.version += 1
 
     def _may_tick(self) -> bool:
@@ -288,8 +296,10 @@ class SessionRunner:
             if wall - latest.map_taken >= self.map_every_s:
                 take_map = True
                 latest.map_taken = wall
+        exploration = None
         if take_map:
             image = _map_image(self.session)
+            exploration = _exploration_picture(self.session)
         pose = record.pose
         with self._data_lock:
             latest = self._latest
@@ -303,6 +313,8 @@ class SessionRunner:
                 times.popleft()
             if take_map:
                 latest.map_image = image
+                if exploration != latest.exploration:  # a new object only when it changed
+                    latest.exploration = exploration
             latest.version += 1
 
 
@@ -325,4 +337,17 @@ def _map_image(session: Session) -> Any:
         return grid.probability_image()
     except Exception:  # the map is the map package's business; never stop the loop
         log.exception("could not take the map image")
+        return None
+
+
+def _exploration_picture(session: Session) -> Any:
+    """The exploration's sectors and phase, when the session explores (taken on the loop
+    thread, where the level changes them)."""
+    level = getattr(session, "explore_level", None)
+    if level is None:
+        return None
+    try:
+        return level.picture()
+    except Exception:  # drawing must never stop the loop
+        log.exception("could not take the exploration's picture")
         return None

@@ -321,6 +321,8 @@ class Session:
         from exmor.session.mapping import exploration_coverage
 
         extras: dict = {"coverage": None, "obstacles": None, "map_scores": None}
+        if self.explore_level.finish_time is None:  # ended from outside: time limit, stop
+            extras["time"] = round(self.result.sim_time, 2)
         map_report = self.result.extra.get("map")
         if map_report:
             extras["map_scores"] = map_report.get("scores")

@@ -182,3 +182,27 @@ def test_save_screenshot_writes_a_picture_of_the_window(qtbot, window, host, tmp
     window.file_menu.save_screenshot.trigger()
     picture = QImage(str(target))
     assert (picture.width(), picture.height()) == (window.width(), window.height())
+
+
+def test_an_exploration_draws_its_sectors_with_their_states(qtbot, window, host):
+    from exmor.gui.map_paint import SECTOR_FILLS
+
+    assert host.connect_twin(WORLDS / "empty.toml", ideal=True)
+    assert host.set_level("explore")
+    host.start()
+    qtbot.waitUntil(lambda: not host.runner.alive, timeout=30_000)
+    assert host.session.result.outcome.value == "explored"
+    window.frame()
+    snap = window.map_view.snapshot
+    picture = snap.exploration.sectors
+    assert picture is not None and picture.counts()["unmarked"] == 0
+    assert window.map_view.goal is None  # the exploration sets its own goals
+    image = window.map_view.grab().toImage()
+    view = window.map_view
+    free = next((i, j) for j, row in enumerate(picture.states)
+                for i, state in enumerate(row) if state.value == "free")
+    cx = picture.x0 + (free[0] + 0.5) * picture.size
+    cy = picture.y0 + (free[1] + 0.25) * picture.size  # off the path through its centre
+    colour = image.pixelColor(view.widget_point(cx, cy).toPoint())
+    assert colour.green() > colour.red() and colour.green() > colour.blue()  # green: free
+    assert set(SECTOR_FILLS) == {"free", "obstacle", "unreachable"}

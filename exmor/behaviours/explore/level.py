@@ -97,9 +97,9 @@ class ExploreLevel:
         self.settings = settings
         self.body = body
         self.forward_speed = forward_speed
+        close = max(40.0, 0.5 * settings.sector)
         self.follower = LoopFollower(wall_follower, search_speed=forward_speed,
-                                     close_radius=max(40.0, settings.sector / 2),
-                                     leave_radius=max(80.0, settings.sector))
+                                     close_radius=close, leave_radius=2 * close)
         self.phase = Phase.SEEK
         self.grid: SectorGrid | None = None
         self.finished: str | None = None

@@ -1,0 +1,56 @@
+"""Exploration figures: per shipped world, simulated time to explore it, wall time, ratio.
+
+Run on demand: `python benchmarks/bench_explore.py`. Prints figures; asserts nothing.
+With ideal sensors and odometry (one run per world) and with the twin's default noise
+(seeds 1 to 3): whether the exploration completed, its simulated and wall time and their
+ratio, the coverage of the reachable free area, the obstacles found, and the revisits
+(obstacles or walls circled again, the paper's known weakness).
+"""
+
+from __future__ import annotations
+
+import statistics
+import time
+from pathlib import Path
+
+from exmor.session.experiment import Experiment, build_session
+
+WORLDS = Path(__file__).resolve().parents[1] / "examples" / "worlds"
+
+
+def explore(world: Path, *, ideal: bool, seed: int) -> tuple[dict, float]:
+    session = build_session(Experiment(level="explore", world=world, ideal=ideal, seed=seed,
+                                       max_time=None))
+    t0 = time.perf_counter()
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    return result.extra["exploration"], time.perf_counter() - t0
+
+
+def row(name: str, report: dict, wall: float) -> str:
+    found = report["obstacles"]
+    sim = report["time"] or 0.0
+    return (f"{name:24s} {'yes' if report['complete'] else 'NO ':4s} {sim:7.1f} s "
+            f"{wall:6.2f} s {sim / wall:6.0f}x  {report['coverage']:5.3f}  "
+            f"{found['found']}/{found['total']}  {report['revisits']:3d}")
+
+
+def main() -> None:
+    print(f"{'world (mode)':24s} {'done':4s} {'sim':>9s} {'wall':>8s} {'ratio':>7s}  "
+          f"{'cover':5s}  obst  revisits")
+    for world in sorted(WORLDS.glob("*.toml")):
+        report, wall = explore(world, ideal=True, seed=1)
+        print(row(f"{world.stem} (ideal)", report, wall))
+        noisy = [explore(world, ideal=False, seed=seed) for seed in (1, 2, 3)]
+        for seed, (report, wall) in zip((1, 2, 3), noisy):
+            print(row(f"{world.stem} (noise {seed})", report, wall))
+        done = sum(r["complete"] for r, _ in noisy)
+        print(f"{'':24s} noise: {done}/3 complete, median sim time "
+              f"{statistics.median(r['time'] or 0 for r, _ in noisy):.0f} s, median coverage "
+              f"{statistics.median(r['coverage'] for r, _ in noisy):.3f}")
+
+
+if __name__ == "__main__":
+    main()
