@@ -24,7 +24,8 @@ from exmor.gui.host import SessionHost
 from exmor.gui.names_table import NamesEditor
 
 TAB_TITLES = {"motor": "Motor", "goal": "Goal", "robot": "Robot", "link": "Link",
-              "loop": "Control loop", "sensors": "Calibration", "map": "Map"}
+              "loop": "Control loop", "sensors": "Calibration", "map": "Map",
+              "explore": "Exploration"}
 
 
 def _parse(setting: Setting, text: str) -> Any:

@@ -83,7 +83,7 @@ def test_a_forward_speed_must_be_a_named_speed(dialog):
 def test_every_table_of_the_options_file_has_a_tab(dialog):
     titles = [dialog.tabs.tabText(i) for i in range(dialog.tabs.count())]
     assert titles == ["Named values", "Motor", "Goal", "Robot", "Link", "Control loop",
-                      "Calibration", "Map"]
+                      "Calibration", "Map", "Exploration"]
     assert dialog.field("sensors.profile").text() == "darkness"
     assert dialog.field("link.baud").value() == 9600
 
