@@ -8,8 +8,9 @@ asserts nothing.
 2. Ticks per wall second of a run on the twin at its fastest speed, headless against with
    the window open and drawing (the issue's limit: the window may cost at most 10 %), and
    the share of the wall time the loop's thread was running: on a shared machine the tick
-   rate swings by a fifth between runs, while the running share shows what the window's
-   GIL takes from the loop.
+   rate swings by a fifth between runs (so the best run of each kind is printed beside the
+   median, as timeit does), while the running share shows what the window's GIL takes from
+   the loop.
 """
 
 from __future__ import annotations
@@ -180,12 +181,15 @@ def main() -> None:
             runs["headless"].append(loop_rate(None, mapping=mapping))
             runs["window"].append(loop_rate(app, mapping=mapping))
         rate = {k: statistics.median(c.rate() for c in v) for k, v in runs.items()}
+        best = {k: max(c.rate() for c in v) for k, v in runs.items()}
         share = {k: statistics.median(c.running_share() for c in v) for k, v in runs.items()}
         what = "forward + Elfes map" if mapping else "forward, no map"
         print(f"  {what}:")
-        print(f"    headless     {rate['headless']:5.0f} ticks/s, running {share['headless']:.0%}")
-        print(f"    with window  {rate['window']:5.0f} ticks/s, running {share['window']:.0%}")
-        print(f"    window/headless: rate {rate['window'] / rate['headless']:.0%}, running "
+        for k, label in (("headless", "headless   "), ("window", "with window")):
+            print(f"    {label}  median {rate[k]:5.0f} ticks/s, best {best[k]:5.0f}, "
+                  f"running {share[k]:.0%}")
+        print(f"    window/headless: median rate {rate['window'] / rate['headless']:.0%}, best "
+              f"rate {best['window'] / best['headless']:.0%}, running "
               f"{share['window'] / share['headless']:.0%} (limit 90 %)")
 
 
