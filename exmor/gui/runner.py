@@ -112,7 +112,11 @@ class SessionRunner:
         """Start the run (or resume a paused one)."""
         state = self.session.state
         if state is State.IDLE:
-            self.session.start()  # G,0,0 here, so that a stop right after start is seen
+            try:
+                self.session.start()  # G,0,0 here, so that a stop right after start is seen
+            except SessionError as exc:  # no robot answered: the result says so
+                self.set_error(str(exc))
+                return
             self._launch()
         elif state is State.PAUSED:
             self.resume()
@@ -132,7 +136,11 @@ class SessionRunner:
         paused; ignored while running."""
         with self._exclusive():
             if self.session.state is State.IDLE:
-                self.session.start()
+                try:
+                    self.session.start()
+                except SessionError as exc:  # no robot answered: the result says so
+                    self.set_error(str(exc))
+                    return
                 self.session.pause()
             if self.session.state is not State.PAUSED:
                 return

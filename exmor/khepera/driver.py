@@ -54,6 +54,11 @@ Trace = Callable[[bytes, bytes | None], None]
 """Called after each exchange with the command sent and the reply line (None: none came)."""
 
 
+RESET_BANNER = b"BIOS"
+"""A Khepera prints its BIOS version when it starts (power-up, reset button, a power dip):
+such a line in place of a reply means the robot restarted."""
+
+
 class Khepera:
     """A Khepera I reached through `port`.
 
@@ -83,6 +88,7 @@ class Khepera:
         self.trace = trace
         self.exchanges = 0
         self.retried = 0
+        self.resets = 0  # reset banners seen: the robot restarted (counters cleared, stopped)
         self._lost = False
         self._closed = False
         port.timeout = timeout
@@ -106,7 +112,7 @@ class Khepera:
         for attempt in range(attempts_allowed):
             if attempt:
                 self.retried += 1
-            self._io(self.port.reset_input_buffer)
+            self._drain()
             self._io(self.port.write, data)
             line = self._read_line()
             self.exchanges += 1
@@ -119,11 +125,25 @@ class Khepera:
             try:
                 return protocol.parse_reply(letter, line)
             except ProtocolError as exc:
+                self._note_banner(line)
                 last_bad = exc
                 log.debug("bad reply to %r: %r (attempt %d)", data, line, attempt + 1)
         if last_bad is not None:
             raise last_bad
         raise LinkTimeout(data, self.timeout, attempts_allowed)
+
+    def _drain(self) -> None:
+        """Throw away what arrived unasked (a late reply, the rest of a banner) before a
+        command, noting a reset banner among it."""
+        waiting = getattr(self.port, "in_waiting", 0)
+        if isinstance(waiting, int) and waiting > 0:
+            self._note_banner(self._io(self.port.read, waiting))
+        self._io(self.port.reset_input_buffer)
+
+    def _note_banner(self, data: bytes) -> None:
+        if RESET_BANNER in data.upper():
+            self.resets += 1  # the robot restarted; the caller decides what that means
+            log.warning("the robot sent its reset banner: %r", data)
 
     def _read_line(self) -> bytes | None:
         """The next non-empty line, or None when the timeout passed first."""

@@ -31,3 +31,12 @@ class ProtocolError(KheperaError):
 
 class ConnectionLost(KheperaError):
     """The port went away: cable pulled, adapter unplugged, or closed under us."""
+
+
+class RobotReset(KheperaError):
+    """The robot restarted during a run (reset button, power dip): it stopped and its
+    position counters are zero again, so the odometry of the run is lost."""
+
+    def __init__(self) -> None:
+        super().__init__("the robot was reset during the run (its reset button or a dip in "
+                         "its power): it stopped and its position counters were cleared")

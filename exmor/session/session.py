@@ -24,7 +24,7 @@ from exmor.behaviours.levels import GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
 from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
 from exmor.calibration import CalibrationProfile
-from exmor.khepera.errors import KheperaError
+from exmor.khepera.errors import KheperaError, RobotReset
 from exmor.session.link import Link
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
@@ -97,6 +97,7 @@ class Session:
         self._ambient: tuple[int, ...] = (0,) * 8
         self._stop_request: str | None = None
         self._link_failed = False
+        self._resets = getattr(self.robot, "resets", 0)
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
         self._t0 = 0.0
         self._wall0 = 0.0
@@ -123,8 +124,16 @@ class Session:
         """Reset odometry (G,0,0) and begin; the start pose is the origin of the run."""
         if self.state not in (State.IDLE,):
             raise SessionError(f"cannot start a session that is {self.state.value}")
-        with self._lock:
-            self.robot.set_position(0, 0)
+        self._t0 = self.clock.now()
+        self._wall0 = time.perf_counter()
+        try:
+            with self._lock:
+                self.robot.set_position(0, 0)
+        except KheperaError as exc:  # no robot answers: the run ends before it began
+            self._link_failed = True
+            self.state = State.RUNNING
+            self._end(Outcome.ERROR, f"link failure: {exc}")
+            raise SessionError(str(exc)) from exc
         self.odometry.reset((0, 0))
         self._t0 = self.clock.now()
         self._wall0 = time.perf_counter()
@@ -195,6 +204,10 @@ class Session:
         if every and self.ticks % every == 0:
             self._ambient = robot.ambient()
         counts = robot.position()
+        resets = getattr(robot, "resets", 0)
+        if resets > self._resets:  # the counters restarted from zero: the pose is lost
+            self._resets = resets
+            raise RobotReset()
         pose = self.odometry.update(counts)
         now = self.clock.now() - self._t0
         percept = Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
@@ -250,7 +263,10 @@ class Session:
     def run(self, max_ticks: int | None = None) -> RunResult:
         """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C)."""
         if self.state is State.IDLE:
-            self.start()
+            try:
+                self.start()
+            except SessionError:
+                return self.result  # the link failed at once; the result says how
         period = self.options.loop.period
         next_tick = self.clock.now()
         try:

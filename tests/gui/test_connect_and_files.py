@@ -165,3 +165,13 @@ def test_a_port_that_is_not_there_offers_to_try_again(qtbot, window, host, tmp_p
     assert not banner.isVisible()
     assert window.connect_to(LinkChoice(True))  # back on the twin
     assert not banner.isVisible()
+
+
+def test_a_robot_that_never_answers_ends_the_start_with_the_reconnect_bar(qtbot, window, host):
+    assert window.connect_to(LinkChoice(False, port="ksim://?robot_baud=38400", baud=9600))
+    host.start()  # G,0,0 gets no answer: the run ends at once, in plain words
+    window.frame()
+    result = host.session.result
+    assert result is not None and result.link_failed and "baud rate" in result.message
+    assert window.link_banner.isVisible()
+    assert "baud rate" in window.link_banner.text.text()
