@@ -199,7 +199,8 @@ class LoopOptions(_Section):
         Setting("ambient_every", "int", "ticks",
                 "read ambient light (O) every N ticks, 0 = never", 0, 1000),
         Setting("watchdog", "float", "s",
-                "reserved: stop the robot after this long without a command", 0.1, 60))
+                "stop the robot when the loop sent no command for this long (wall time)",
+                0.1, 60))
 
 
 @dataclass(frozen=True)

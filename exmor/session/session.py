@@ -29,6 +29,7 @@ from exmor.session.link import Link
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
 from exmor.session.runlog import RunLog
+from exmor.session.watchdog import Watchdog
 
 log = logging.getLogger(__name__)
 
@@ -97,6 +98,8 @@ class Session:
         self._ambient: tuple[int, ...] = (0,) * 8
         self._stop_request: str | None = None
         self._link_failed = False
+        self.last_command_wall = time.monotonic()
+        self._watchdog: Watchdog | None = None
         self._resets = getattr(self.robot, "resets", 0)
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
         self._t0 = 0.0
@@ -137,6 +140,8 @@ class Session:
         self.odometry.reset((0, 0))
         self._t0 = self.clock.now()
         self._wall0 = time.perf_counter()
+        self.last_command_wall = time.monotonic()
+        self._watchdog = Watchdog(self, self.options.loop.watchdog)
         twin = self.link.twin
         if twin is not None:
             self._start_true = twin.pose
@@ -171,7 +176,8 @@ class Session:
         """Sense, decide, act: one tick (also from PAUSED: a single step). On any failure
         the motors are stopped first."""
         record = self._step(from_loop=False)
-        assert record is not None
+        if record is None:
+            raise SessionError("the run was stopped while the tick was deciding")
         return record
 
     def _step(self, *, from_loop: bool) -> TickRecord | None:
@@ -185,7 +191,15 @@ class Session:
                 # waited must win, or a D,l,r could follow the pause's D,0,0.
                 if from_loop and self.state is not State.RUNNING:
                     return None
-                record = self._tick()
+                percept = self._sense()
+            # The levels and the user's controllers decide without the lock, so that the
+            # stop button and the watchdog reach the robot even if a controller hangs.
+            decision, arrived = self._decide(percept)
+            with self._lock:
+                if self.state in (State.STOPPING, State.FINISHED) or (
+                        from_loop and self.state is not State.RUNNING):
+                    return None  # stopped or paused meanwhile: their D,0,0 stands
+                record = self._act(percept, decision, arrived)
         except KheperaError as exc:
             self._link_failed = True
             self._end(Outcome.ERROR, f"link failure: {exc}")
@@ -197,7 +211,7 @@ class Session:
             listener(record)
         return record
 
-    def _tick(self) -> TickRecord:
+    def _sense(self) -> Percept:
         robot = self.robot
         raw = robot.proximity()
         every = self.options.loop.ambient_every
@@ -210,20 +224,25 @@ class Session:
             raise RobotReset()
         pose = self.odometry.update(counts)
         now = self.clock.now() - self._t0
-        percept = Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
-                          self._command, self.goal)
+        return Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
+                       self._command, self.goal)
+
+    def _decide(self, percept: Percept) -> tuple[TickResult, bool]:
         arrived = self._goal_ends_run and self.goal_level.arrived(percept)
         if arrived:
-            decision = TickResult(STOP, "goal", "arrived", (), {})
-        else:
-            decision = self.arbiter.tick(percept)
+            return TickResult(STOP, "goal", "arrived", (), {}), True
+        return self.arbiter.tick(percept), False
+
+    def _act(self, percept: Percept, decision: TickResult, arrived: bool) -> TickRecord:
         wheels = wheel_speeds(decision.command, self.options.robot.wheel_base,
                               self.options.motor.speed_limit)
-        robot.set_speed(*wheels)
+        self.robot.set_speed(*wheels)
+        self.last_command_wall = time.monotonic()
         self._command = decision.command
         true_pose = self._observe_twin()
-        record = TickRecord(self.ticks, now, raw, percept.distances, self._ambient, pose,
-                            true_pose, decision.command, wheels, decision.level,
+        now = percept.time
+        record = TickRecord(self.ticks, now, percept.raw, percept.distances, self._ambient,
+                            percept.pose, true_pose, decision.command, wheels, decision.level,
                             decision.fired, decision.visited)
         self.ticks += 1
         self.last = record
@@ -308,6 +327,8 @@ class Session:
     def _end(self, outcome: Outcome, message: str) -> None:
         if self.state is State.FINISHED:
             return
+        if self._watchdog is not None:
+            self._watchdog.close()
         self.halt()
         self.state = State.FINISHED
         self.result = self._result(outcome, message)
@@ -316,6 +337,25 @@ class Session:
         self._finish_levels()
         if self.runlog is not None:
             self.runlog.finish(self.result)
+
+    # -- the watchdog (its own thread) ------------------------------------------------
+
+    def watchdog_due(self, now: float, limit: float) -> bool:
+        """Whether the loop stalled: running, the wheels moving, and no command for `limit`
+        seconds of wall time. A clock without a wall-time pace (the twin as fast as
+        possible, or purely simulated) has no stall to fear: the twin does not move while
+        the loop is stuck."""
+        if getattr(self.clock, "rate", None) is None:
+            return False
+        moving = self._command.v != 0 or self._command.phi != 0
+        return self.state is State.RUNNING and moving and now - self.last_command_wall > limit
+
+    def watchdog_trip(self, stalled_for: float) -> None:
+        """Stop the motors now and end the run: the control loop stalled."""
+        self.request_stop(f"the watchdog stopped the robot: the control loop sent no command "
+                          f"for {stalled_for:g} s (a controller or level hung?)")
+        self.halt()
+        log.warning("watchdog: no command for %g s; the motors were stopped", stalled_for)
 
     def _finish_levels(self) -> None:
         """The reports of the levels that make one (the exploration's, with its coverage

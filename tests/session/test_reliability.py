@@ -91,3 +91,59 @@ def test_a_wrong_baud_rate_ends_the_first_tick_with_the_likely_cause():
         session.close()
     assert result.outcome is Outcome.ERROR and result.link_failed and result.ticks == 0
     assert "baud rate" in result.message
+
+
+def test_a_hanging_controller_is_stopped_by_the_watchdog(tmp_path):
+    import threading
+    import time as wall
+
+    from exmor.behaviours.controllers import ControlOutput
+    from exmor.behaviours.command import MotionCommand
+    from exmor.clock import PacedClock
+    from exmor.session.options import LoopOptions, Options
+
+    release = threading.Event()
+
+    class Hangs:
+        """Drives ahead, then on its tenth decision hangs (as a buggy plugin might)."""
+
+        name, reads, calls = "hangs", frozenset(), 0
+
+        def decide(self, inputs):
+            self.calls += 1
+            if self.calls == 10:
+                release.wait(5.0)
+            return ControlOutput(MotionCommand(60.0, 0.0), "ahead", ())
+
+    session = build_session(Experiment(level="avoid", world=WORLDS / "empty.toml", ideal=True,
+                                       max_time=60,
+                                       options=Options(loop=LoopOptions(watchdog=0.3))),
+                            clock=PacedClock(rate=1.0))
+    session.levels[0].controller = Hangs()
+    port = session.link.robot.port
+    done = threading.Thread(target=session.run)
+    done.start()
+    deadline = wall.monotonic() + 10
+    while session.state.value != "stopping" and wall.monotonic() < deadline:
+        wall.sleep(0.02)
+    assert session.state.value == "stopping"  # while the controller still hangs
+    assert port.device.transcript[-1].command == STOP and port.robot.speeds() == (0, 0)
+    sent = len(port.device.transcript)
+    release.set()
+    done.join(10)
+    session.close()
+    assert session.result.outcome is Outcome.STOPPED
+    assert "watchdog stopped the robot" in session.result.message
+    assert all(entry.command == STOP for entry in list(port.device.transcript)[sent:])
+
+
+def test_the_watchdog_never_trips_on_a_healthy_run():
+    from exmor.clock import PacedClock
+
+    session = build_session(Experiment(level="forward", world=WORLDS / "empty.toml",
+                                       ideal=True, max_time=3), clock=PacedClock(rate=2.0))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    assert result.outcome is Outcome.TIME_LIMIT and session._watchdog.tripped is False
