@@ -16,7 +16,6 @@ running as fast as the CPU allows cannot starve it: a request waits one tick at 
 from __future__ import annotations
 
 import logging
-import math
 import threading
 import time
 from collections import deque
@@ -25,6 +24,7 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
+from exmor.path import ThinnedPath
 from exmor.session.records import Outcome, RunResult, TickRecord
 from exmor.session.session import Session, SessionError, State
 from exmor.gui.adapters import halt_motors
@@ -73,7 +73,7 @@ class Snapshot:
 @dataclass
 class _Latest:
     record: TickRecord | None = None
-    odometry_path: list[tuple[float, float]] = field(default_factory=list)
+    odometry_path: ThinnedPath = field(default_factory=lambda: ThinnedPath(PATH_STEP_MM))
     times: deque = field(default_factory=deque)  # (run time, wall time) per tick
     map_image: Any = None
     exploration: Any = None
@@ -312,9 +312,7 @@ class SessionRunner:
         with self._data_lock:
             latest = self._latest
             latest.record = record
-            path = latest.odometry_path
-            if not path or math.hypot(pose.x - path[-1][0], pose.y - path[-1][1]) >= PATH_STEP_MM:
-                path.append((pose.x, pose.y))
+            latest.odometry_path.add(pose.x, pose.y)
             times = latest.times
             times.append((record.time, wall))
             while len(times) > 2 and wall - times[0][1] > RATE_WINDOW_S:

@@ -6,7 +6,6 @@ travel so that a long run stays a short list.
 
 from __future__ import annotations
 
-import math
 from typing import Sequence
 
 import numpy as np
@@ -14,6 +13,7 @@ import numpy as np
 from exmor.body import KHEPERA_I, Body
 from exmor.maps.base import GridMap
 from exmor.maps.model import PerceptLike, check_sensors, readings_from_percept
+from exmor.path import ThinnedPath
 
 DEFAULT_SENSORS: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
 """The six front sensors: the two rear ones mostly see the way the robot came."""
@@ -27,17 +27,11 @@ class MapSink:
         self.grid_map = grid_map
         self.sensors = check_sensors(sensors)
         self.body = body
-        self._path: list[tuple[float, float]] = []
+        self._path = ThinnedPath(grid_map.cell)  # bounded, however long the run
 
     def update(self, percept: PerceptLike) -> None:
         self.grid_map.update(readings_from_percept(percept, self.body, self.sensors))
-        x, y = float(percept.pose.x), float(percept.pose.y)
-        if not self._path:
-            self._path.append((x, y))
-            return
-        last_x, last_y = self._path[-1]
-        if math.hypot(x - last_x, y - last_y) >= self.grid_map.cell:
-            self._path.append((x, y))
+        self._path.add(float(percept.pose.x), float(percept.pose.y))
 
     @property
     def path_xy(self) -> np.ndarray:

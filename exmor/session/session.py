@@ -25,6 +25,7 @@ from exmor.behaviours.odometry import Odometry
 from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
 from exmor.calibration import CalibrationProfile
 from exmor.khepera.errors import KheperaError, RobotReset
+from exmor.path import ThinnedPath
 from exmor.session.link import Link
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
@@ -80,7 +81,7 @@ class Session:
         self.controllers = controllers or {}
         self.map_sink = map_sink  # the map being built, when mapping is on
         self.map_settings = map_settings  # exmor.session.mapping.MapSettings
-        self.true_path: list[tuple[float, float]] = []  # twin only, start frame, thinned
+        self.true_path = ThinnedPath(PATH_STEP_MM)  # twin only, start frame, bounded
         self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
         # A level that steers the goal level (exploration) makes its arrivals waypoints;
         # a level with a `finished` message ends the run (exploration, wall following).
@@ -272,9 +273,7 @@ class Session:
         self._was_blocked = blocked > self._twin_blocked
         self._twin_blocked = blocked
         pose = to_start_frame((x, y, heading), self._start_true)
-        last = self.true_path[-1] if self.true_path else None
-        if last is None or math.hypot(pose.x - last[0], pose.y - last[1]) >= PATH_STEP_MM:
-            self.true_path.append((pose.x, pose.y))
+        self.true_path.add(pose.x, pose.y)
         return pose
 
     # -- whole runs -----------------------------------------------------------------
