@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from exmor.body import KHEPERA_I
 from exmor.khepera.twin.world import (SURFACE_REFLECTANCE, Obstacle, World, WorldError,
@@ -211,3 +213,34 @@ def test_direct_construction_checks_light_and_size():
         World("w", 100, 100, light="dusk")
     with pytest.raises(ValueError):
         World("w", -1, 100)
+
+_WORLD_LINES = st.sampled_from([
+    'name = "w"', "width = 600", "height = 450", "width = -3", "height = 1e400",
+    'light = "darkness"', 'light = "moon"', "start = { x = 60, y = 60, heading = 90 }",
+    "start = { x = 1 }", "[[obstacle]]", 'shape = "box"', 'shape = "circle"',
+    'shape = "polygon"', 'shape = "wall"', "x = 100", "y = 100", "w = 50", "h = 50",
+    "r = 20", "points = [[0, 0], [10, 0], [5, 8]]", "points = [[0, 0]]", "from = [0, 0]",
+    "to = [100, 0]", "thickness = 15", "surface = 0.6", 'surface = "chrome"', "x = nan",
+    "[obstacle]", "= 3", '"', "[[", "x = [1, 2]", "",
+])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(_WORLD_LINES, max_size=14))
+def test_any_mix_of_world_lines_gives_a_world_or_a_positioned_world_error(lines):
+    text = "\n".join(lines) + "\n"
+    try:
+        world = parse_world(text, "w.toml")
+    except WorldError as exc:
+        assert str(exc).startswith("w.toml:")  # FILE:LINE:COL (or FILE: for the whole file)
+    else:
+        assert isinstance(world, World) and world.width > 0 and world.height > 0
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.text(max_size=200))
+def test_any_text_gives_a_world_or_a_world_error(text):
+    try:
+        parse_world(text, "w.toml")
+    except WorldError as exc:
+        assert str(exc).startswith("w.toml")
