@@ -6,6 +6,7 @@ import argparse
 import json
 import signal
 import sys
+import tempfile
 from pathlib import Path
 from typing import TextIO
 
@@ -13,6 +14,7 @@ from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
 from exmor.maps import METHODS, STORAGES
 from exmor.session.experiment import DEFAULT_MAX_TIME, Experiment, ExperimentError, build_session
+from exmor.session.bundle import map_png_bytes, read_bundle, write_bundle
 from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
 from exmor.session.records import Outcome, RunResult, pose_json
@@ -65,6 +67,12 @@ def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
                    f"config folder, {default_options_path()}, if it exists)")
     p.add_argument("--log", type=Path, help="CSV log, one row per tick (+ a JSON beside it)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    p.add_argument("--bundle", type=Path, metavar="OUT.zip",
+                   help="after the run, write one zip with the world, seed, options, "
+                   "controller files, calibration, the log, the map and a summary")
+    p.add_argument("--from", dest="from_bundle", type=Path, metavar="BUNDLE.zip",
+                   help="run the experiment of a bundle again (its world, seed, options and "
+                   "files; the other experiment flags are ignored)")
     p.set_defaults(func=run_command)
 
 
@@ -118,8 +126,19 @@ def run_command(args: argparse.Namespace, out: TextIO | None = None,
                 err: TextIO | None = None) -> int:
     out = out or sys.stdout
     err = err or sys.stderr
+    with tempfile.TemporaryDirectory(prefix="exmor-run-") as scratch:
+        return _run(args, out, err, Path(scratch))
+
+
+def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path) -> int:
     try:
-        experiment = experiment_from_args(args)
+        if getattr(args, "from_bundle", None) is not None:
+            experiment = read_bundle(args.from_bundle, scratch / "bundle")
+            experiment = experiment.with_(log_path=args.log)
+        else:
+            experiment = experiment_from_args(args)
+        if getattr(args, "bundle", None) is not None and experiment.log_path is None:
+            experiment = experiment.with_(log_path=scratch / "run.csv")  # for the bundle
         session = build_session(experiment)
     except (ExperimentError, OptionsError) as exc:
         print(f"exmor run: {exc}", file=err)
@@ -128,9 +147,16 @@ def run_command(args: argparse.Namespace, out: TextIO | None = None,
                              lambda *_: session.request_stop("terminated (SIGTERM)"))
     try:
         result = session.run()
+        map_png = map_png_bytes(session) if getattr(args, "bundle", None) else None
     finally:
         session.close()
         signal.signal(signal.SIGTERM, previous)
+    if getattr(args, "bundle", None) is not None:
+        try:
+            write_bundle(args.bundle, experiment, result, map_png=map_png)
+        except (OSError, ExperimentError) as exc:
+            print(f"exmor run: {args.bundle}: the bundle was not written: {exc}", file=err)
+            return EXIT_FAILED
     if args.json:
         print(json.dumps(result.to_json()), file=out)
     else:

@@ -1,0 +1,181 @@
+"""An experiment bundle: one zip with everything needed to report a run and run it again.
+
+`exmor run … --bundle OUT.zip` writes it after the run; `exmor run --from OUT.zip` reads it
+back and runs the same experiment, which on the twin gives the same result (same world,
+seed, options, controllers, calibration). A teacher gets one file per student instead of a
+folder of loose files and a description of how they were run.
+
+Inside: `experiment.json` (how the run was made; the files named by their place in the
+zip), `summary.txt` (the result in words and how to rerun it), `result.json`, `options.toml`,
+`calibration.toml` (the IR profile the run used), `world.toml` (on the twin),
+`controllers/<level>.rules|.fcl` (every controller file, the shipped defaults too),
+`run.csv` and `run.json` (the log) and, when the run built one, `map.png`.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import tempfile
+import zipfile
+from pathlib import Path
+from typing import Any
+
+from exmor.atomic import write_bytes_atomically
+from exmor.behaviours.percept import Goal
+from exmor.calibration import save_profile
+from exmor.session.experiment import Experiment, ExperimentError, default_rules
+from exmor.session.mapping import MapSettings
+from exmor.session.options import (SensorOptions, dump_options, load_options,
+                                   resolve_profile)
+from exmor.session.records import RunResult
+
+FORMAT = 1
+CONTROLLER_LEVELS = ("avoid", "forward", "goal")
+
+
+def _controller_files(exp: Experiment) -> dict[str, Path]:
+    """The controller file of each movement level the run used (defaults included)."""
+    files: dict[str, Path] = {"avoid": exp.avoid_file or default_rules("avoid.rules")}
+    forward = exp.forward_file
+    if forward is None and exp.level == "explore":
+        forward = default_rules("wall_follow_left.rules")
+    if forward is not None and exp.level != "avoid":
+        files["forward"] = forward
+    if exp.level in ("goal", "explore"):
+        files["goal"] = exp.goal_file or default_rules("goal.rules")
+    return files
+
+
+def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
+                 map_png: bytes | None = None) -> Path:
+    """Write the bundle of a finished run (atomically); OSError when it cannot be written,
+    ExperimentError when the run's files cannot be read or are not files (a plugin's
+    controller name)."""
+    files: dict[str, bytes] = {}
+    described: dict[str, Any] = {"format": FORMAT, "level": exp.level, "seed": exp.seed,
+                                 "ideal": exp.ideal, "port": exp.port,
+                                 "plugin_levels": list(exp.plugin_levels),
+                                 "goal": None if exp.goal is None else
+                                 [exp.goal.x, exp.goal.y, exp.goal.heading],
+                                 "max_time": exp.max_time,
+                                 "map": exp.map.describe() if exp.map else None,
+                                 "world": None, "controllers": {}}
+    if exp.world is not None:
+        files["world.toml"] = _read(exp.world)
+        described["world"] = "world.toml"
+    for level, source in _controller_files(exp).items():
+        if not source.suffix and not source.exists():
+            raise ExperimentError(f"the {level} controller {source} is a plugin's name: a "
+                                  "bundle can only hold controller files")
+        name = f"controllers/{level}{source.suffix.lower()}"
+        files[name] = _read(source)
+        described["controllers"][level] = name
+    try:
+        profile = resolve_profile(exp.options, exp.options_path)
+    except (OSError, ValueError) as exc:
+        raise ExperimentError(str(exc)) from None
+    with tempfile.TemporaryDirectory() as folder:
+        save_profile(Path(folder) / "calibration.toml", profile)
+        files["calibration.toml"] = (Path(folder) / "calibration.toml").read_bytes()
+    options = exp.options.replace(sensors=SensorOptions(profile="calibration.toml"))
+    files["options.toml"] = dump_options(options).encode("utf-8")
+    if exp.log_path is not None and exp.log_path.exists():
+        files["run.csv"] = exp.log_path.read_bytes()
+        meta = exp.log_path.with_suffix(".json")
+        if meta.exists():
+            files["run.json"] = meta.read_bytes()
+    if map_png is not None:
+        files["map.png"] = map_png
+    data = result.to_json()
+    files["result.json"] = (json.dumps(data, indent=2) + "\n").encode("utf-8")
+    files["experiment.json"] = (json.dumps(described, indent=2) + "\n").encode("utf-8")
+    files["summary.txt"] = _summary(exp, result, Path(path).name).encode("utf-8")
+    buffer = io.BytesIO()
+    with zipfile.ZipFile(buffer, "w", zipfile.ZIP_DEFLATED) as archive:
+        for name in sorted(files):
+            archive.writestr(name, files[name])
+    target = Path(path)
+    write_bytes_atomically(target, buffer.getvalue())
+    return target
+
+
+def read_bundle(path: str | Path, folder: Path) -> Experiment:
+    """Unpack a bundle into `folder` and return its experiment (files pointing there).
+    ExperimentError, naming the bundle, when it is not one."""
+    source = Path(path)
+    try:
+        with zipfile.ZipFile(source) as archive:
+            names = set(archive.namelist())
+            if "experiment.json" not in names:
+                raise ExperimentError(f"{source}: not an ExmoR bundle (no experiment.json)")
+            for name in names:
+                if name.startswith("/") or ".." in Path(name).parts:
+                    raise ExperimentError(f"{source}: refusing the entry {name!r}")
+            archive.extractall(folder)
+    except (OSError, zipfile.BadZipFile) as exc:
+        raise ExperimentError(f"{source}: cannot read the bundle: {exc}") from None
+    try:
+        described = json.loads((folder / "experiment.json").read_text(encoding="utf-8"))
+        if described.get("format") != FORMAT:
+            raise ExperimentError(f"{source}: bundle format {described.get('format')!r}, "
+                                  f"this ExmoR reads format {FORMAT}")
+        options_path = folder / "options.toml"
+        options = load_options(options_path)
+        controllers = {level: folder / name
+                       for level, name in described.get("controllers", {}).items()}
+        goal = described.get("goal")
+        mapped = described.get("map")
+        return Experiment(
+            level=described["level"], seed=int(described["seed"]),
+            ideal=bool(described["ideal"]),
+            world=folder / described["world"] if described.get("world") else None,
+            port=described.get("port") if not described.get("world") else None,
+            avoid_file=controllers.get("avoid"), forward_file=controllers.get("forward"),
+            goal_file=controllers.get("goal"),
+            plugin_levels=tuple(described.get("plugin_levels", ())),
+            goal=None if goal is None else Goal(*goal), max_time=described.get("max_time"),
+            map=None if mapped is None else MapSettings(
+                method=mapped["method"], storage=mapped["storage"], cell=mapped["cell"],
+                sensors=tuple(mapped["sensors"])),
+            options=options, options_path=options_path)
+    except ExperimentError:
+        raise
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise ExperimentError(f"{source}: a damaged bundle: {exc}") from None
+
+
+def _read(path: Path) -> bytes:
+    try:
+        return Path(path).read_bytes()
+    except OSError as exc:
+        raise ExperimentError(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
+def _summary(exp: Experiment, result: RunResult, bundle_name: str) -> str:
+    where = f"port {exp.port}" if exp.port else ("the twin in world.toml" if exp.world
+                                                else "the twin in the built-in empty box")
+    lines = [f"ExmoR experiment: level {exp.level} on {where}, seed {exp.seed}"
+             + (", ideal sensors" if exp.ideal else ""),
+             f"outcome: {result.outcome.value}: {result.message}",
+             f"time {result.sim_time:.2f} s, {result.ticks} ticks"]
+    if exp.goal is not None:
+        lines.append(f"goal {exp.goal.x:g}, {exp.goal.y:g}"
+                     + (f", heading {exp.goal.heading:g}" if exp.goal.heading is not None else ""))
+    for key in ("exploration", "map"):
+        if key in result.extra:
+            lines.append(f"{key}: see result.json")
+    lines += ["", f"run it again: exmor run --from {bundle_name}"]
+    return "\n".join(lines) + "\n"
+
+
+def map_png_bytes(session) -> bytes | None:
+    """The session's map as PNG bytes (None when it built no map)."""
+    if session.map_sink is None:
+        return None
+    with tempfile.TemporaryDirectory() as folder:
+        target = Path(folder) / "map.png"
+        session.save_map(target)
+        return target.read_bytes()
+
+

@@ -1,0 +1,92 @@
+"""Experiment bundles: one zip that reports a run and runs it again to the same result."""
+
+from __future__ import annotations
+
+import io
+import json
+import zipfile
+
+import pytest
+
+from exmor.cli import main as exmor_main
+from exmor.session.bundle import read_bundle
+from exmor.session.experiment import ExperimentError
+from tests.conftest import ROOT, WORLDS
+
+RULES = ROOT / "examples" / "rules"
+
+
+def run(*args: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    import contextlib
+
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            code = exmor_main(["run", *args])
+        except SystemExit as exc:  # argparse
+            code = exc.code
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_a_bundle_holds_the_run_and_reruns_to_the_same_result(tmp_path):
+    bundle = tmp_path / "student.zip"
+    code, out, err = run("--world", str(WORLDS / "one_obstacle.toml"), "--goal", "260,-380",
+                         "--seed", "4", "--map", "elfes",
+                         "--goal-controller", str(RULES / "fig8a_move_while_turning.rules"),
+                         "--bundle", str(bundle), "--json")
+    assert code == 0, err
+    first = json.loads(out)
+    with zipfile.ZipFile(bundle) as archive:
+        names = set(archive.namelist())
+        assert names >= {"experiment.json", "summary.txt", "result.json", "options.toml",
+                         "calibration.toml", "world.toml", "controllers/avoid.rules",
+                         "controllers/goal.rules", "run.csv", "run.json", "map.png"}
+        assert archive.read("controllers/goal.rules") == \
+            (RULES / "fig8a_move_while_turning.rules").read_bytes()
+        rows = archive.read("run.csv").decode().splitlines()
+        assert len(rows) == 1 + first["ticks"]
+        assert archive.read("map.png").startswith(b"\x89PNG")
+        assert "exmor run --from student.zip" in archive.read("summary.txt").decode()
+    code, out, err = run("--from", str(bundle), "--json")
+    assert code == 0, err
+    again = json.loads(out)
+    for key in ("outcome", "ticks", "pose", "true_pose", "collisions", "goal_error"):
+        assert again[key] == first[key], key
+    assert again["map"]["scores"] == first["map"]["scores"]
+
+
+def test_an_exploration_bundle_keeps_its_wall_follower(tmp_path):
+    bundle = tmp_path / "explore.zip"
+    code, out, err = run("--world", str(WORLDS / "l_room.toml"), "--level", "explore",
+                         "--ideal", "--bundle", str(bundle), "--json")
+    assert code == 0, err
+    with zipfile.ZipFile(bundle) as archive:
+        assert archive.read("controllers/forward.rules") == \
+            (RULES / "wall_follow_left.rules").read_bytes()
+    experiment = read_bundle(bundle, tmp_path / "out")
+    assert experiment.level == "explore" and experiment.ideal
+    assert experiment.forward_file == tmp_path / "out" / "controllers" / "forward.rules"
+
+
+@pytest.mark.parametrize(("content", "message"), [
+    (b"not a zip at all", "cannot read the bundle"),
+    (None, "not an ExmoR bundle"),
+    ("traversal", "refusing the entry"),
+])
+def test_a_damaged_bundle_is_refused_naming_it(tmp_path, content, message):
+    bundle = tmp_path / "bad.zip"
+    if content is None:
+        with zipfile.ZipFile(bundle, "w") as archive:
+            archive.writestr("readme.txt", "hello")
+    elif content == "traversal":
+        with zipfile.ZipFile(bundle, "w") as archive:
+            archive.writestr("experiment.json", "{}")
+            archive.writestr("../evil.txt", "x")
+    else:
+        bundle.write_bytes(content)
+    with pytest.raises(ExperimentError, match=message) as caught:
+        read_bundle(bundle, tmp_path / "out")
+    assert str(bundle) in str(caught.value)
+    assert not (tmp_path / "evil.txt").exists()
+    code, _, err = run("--from", str(bundle))
+    assert code == 2 and str(bundle) in err
