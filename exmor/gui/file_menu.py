@@ -61,6 +61,12 @@ class FileMenu:
         self.save_log = QAction("Save run log…", window)
         self.save_log.triggered.connect(self._save_log)
         menu.addAction(self.save_log)
+        self.export = QAction("Export experiment…", window)
+        self.export.setToolTip("one zip with the world, seed, options, controllers, "
+                               "calibration, log, map and a summary; `exmor run --from` "
+                               "runs it again")
+        self.export.triggered.connect(self._export)
+        menu.addAction(self.export)
         self.save_screenshot = menu.addAction("Save screenshot…")
         self.save_screenshot.setToolTip("save a picture of the window as it is now (PNG)")
         self.save_screenshot.triggered.connect(self._save_screenshot)
@@ -122,6 +128,25 @@ class FileMenu:
             f"save this run's log (one CSV row per tick, and a JSON file of the settings "
             f"and result); the window keeps its runs' logs in {runlog.path.parent}"
             if runlog is not None else "this session keeps no log")
+
+    def _export(self) -> None:
+        host = self.window.host
+        session = host.session
+        if session is None or session.result is None:
+            QMessageBox.information(self.window, "Export experiment",
+                                    "Stop the run first: a bundle holds a finished run.")
+            return
+        name, _ = QFileDialog.getSaveFileName(self.window, "Export the experiment",
+                                              "experiment.zip", "Experiment bundle (*.zip)")
+        if not name:
+            return
+        try:
+            saved = host.export_experiment(Path(name))
+        except (OSError, ValueError) as exc:
+            QMessageBox.warning(self.window, "Export experiment", f"Cannot write {name}: {exc}")
+            return
+        self.window.status.showMessage(f"exported the experiment to {saved}; "
+                                       f"`exmor run --from {saved.name}` runs it again", 10000)
 
     def _save_log(self) -> None:
         session = self.window.host.session

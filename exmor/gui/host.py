@@ -67,6 +67,7 @@ class SessionHost(QObject):
         self._session: Session | None = None
         self._runner: SessionRunner | None = None
         self._clock: PacedClock | None = None
+        self.built: Experiment | None = None  # what the current session was built from
         if options_path is not None:
             try:
                 options = load_options(options_path, missing_ok=True)
@@ -169,6 +170,7 @@ class SessionHost(QObject):
             self.session_failed.emit(str(exc))
             return False
         self._session = session
+        self.built = exp  # the experiment this session was built from (for its bundle)
         problems = self._install_extras(session)
         self._runner = SessionRunner(session)
         self.session_changed.emit()
@@ -201,6 +203,19 @@ class SessionHost(QObject):
     def close(self) -> None:
         """Stop the run and the motors and close the link (the window is closing)."""
         self._close_session()
+
+    def export_experiment(self, path: Path) -> Path:
+        """The bundle of the finished run (exmor run --bundle's zip), with any edit that
+        was applied in place of its file. ValueError while no run has ended."""
+        from exmor.session.bundle import map_png_bytes, write_bundle
+
+        session = self._session
+        if session is None or session.result is None:
+            raise ValueError("no run has ended yet: stop the run first, then export it")
+        texts = {level: (text, Path(source).suffix or ".rules")
+                 for level, (text, source) in self.choices.applied.items()}
+        return write_bundle(path, self.built, session.result, map_png=map_png_bytes(session),
+                            texts=texts)
 
     # -- running --------------------------------------------------------------------
 

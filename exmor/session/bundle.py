@@ -48,10 +48,13 @@ def _controller_files(exp: Experiment) -> dict[str, Path]:
 
 
 def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
-                 map_png: bytes | None = None) -> Path:
+                 map_png: bytes | None = None,
+                 texts: dict[str, tuple[str, str]] | None = None) -> Path:
     """Write the bundle of a finished run (atomically); OSError when it cannot be written,
     ExperimentError when the run's files cannot be read or are not files (a plugin's
-    controller name)."""
+    controller name). `texts` gives, per level, a program that ran instead of its file
+    (an edit applied in the window) and its suffix: the bundle keeps what really ran."""
+    texts = texts or {}
     files: dict[str, bytes] = {}
     described: dict[str, Any] = {"format": FORMAT, "level": exp.level, "seed": exp.seed,
                                  "ideal": exp.ideal, "port": exp.port,
@@ -65,6 +68,12 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
         files["world.toml"] = _read(exp.world)
         described["world"] = "world.toml"
     for level, source in _controller_files(exp).items():
+        if level in texts:
+            text, suffix = texts[level]
+            name = f"controllers/{level}{suffix.lower()}"
+            files[name] = text.encode("utf-8")
+            described["controllers"][level] = name
+            continue
         if not source.suffix and not source.exists():
             raise ExperimentError(f"the {level} controller {source} is a plugin's name: a "
                                   "bundle can only hold controller files")

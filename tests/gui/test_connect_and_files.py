@@ -175,3 +175,39 @@ def test_a_robot_that_never_answers_ends_the_start_with_the_reconnect_bar(qtbot,
     assert result is not None and result.link_failed and "baud rate" in result.message
     assert window.link_banner.isVisible()
     assert "baud rate" in window.link_banner.text.text()
+
+
+def test_export_experiment_writes_a_bundle_that_reruns_to_the_same_result(qtbot, window, host,
+                                                                         tmp_path,
+                                                                         monkeypatch):
+    import json
+    import zipfile
+
+    from PySide6.QtWidgets import QFileDialog
+
+    from exmor.session.bundle import read_bundle
+    from exmor.session.experiment import build_session
+
+    assert host.connect_twin(WORLDS / "one_obstacle.toml", seed=5)
+    host.set_max_time(4)
+    host.reset()
+    edited = (RULES / "avoid.rules").read_text().replace("// Obstacle avoidance.",
+                                                        "// Obstacle avoidance, edited.")
+    assert host.apply_rules("avoid", edited, str(RULES / "avoid.rules")) == []
+    host.start()
+    qtbot.waitUntil(lambda: not host.runner.alive, timeout=WAIT_MS)
+    live = host.session.result
+    target = tmp_path / "class.zip"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
+    window.file_menu.export.trigger()
+    assert "exported the experiment" in window.status.currentMessage()
+    with zipfile.ZipFile(target) as archive:
+        assert b"edited" in archive.read("controllers/avoid.rules")  # what really ran
+        assert json.loads(archive.read("result.json"))["ticks"] == live.ticks
+    experiment = read_bundle(target, tmp_path / "unpacked")
+    session = build_session(experiment)
+    try:
+        again = session.run()
+    finally:
+        session.close()
+    assert (again.ticks, again.pose, again.outcome) == (live.ticks, live.pose, live.outcome)
