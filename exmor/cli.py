@@ -66,6 +66,12 @@ def _cmd_gui(args: argparse.Namespace) -> int:
     return gui_main(to_argv(args))
 
 
+def _cmd_replay(args: argparse.Namespace) -> int:
+    from exmor.gui.replay_window import replay_main  # Qt is loaded only here
+
+    return replay_main(args.log, screenshot=args.screenshot, at=args.at)
+
+
 def add_gui_parser(sub: argparse._SubParsersAction) -> None:
     """`exmor gui`: the window (also what `exmor` alone starts)."""
     from exmor.gui.arguments import add_arguments  # no Qt in there
@@ -116,6 +122,17 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--banner", action="store_true", help="print the reset banner at start")
     p.set_defaults(func=_cmd_twin)
     add_gui_parser(sub)
+
+    p = sub.add_parser("replay", help="look back at a recorded run (a run log) in a window",
+                       description="Open a run log (`exmor run --log`, or the window's runs "
+                                   "folder) with a time slider and Play: the pose, the paths, "
+                                   "the sensors, the level and rule, and the map as it was.")
+    p.add_argument("log", type=Path, help="the run log, a .csv (its .json beside it)")
+    p.add_argument("--at", type=float, metavar="SECONDS",
+                   help="with --screenshot: the moment to show (default: the end)")
+    p.add_argument("--screenshot", type=Path, metavar="FILE.png",
+                   help="save the window at --at as a picture and quit")
+    p.set_defaults(func=_cmd_replay)
     return parser
 
 

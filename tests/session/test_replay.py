@@ -1,0 +1,185 @@
+"""Replaying a run log: records, paths and the map rebuilt at any tick."""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from exmor.behaviours.percept import Goal
+from exmor.session.experiment import Experiment, build_session
+from exmor.session.mapping import MapSettings
+from exmor.session.replay import MapReplay, Recording, ReplayError
+from exmor.session.runlog import COLUMNS
+from tests.conftest import ROOT
+
+ONE_OBSTACLE = ROOT / "examples" / "worlds" / "one_obstacle.toml"
+
+
+def live_run(log, **changes):
+    """Run a session on the twin; its records as they were made, its final map, its result."""
+    exp = Experiment(level="forward", world=ONE_OBSTACLE, map=MapSettings(method="elfes"),
+                     log_path=log, max_time=20, seed=3).with_(**changes)
+    session = build_session(exp)
+    records = []
+    session.listeners.append(records.append)
+    try:
+        result = session.run()
+        image = session.map_sink.grid_map.probability_image() if session.map_sink else None
+    finally:
+        session.close()
+    return records, image, result
+
+
+@pytest.fixture(scope="module")
+def mapped(tmp_path_factory):
+    log = tmp_path_factory.mktemp("mapped") / "run.csv"
+    records, image, result = live_run(log)
+    return log, records, image, result
+
+
+def test_the_loaded_records_are_the_live_ones_to_the_logs_rounding(mapped):
+    log, live, _, result = mapped
+    rec = Recording.load(log)
+    assert len(rec.records) == result.ticks == len(live) > 50
+    assert rec.settings["seed"] == 3 and rec.result["ticks"] == result.ticks
+    for got, want in zip(rec.records, live):
+        assert (got.tick, got.raw, got.ambient, got.wheels) == \
+               (want.tick, want.raw, want.ambient, want.wheels)
+        assert (got.level, got.fired) == (want.level, want.fired)
+        assert got.time == pytest.approx(want.time, abs=5e-5)
+        for g, w in zip(got.distances, want.distances):
+            assert g == w == math.inf or abs(g - w) <= 0.05 + 1e-9
+        for g, w in ((got.pose, want.pose), (got.true_pose, want.true_pose)):
+            assert abs(g.x - w.x) <= 0.005 + 1e-9 and abs(g.y - w.y) <= 0.005 + 1e-9
+            turn = math.remainder(g.heading - w.heading, math.tau)
+            assert abs(turn) <= math.radians(0.005) + 1e-12  # back in radians
+        assert got.command.v == pytest.approx(want.command.v, abs=0.005)
+    assert any(math.isinf(d) for r in rec.records for d in r.distances)
+
+
+def test_index_at_the_edges_and_the_paths(mapped):
+    rec = Recording.load(mapped[0])
+    times = [r.time for r in rec.records]
+    assert rec.index_at(-1.0) == 0 and rec.index_at(times[0]) == 0
+    assert rec.index_at(times[5]) == 5 and rec.index_at((times[5] + times[6]) / 2) == 5
+    assert rec.index_at(rec.duration) == rec.index_at(1e9) == len(times) - 1
+    assert rec.duration == times[-1] > 15
+    path = rec.path_until(3)
+    assert path == [(r.pose.x, r.pose.y) for r in rec.records[:4]]
+    assert len(rec.path_until(10 ** 6)) == len(times)
+    assert rec.true_path_until(3) == [(r.true_pose.x, r.true_pose.y) for r in rec.records[:4]]
+    assert rec.world_path == ONE_OBSTACLE
+
+
+def test_the_replayed_map_is_the_live_map(mapped):
+    log, live_records, live, _ = mapped
+    last = len(live_records) - 1
+    # Fed the records exactly as the run made them, the replay builds the run's map.
+    exact = MapReplay(replace(Recording.load(log), records=tuple(live_records)))
+    image = exact.image_at(last)
+    assert (image.x0, image.y0, image.cell) == (live.x0, live.y0, live.cell)
+    np.testing.assert_allclose(image.prob, live.prob, rtol=0, atol=1e-9)
+    # From the CSV, poses (0.01 mm, 0.01 deg) and distances (0.1 mm) are rounded; Elfes's
+    # evidence changes smoothly with them, so cells move by a few thousandths (0.0067 seen).
+    replay = MapReplay(Recording.load(log))
+    assert replay.enabled
+    image = replay.image_at(last)
+    assert (image.x0, image.y0, image.cell) == (live.x0, live.y0, live.cell)
+    np.testing.assert_allclose(image.prob, live.prob, rtol=0, atol=0.02)
+    # ...which is far below what one tick more or less changes (0.2 here).
+    early = replay.image_at(last - 1).prob
+    assert early.shape != live.prob.shape or np.abs(early - live.prob).max() > 0.1
+
+
+def test_going_back_gives_the_same_map_as_going_forward(mapped, monkeypatch):
+    monkeypatch.setattr(MapReplay, "CHECKPOINT_EVERY", 40)  # make the checkpoints count
+    rec = Recording.load(mapped[0])
+    replay = MapReplay(rec)
+    indices = [0, 30, 90, len(rec.records) - 1]
+    forwards = [replay.image_at(i) for i in indices]
+    backwards = [replay.image_at(i) for i in reversed(indices)][::-1]
+    fresh = [MapReplay(rec).image_at(i) for i in indices]
+    for a, b, c in zip(forwards, backwards, fresh):
+        assert np.array_equal(a.prob, b.prob) and np.array_equal(a.prob, c.prob)
+        assert (a.x0, a.y0) == (b.x0, b.y0) == (c.x0, c.y0)
+    assert not np.array_equal(forwards[1].prob, forwards[2].prob)
+
+
+def test_a_run_that_reached_its_goal_replays_its_map(tmp_path):
+    # The tick that arrives ends the run before the map level sees its percept.
+    records, live, result = live_run(tmp_path / "goal.csv", level="goal", world=None,
+                                     goal=Goal(200, -100), seed=2, max_time=60)
+    assert result.outcome.value == "goal_reached"
+    rec = replace(Recording.load(tmp_path / "goal.csv"), records=tuple(records))
+    image = MapReplay(rec).image_at(len(records) - 1)
+    np.testing.assert_allclose(image.prob, live.prob, rtol=0, atol=1e-9)
+
+
+def test_a_log_without_its_sidecar_replays_without_a_map(mapped, tmp_path):
+    log = tmp_path / "alone.csv"
+    shutil.copy(mapped[0], log)
+    rec = Recording.load(log)
+    assert len(rec.records) == len(mapped[1])
+    assert rec.settings == {} and rec.result is None and rec.world_path is None
+    replay = MapReplay(rec)
+    assert not replay.enabled and replay.image_at(5) is None
+
+
+def test_a_run_without_mapping_has_no_map(tmp_path):
+    live_run(tmp_path / "plain.csv", map=None, max_time=2)
+    rec = Recording.load(tmp_path / "plain.csv")
+    assert rec.records and rec.settings["map"] is None
+    replay = MapReplay(rec)
+    assert replay.enabled is False and replay.image_at(0) is None
+
+
+def damaged(mapped, tmp_path, edit):
+    lines = mapped[0].read_text().splitlines()
+    log = tmp_path / "damaged.csv"
+    log.write_text("\n".join(edit(lines)) + "\n")
+    with pytest.raises(ReplayError) as info:
+        Recording.load(log)
+    return log, str(info.value)
+
+
+def test_a_bad_number_is_reported_by_line_and_column(mapped, tmp_path):
+    def bad_ir3(lines):
+        fields = lines[4].split(",")
+        fields[COLUMNS.index("ir3")] = "near"
+        lines[4] = ",".join(fields)
+        return lines
+
+    log, message = damaged(mapped, tmp_path, bad_ir3)
+    assert message.startswith(f"{log}:5:{COLUMNS.index('ir3') + 1}: ir3 ")
+    assert "'near'" in message
+
+
+def test_a_header_without_a_column_names_it(mapped, tmp_path):
+    def drop_heading(lines):
+        lines[0] = lines[0].replace(",heading,", ",course,")
+        return lines
+
+    log, message = damaged(mapped, tmp_path, drop_heading)
+    assert message == f"{log}: the header lacks the column heading"
+
+
+def test_a_short_row_names_the_first_missing_field(mapped, tmp_path):
+    log, message = damaged(mapped, tmp_path,
+                           lambda lines: lines[:2] + [lines[2].rsplit(",", 3)[0]])
+    assert message.startswith(f"{log}:3:{len(COLUMNS) - 2}: expected {len(COLUMNS)} fields")
+
+
+def test_empty_missing_and_headerless_files_are_file_errors(mapped, tmp_path):
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    with pytest.raises(ReplayError, match="^" + re.escape(f"{empty}: the file is empty")):
+        Recording.load(empty)
+    with pytest.raises(ReplayError, match=r"nothing\.csv: no such run log"):
+        Recording.load(tmp_path / "nothing.csv")
+    log, message = damaged(mapped, tmp_path, lambda lines: lines[1:])
+    assert message.startswith(f"{log}: no header")
