@@ -18,8 +18,8 @@ from dataclasses import dataclass
 FRAME_S = 0.033
 """The usual frame interval: about 30 frames a second."""
 
-FREE_RUN_FRAME_S = 0.1
-"""While the loop runs free, at most ten frames a second: each frame wakes the GUI thread,
+FREE_RUN_FRAME_S = 0.2
+"""While the loop runs free, at most five frames a second: each frame wakes the GUI thread,
 and every wake-up takes the GIL from the loop for longer than the frame's own work."""
 
 SLOWEST_FRAME_S = 0.25
@@ -28,8 +28,8 @@ SLOWEST_FRAME_S = 0.25
 FREE_RUN_BUDGET = 0.04
 """The share of wall time the window may spend drawing while the loop runs free."""
 
-FREE_RUN_MAP_S = 1.0
-"""While the loop runs free, the map's picture is taken once a second (taking it is the
+FREE_RUN_MAP_S = 2.0
+"""While the loop runs free, the map's picture is taken every two seconds (taking it is the
 loop thread's work, and drawing a new one is the dearest frame)."""
 
 TEXT_INTERVAL_S = 0.1

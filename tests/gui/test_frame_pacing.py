@@ -25,8 +25,8 @@ def test_a_paced_loop_gets_thirty_frames_a_second_however_costly():
 def test_a_free_running_loop_gets_frames_spaced_by_their_cost():
     pacer = FramePacer(budget=0.05)
     for _ in range(50):
-        pacer.record(0.008)  # 8 ms a frame: within 5 % only every 160 ms
-    assert pacer.interval(free_running=True) == pytest.approx(0.16, rel=0.01)
+        pacer.record(0.012)  # 12 ms a frame: within 5 % only every 240 ms
+    assert pacer.interval(free_running=True) == pytest.approx(0.24, rel=0.01)
     cheap = FramePacer()
     cheap.record(0.0001)
     assert cheap.interval(free_running=True) == pytest.approx(cheap.free_run_frame_s)
@@ -122,7 +122,7 @@ def test_an_open_window_lengthens_the_gil_switch_interval_and_closing_restores_i
     assert sys.getswitchinterval() == pytest.approx(before)
 
 
-def test_a_free_running_loop_pictures_its_map_once_a_second():
+def test_a_free_running_loop_pictures_its_map_every_two_seconds():
     pacer = FramePacer()
     assert pacer.map_interval(False, 0.25) == 0.25
-    assert pacer.map_interval(True, 0.25) == 1.0
+    assert pacer.map_interval(True, 0.25) == 2.0
