@@ -72,6 +72,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="exmor gui", description="The ExmoR window.")
     add_arguments(parser)
     args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    if args.screenshot is not None:
+        from exmor.gui.headless import headless_if_no_display
+
+        headless_if_no_display()
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("ExmoR")
     window = make_window(args)

@@ -19,6 +19,7 @@ from PySide6.QtWidgets import (QDockWidget, QHBoxLayout, QLabel, QMainWindow, QP
 from exmor.khepera.twin.world import WorldError, load_world
 from exmor.session.replay import MapReplay, Recording
 from exmor.session.session import State
+from exmor.gui.headless import headless_if_no_display
 from exmor.gui.map_view import MapView
 from exmor.gui.runner import Rates, Snapshot
 from exmor.gui.sensors_panel import SensorsPanel
@@ -126,14 +127,6 @@ class ReplayWindow(QMainWindow):
             index = len(records) - 1
             self.play_button.setChecked(False)
         self.slider.setValue(index)
-
-
-def headless_if_no_display() -> None:
-    """A picture needs no screen: without a display, draw offscreen."""
-    import os
-
-    if not os.environ.get("DISPLAY") and not os.environ.get("WAYLAND_DISPLAY"):
-        os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 
 def replay_main(log: Path, *, screenshot: Path | None = None, at: float | None = None) -> int:
