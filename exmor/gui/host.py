@@ -305,16 +305,7 @@ class SessionHost(QObject):
 
     def rules_path(self, level: str) -> Path | None:
         """The rule file a level's controller was loaded from (None: none)."""
-        exp = self.experiment
-        if level == "avoid":
-            return exp.avoid_file or default_rules("avoid.rules")
-        if level == "goal":
-            return exp.goal_file or default_rules("goal.rules")
-        if level == "forward":
-            if exp.forward_file is None and exp.level == "explore":
-                return default_rules("wall_follow_left.rules")  # exploring follows walls
-            return exp.forward_file
-        return None
+        return self.experiment.controller_file(level)
 
     def set_rules_file(self, level: str, path: Path | None) -> list[Diagnostic] | str:
         """Use a controller file for a level (None: the default), swapped in live when it

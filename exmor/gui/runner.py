@@ -112,14 +112,19 @@ class SessionRunner:
         """Start the run (or resume a paused one)."""
         state = self.session.state
         if state is State.IDLE:
-            try:
-                self.session.start()  # G,0,0 here, so that a stop right after start is seen
-            except SessionError as exc:  # no robot answered: the result says so
-                self.set_error(str(exc))
-                return
-            self._launch()
+            if self._begin():  # G,0,0 here, so that a stop right after start is seen
+                self._launch()
         elif state is State.PAUSED:
             self.resume()
+
+    def _begin(self) -> bool:
+        """Start the session; False (the result says why) when no robot answered."""
+        try:
+            self.session.start()
+        except SessionError as exc:
+            self.set_error(str(exc))
+            return False
+        return True
 
     def pause(self) -> None:
         """Stop the motors between two ticks and hold."""
@@ -136,10 +141,7 @@ class SessionRunner:
         paused; ignored while running."""
         with self._exclusive():
             if self.session.state is State.IDLE:
-                try:
-                    self.session.start()
-                except SessionError as exc:  # no robot answered: the result says so
-                    self.set_error(str(exc))
+                if not self._begin():
                     return
                 self.session.pause()
             if self.session.state is not State.PAUSED:

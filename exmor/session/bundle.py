@@ -24,27 +24,13 @@ from typing import Any
 from exmor.atomic import write_bytes_atomically
 from exmor.behaviours.percept import Goal
 from exmor.calibration import save_profile
-from exmor.session.experiment import Experiment, ExperimentError, default_rules
+from exmor.session.experiment import Experiment, ExperimentError
 from exmor.session.mapping import MapSettings
 from exmor.session.options import (SensorOptions, dump_options, load_options,
                                    resolve_profile)
 from exmor.session.records import RunResult
 
 FORMAT = 1
-CONTROLLER_LEVELS = ("avoid", "forward", "goal")
-
-
-def _controller_files(exp: Experiment) -> dict[str, Path]:
-    """The controller file of each movement level the run used (defaults included)."""
-    files: dict[str, Path] = {"avoid": exp.avoid_file or default_rules("avoid.rules")}
-    forward = exp.forward_file
-    if forward is None and exp.level == "explore":
-        forward = default_rules("wall_follow_left.rules")
-    if forward is not None and exp.level != "avoid":
-        files["forward"] = forward
-    if exp.level in ("goal", "explore"):
-        files["goal"] = exp.goal_file or default_rules("goal.rules")
-    return files
 
 
 def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
@@ -67,7 +53,7 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
     if exp.world is not None:
         files["world.toml"] = _read(exp.world)
         described["world"] = "world.toml"
-    for level, source in _controller_files(exp).items():
+    for level, source in exp.controller_files().items():
         if level in texts:
             text, suffix = texts[level]
             name = f"controllers/{level}{suffix.lower()}"

@@ -59,18 +59,42 @@ class Experiment:
     def with_(self, **changes: Any) -> Experiment:
         return replace(self, **changes)
 
+    def controller_file(self, level: str) -> Path | None:
+        """The controller file (or a plugin controller's name) a movement level runs: the
+        one chosen, else the shipped default. The forward level has none (it drives
+        straight) unless the run explores, which follows walls with the shipped follower."""
+        if level == "avoid":
+            return self.avoid_file or default_rules("avoid.rules")
+        if level == "goal":
+            return self.goal_file or default_rules("goal.rules")
+        if level == "forward":
+            if self.forward_file is None and self.level == "explore":
+                return default_rules("wall_follow_left.rules")
+            return self.forward_file
+        return None
+
+    def controller_files(self) -> dict[str, Path]:
+        """The controller file of each movement level this run stacks, bottom first."""
+        levels = ["avoid"]
+        if self.level != "avoid":
+            levels.append("forward")
+        if self.level in ("goal", "explore"):
+            levels.append("goal")
+        return {level: path for level in levels
+                if (path := self.controller_file(level)) is not None}
+
     def settings(self) -> dict[str, Any]:
         """What the run log records about how the run was made."""
+        files = self.controller_files()
         return {
             "level": self.level,
             "world": str(self.world) if self.world else (None if self.port else "<built-in empty box>"),
             "port": self.port,
             "seed": self.seed,
             "ideal": self.ideal,
-            "avoid": str(self.avoid_file or default_rules("avoid.rules")),
-            "forward_controller": str(self.forward_file) if self.forward_file else None,
-            "goal_controller": str(self.goal_file or default_rules("goal.rules"))
-            if self.level in ("goal", "explore") else None,
+            "avoid": str(files["avoid"]),
+            "forward_controller": str(files["forward"]) if "forward" in files else None,
+            "goal_controller": str(files["goal"]) if "goal" in files else None,
             "plugin_levels": list(self.plugin_levels),
             "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
             "max_time": self.max_time,
@@ -115,19 +139,12 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         profile = resolve_profile(options, exp.options_path)
     except (OSError, ValueError) as exc:
         raise ExperimentError(str(exc)) from None
-    avoid = _controller(exp.avoid_file or default_rules("avoid.rules"), "avoid", options)
-    controllers = {"avoid": _describe(avoid)}
-    forward_controller = None
-    forward_file = exp.forward_file
-    if exp.level == "explore" and forward_file is None:  # exploring follows walls
-        forward_file = default_rules("wall_follow_left.rules")
-    if forward_file is not None and exp.level != "avoid":
-        forward_controller = _controller(forward_file, "forward", options)
-        controllers["forward"] = _describe(forward_controller)
-    goal_controller = None
-    if exp.level in ("goal", "explore"):
-        goal_controller = _controller(exp.goal_file or default_rules("goal.rules"), "goal", options)
-        controllers["goal"] = _describe(goal_controller)
+    made = {level: _controller(path, level, options)
+            for level, path in exp.controller_files().items()}
+    controllers = {level: _describe(controller) for level, controller in made.items()}
+    avoid = made["avoid"]
+    forward_controller = made.get("forward")
+    goal_controller = made.get("goal")
     try:
         forward_speed = options.forward_speed_mm_s()
     except ValueError as exc:

@@ -128,13 +128,12 @@ class Session:
         """Reset odometry (G,0,0) and begin; the start pose is the origin of the run."""
         if self.state not in (State.IDLE,):
             raise SessionError(f"cannot start a session that is {self.state.value}")
-        self._t0 = self.clock.now()
-        self._wall0 = time.perf_counter()
         try:
             with self._lock:
                 self.robot.set_position(0, 0)
         except KheperaError as exc:  # no robot answers: the run ends before it began
             self._link_failed = True
+            self._t0, self._wall0 = self.clock.now(), time.perf_counter()
             self.state = State.RUNNING
             self._end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
@@ -142,7 +141,8 @@ class Session:
         self._t0 = self.clock.now()
         self._wall0 = time.perf_counter()
         self.last_command_wall = time.monotonic()
-        self._watchdog = Watchdog(self, self.options.loop.watchdog)
+        if hasattr(self.clock, "rate"):  # a purely simulated clock cannot stall a robot
+            self._watchdog = Watchdog(self, self.options.loop.watchdog)
         twin = self.link.twin
         if twin is not None:
             self._start_true = twin.pose

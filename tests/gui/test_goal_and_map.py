@@ -185,8 +185,6 @@ def test_save_screenshot_writes_a_picture_of_the_window(qtbot, window, host, tmp
 
 
 def test_an_exploration_draws_its_sectors_with_their_states(qtbot, window, host):
-    from exmor.gui.map_paint import SECTOR_FILLS
-
     assert host.connect_twin(WORLDS / "empty.toml", ideal=True)
     assert host.set_level("explore")
     host.start()
@@ -205,4 +203,3 @@ def test_an_exploration_draws_its_sectors_with_their_states(qtbot, window, host)
     cy = picture.y0 + (free[1] + 0.25) * picture.size  # off the path through its centre
     colour = image.pixelColor(view.widget_point(cx, cy).toPoint())
     assert colour.green() > colour.red() and colour.green() > colour.blue()  # green: free
-    assert set(SECTOR_FILLS) == {"free", "obstacle", "unreachable"}

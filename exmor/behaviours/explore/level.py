@@ -36,6 +36,7 @@ from exmor.behaviours.explore.sectors import SectorGrid, SectorPicture, SectorSt
 from exmor.behaviours.levels import ARRIVED, GoalLevel, Proposal
 from exmor.behaviours.percept import Goal, Percept
 from exmor.body import KHEPERA_I, Body
+from exmor.maps.model import readings_from_percept
 
 APPROACH_S = 5.0
 """Seconds to get near an obstacle before circling it from wherever the robot is."""
@@ -79,7 +80,6 @@ class ExplorePicture:
     phase: Phase
     sectors: SectorPicture | None  # None until the outer wall's loop has closed
     target: tuple[int, int] | None
-    loop: tuple[tuple[float, float], ...]  # the loop being followed (start frame), if any
 
 
 class ExploreLevel:
@@ -111,7 +111,6 @@ class ExploreLevel:
         self._target: tuple[int, int] | None = None
         self._waypoints: list[tuple[int, int]] = []
         self._target_since = 0.0
-        self._outer_length = 0.0
         self._early_loops: list[list[tuple[float, float]]] = []  # obstacles met first
         self._escaping = False
         self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
@@ -186,7 +185,6 @@ class ExploreLevel:
         for early in self._early_loops:
             grid.enclose_obstacle(grid.sectors_on_path(early))
         self.grid = grid
-        self._outer_length = tracker.length
         self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
         if tracker.overshot:
             self.revisits += 1
@@ -326,17 +324,13 @@ class ExploreLevel:
         explains (None when there is no such thing)."""
         grid = self.grid
         assert grid is not None
-        pose = percept.pose
-        c, s = math.cos(pose.heading), math.sin(pose.heading)
         margin = grid.size / 2
-        for k in FRONT_SENSORS:
-            d = percept.distances[k]
+        for reading in readings_from_percept(percept, self.body, FRONT_SENSORS):
+            d = reading.distance
             if not d <= self.settings.detect:
                 continue
-            sensor = self.body.sensors[k]
-            direction = pose.heading + sensor.direction
-            px = pose.x + c * sensor.x - s * sensor.y + d * math.cos(direction)
-            py = pose.y + s * sensor.x + c * sensor.y + d * math.sin(direction)
+            px = reading.x + d * math.cos(reading.direction)
+            py = reading.y + d * math.sin(reading.direction)
             near = [grid.sector_of(px + dx, py + dy)
                     for dx, dy in ((0, 0), (margin, 0), (-margin, 0), (0, margin), (0, -margin))]
             if near[0] is None:
@@ -358,10 +352,8 @@ class ExploreLevel:
     # -- what others see ------------------------------------------------------------
 
     def picture(self) -> ExplorePicture:
-        tracker = self.follower.tracker
-        following = self.phase in (Phase.OUTER, Phase.CIRCLE) and tracker is not None
         return ExplorePicture(self.phase, self.grid.picture() if self.grid else None,
-                              self._target, tuple(tracker.points) if following else ())
+                              self._target)
 
     def report(self) -> dict[str, object]:
         counts = self.grid.counts() if self.grid is not None else None
