@@ -31,6 +31,10 @@ UNIVERSE_POINTS = 2001
 
 _DEFUZZ = {"COG": "centroid", "COA": "bisector", "LM": "som", "RM": "lom"}
 
+TIE = 1e-12
+"""Degrees this close to the maximum count as reaching it (LM, RM), as in our evaluator:
+two terms that peak at the same degree mathematically can differ in the last bit."""
+
 
 @contextmanager
 def quiet_skfuzzy() -> Iterator[None]:
@@ -121,10 +125,13 @@ def _probabilistic_sum(a, b):
     return a + b - a * b
 
 
-def textbook_outputs(program: FuzzyProgram,
-                     inputs: Mapping[str, float]) -> dict[str, float | None]:
+def textbook_outputs(program: FuzzyProgram, inputs: Mapping[str, float], *,
+                     tie: float = TIE) -> dict[str, float | None]:
     """IEC 61131-7 inference done the plain way: each output's value, or None where the
-    accumulated membership function is empty (no rule gave the output anything)."""
+    accumulated membership function is empty (no rule gave the output anything).
+
+    For LM and RM, degrees within `tie` of the maximum reach it; `tie=0` breaks ties by the
+    last bit, as scikit-fuzzy's `som` and `lom` do."""
     model = program.model
     crisp = crisp_inputs(model, inputs)
     degrees = []
@@ -139,7 +146,7 @@ def textbook_outputs(program: FuzzyProgram,
     for number, output in enumerate(model.outputs):
         activated = [(t, strengths[r]) for r, rule in enumerate(model.rules)
                      for o, t in rule.conclusions if o == number]
-        results[output.name] = _defuzzified(output, activated, model)
+        results[output.name] = _defuzzified(output, activated, model, tie)
     return results
 
 
@@ -159,7 +166,7 @@ def _degree(node: ConditionModel, degrees: list[list[float]], and_: str) -> floa
 
 
 def _defuzzified(output: OutputModel, activated: list[tuple[int, float]],
-                 model: FuzzyModel) -> float | None:
+                 model: FuzzyModel, tie: float) -> float | None:
     if output.method == "COGS":
         heights = [0.0] * len(output.terms)
         for t, strength in activated:
@@ -177,6 +184,10 @@ def _defuzzified(output: OutputModel, activated: list[tuple[int, float]],
         cut = np.fmin(strength, shape) if model.act == "MIN" else strength * shape
         accumulated = np.fmax(accumulated, cut) if model.accu == "MAX" else accumulated + cut
     accumulated = np.fmin(accumulated, 1.0)
-    if accumulated.max() == 0:
+    peak = accumulated.max()
+    if peak == 0:
         return None
+    if output.method in ("LM", "RM") and tie > 0:
+        where = np.flatnonzero(accumulated >= peak - tie)
+        return float(grid[where[0] if output.method == "LM" else where[-1]])
     return float(skfuzzy.defuzz(grid, accumulated, _DEFUZZ[output.method]))

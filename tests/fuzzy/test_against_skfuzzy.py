@@ -80,6 +80,7 @@ def test_our_outputs_match_scikit_fuzzy_within_one_percent(path):
         trace = ours_program.evaluate(inputs)
         ours = {"v": trace.v, "phi": trace.phi}
         textbook = textbook_outputs(ours_program, inputs)
+        last_bit = textbook_outputs(ours_program, inputs, tie=0.0)
         native = system.outputs(inputs) if system is not None else None
         for name, size in ranges.items():
             allowed = TOLERANCE * max(size, 1.0)
@@ -90,7 +91,20 @@ def test_our_outputs_match_scikit_fuzzy_within_one_percent(path):
                 continue  # (for LM and RM scikit-fuzzy answers its range's end anyway)
             assert name not in trace.defaulted, (name, inputs)
             assert abs(ours[name] - textbook[name]) <= allowed, (name, inputs)
-            if native is not None:
+            if native is None:
+                continue
+            if abs(last_bit[name] - textbook[name]) <= allowed:
                 assert abs(ours[name] - native[name]) <= allowed, (name, inputs)
+            else:  # two maxima equal but for the last bit: scikit-fuzzy picks by that bit
+                assert abs(last_bit[name] - native[name]) <= allowed, (name, inputs)
 
     check()
+
+
+def test_a_tie_at_the_maximum_is_a_tie_in_the_reference_too():
+    """ir4 = 45 gives `near` and `far` both 0.3, but one of them in the last bit less: left
+    and straight then peak equally, and LM is the leftmost of the two maxima."""
+    path = VALID / "methods_prod_lm_rm.fcl"
+    inputs = {"ir1": math.inf, "ir4": 45.0}
+    assert program(path).evaluate(inputs).phi == pytest.approx(-40.0)
+    assert textbook_outputs(program(path), inputs)["phi"] == pytest.approx(-40.0)
