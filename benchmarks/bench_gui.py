@@ -8,9 +8,10 @@ asserts nothing.
 2. Ticks per wall second of a run on the twin at its fastest speed, headless against with
    the window open and drawing (the issue's limit: the window may cost at most 10 %), and
    the share of the wall time the loop's thread was running: on a shared machine the tick
-   rate swings by a fifth between runs (so the best run of each kind is printed beside the
-   median, as timeit does), while the running share shows what the window's GIL takes from
-   the loop.
+   rate swings by a fifth between runs, so window runs alternate with headless ones and each
+   is compared with its two neighbours, and the same comparison between headless runs shows
+   how much of the spread is the machine; the running share shows what the window's GIL
+   takes from the loop.
 """
 
 from __future__ import annotations
@@ -173,25 +174,32 @@ def main() -> None:
     print("map view paint (processor time, median), 400 x 400 cells, 50,000-point paths:")
     for name, seconds in paint_times(app).items():
         print(f"  {name:14s} {seconds * 1e3:6.2f} ms")
-    print("loop at the twin's fastest speed, 300 s simulated, median of 7 alternating runs;")
+    pairs = 11
+    print(f"loop at the twin's fastest speed, 300 s simulated, {pairs} pairs of runs (headless,")
+    print("window, headless): each window run against the mean of the headless runs beside")
+    print("it, so that the shared machine's slow and fast spells fall on both sides; the")
+    print("'noise' line compares each headless run with the next one the same way;")
     print("'running' = share of the wall time the loop's thread was on a processor")
     for mapping in (False, True):
-        runs: dict[str, list[LoopClock]] = {"headless": [], "window": []}
-        for _ in range(7):
-            runs["headless"].append(loop_rate(None, mapping=mapping))
-            runs["window"].append(loop_rate(app, mapping=mapping))
-        rate = {k: statistics.median(c.rate() for c in v) for k, v in runs.items()}
-        best = {k: max(c.rate() for c in v) for k, v in runs.items()}
-        share = {k: statistics.median(c.running_share() for c in v) for k, v in runs.items()}
+        headless = [loop_rate(None, mapping=mapping)]
+        window: list[LoopClock] = []
+        for _ in range(pairs):
+            window.append(loop_rate(app, mapping=mapping))
+            headless.append(loop_rate(None, mapping=mapping))
+        h = [c.rate() for c in headless]
+        ratios = [w.rate() * 2 / (h[i] + h[i + 1]) for i, w in enumerate(window)]
+        noise = [h[i + 1] * 2 / (h[i] + h[i + 2]) for i in range(len(h) - 2)]
+        share = {k: statistics.median(c.running_share() for c in v)
+                 for k, v in (("headless", headless), ("window", window))}
         what = "forward + Elfes map" if mapping else "forward, no map"
-        print(f"  {what}:")
-        for k, label in (("headless", "headless   "), ("window", "with window")):
-            print(f"    {label}  median {rate[k]:5.0f} ticks/s, best {best[k]:5.0f}, "
-                  f"running {share[k]:.0%}")
-        print(f"    window/headless: median rate {rate['window'] / rate['headless']:.0%}, best "
-              f"rate {best['window'] / best['headless']:.0%}, running "
-              f"{share['window'] / share['headless']:.0%} (limit 90 %)")
-
+        quartiles = statistics.quantiles(ratios, n=4)
+        print(f"  {what}: headless median {statistics.median(h):5.0f} ticks/s, with window "
+              f"{statistics.median(w.rate() for w in window):5.0f}")
+        print(f"    window/headless: median {statistics.median(ratios):.1%} (quartiles "
+              f"{quartiles[0]:.0%}-{quartiles[2]:.0%}), running {share['window']:.1%} vs "
+              f"{share['headless']:.1%} (limit 90 %)")
+        print(f"    noise, headless/headless: median {statistics.median(noise):.1%}, quartiles "
+              f"{statistics.quantiles(noise, n=4)[0]:.0%}-{statistics.quantiles(noise, n=4)[2]:.0%}")
 
 if __name__ == "__main__":
     main()

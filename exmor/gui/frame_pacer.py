@@ -18,14 +18,16 @@ from dataclasses import dataclass
 FRAME_S = 0.033
 """The usual frame interval: about 30 frames a second."""
 
-FREE_RUN_FRAME_S = 0.2
-"""While the loop runs free, at most five frames a second: each frame wakes the GUI thread,
-and every wake-up takes the GIL from the loop for longer than the frame's own work."""
+FREE_RUN_FRAME_S = 0.33
+"""While the loop runs free, at most three frames a second. The twin then runs about a
+hundred times faster than real time, so a frame shows half a minute of the run either way,
+and each frame holds the GIL the loop needs (a frame with paths, cones and panels costs
+about 8 ms of the GUI thread here)."""
 
-SLOWEST_FRAME_S = 0.25
-"""Never fewer than four frames a second, however costly a frame."""
+SLOWEST_FRAME_S = 0.5
+"""Never fewer than two frames a second, however costly a frame."""
 
-FREE_RUN_BUDGET = 0.04
+FREE_RUN_BUDGET = 0.025
 """The share of wall time the window may spend drawing while the loop runs free."""
 
 FREE_RUN_MAP_S = 2.0

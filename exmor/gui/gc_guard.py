@@ -4,11 +4,23 @@ The control loop runs on a worker thread. If Python's cyclic collector happens t
 there, it may destroy Qt wrappers (of closed windows, dialogs, images) off the thread that
 owns them, which crashes Qt. While a window is open, automatic collection is switched off
 and a timer collects on the GUI thread instead.
+
+Every collection holds the GIL, which the loop needs. The youngest generation (where
+nearly all cycles die) is collected four times a second, the middle one every 5 s, and the
+whole heap only once a minute: a full collection walks every object of both threads (about
+30 ms here), and doing it every few seconds took more from a free-running loop than all
+the window's drawing.
 """
 
 from __future__ import annotations
 
 import gc
+
+MIDDLE_EVERY = 20
+"""The middle generation is collected at every 20th tick of the timer (5 s at 250 ms)."""
+
+FULL_EVERY = 240
+"""The whole heap at every 240th tick (a minute at 250 ms)."""
 
 from PySide6.QtCore import QObject, QTimer
 
@@ -34,7 +46,12 @@ class MainThreadCollector(QObject):
 
     def _collect(self) -> None:
         self._ticks += 1
-        gc.collect(2 if self._ticks % 20 == 0 else 0)
+        if self._ticks % FULL_EVERY == 0:
+            gc.collect(2)
+        elif self._ticks % MIDDLE_EVERY == 0:
+            gc.collect(1)
+        else:
+            gc.collect(0)
 
     def release(self) -> None:
         """Give automatic collection back (when the window closes)."""

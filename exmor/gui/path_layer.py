@@ -13,10 +13,9 @@ same to the eye.
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
-import numpy as np
 from PySide6.QtCore import QPointF, QSize, Qt
 from PySide6.QtGui import QColor, QImage, QPainter, QPolygonF, QTransform
 
@@ -37,17 +36,27 @@ class _Trace:
     kept: list[tuple[float, float]] = field(default_factory=list)
 
 
-def simplify(points: np.ndarray, trace: _Trace, tolerance: float = TOLERANCE_PX) -> None:
-    """Feed pixel points (n x 2) to `trace`, appending those that must be kept to
-    `trace.kept` (a streaming Reumann-Witkam simplification). The state lives in locals
-    while the points stream by: this loop is most of a frame's Python work."""
+Affine = tuple[float, float, float, float, float, float]
+"""(m11, m21, dx, m12, m22, dy): x' = m11 x + m21 y + dx, y' = m12 x + m22 y + dy."""
+
+IDENTITY: Affine = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0)
+
+
+def simplify(points: Iterable[tuple[float, float]], trace: _Trace,
+             tolerance: float = TOLERANCE_PX, to_pixels: Affine = IDENTITY) -> None:
+    """Feed points, mapped to pixels by `to_pixels`, to `trace`, appending those that must
+    be kept to `trace.kept` (a streaming Reumann-Witkam simplification). The state lives in
+    locals and each point is mapped as it streams by (no arrays: converting a thousand
+    tuples to numpy and back cost more than the simplification itself)."""
+    a, b, c, d, e, f = to_pixels
     kept = trace.kept
     anchor, direction, pending = trace.anchor, trace.direction, trace.pending
     ux = uy = 0.0  # the unit vector from the anchor towards `direction`
     if anchor is not None and direction is not None:
         norm = math.hypot(direction[0] - anchor[0], direction[1] - anchor[1])
         ux, uy = (direction[0] - anchor[0]) / norm, (direction[1] - anchor[1]) / norm
-    for x, y in points.tolist():
+    for mx, my in points:
+        x, y = a * mx + b * my + c, d * mx + e * my + f
         if anchor is None:
             anchor = (x, y)
             kept.append(anchor)
@@ -112,12 +121,9 @@ class PathLayer:
             trace.seen = len(path)
             if not new:
                 continue
-            xy = np.asarray(new, dtype=float).reshape(-1, 2)
-            px = np.column_stack((m[0] * xy[:, 0] + m[1] * xy[:, 1] + m[2],
-                                  m[3] * xy[:, 0] + m[4] * xy[:, 1] + m[5]))
             start = trace.kept[-1] if trace.kept else None
             trace.kept = [start] if start is not None else []
-            simplify(px, trace)
+            simplify(new, trace, to_pixels=m)
             line = trace.kept[:]
             if trace.pending is not None and trace.pending != line[-1]:
                 line.append(trace.pending)  # reach the robot; redrawn when it is kept

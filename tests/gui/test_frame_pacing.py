@@ -23,10 +23,10 @@ def test_a_paced_loop_gets_thirty_frames_a_second_however_costly():
 
 
 def test_a_free_running_loop_gets_frames_spaced_by_their_cost():
-    pacer = FramePacer(budget=0.05)
+    pacer = FramePacer(budget=0.02)
     for _ in range(50):
-        pacer.record(0.012)  # 12 ms a frame: within 5 % only every 240 ms
-    assert pacer.interval(free_running=True) == pytest.approx(0.24, rel=0.01)
+        pacer.record(0.008)  # 8 ms a frame: within 2 % only every 400 ms
+    assert pacer.interval(free_running=True) == pytest.approx(0.4, rel=0.01)
     cheap = FramePacer()
     cheap.record(0.0001)
     assert cheap.interval(free_running=True) == pytest.approx(cheap.free_run_frame_s)
@@ -56,7 +56,7 @@ def _distance_to_polyline(point, line):
 
 def _simplified(points, tolerance=0.4):
     trace = _Trace()
-    simplify(np.asarray(points, dtype=float), trace, tolerance)
+    simplify([(float(x), float(y)) for x, y in points], trace, tolerance)
     line = list(trace.kept)
     if trace.pending is not None and trace.pending != line[-1]:
         line.append(trace.pending)
@@ -126,3 +126,14 @@ def test_a_free_running_loop_pictures_its_map_every_two_seconds():
     pacer = FramePacer()
     assert pacer.map_interval(False, 0.25) == 0.25
     assert pacer.map_interval(True, 0.25) == 2.0
+
+
+def test_simplify_maps_points_to_pixels_as_they_stream_by():
+    t = np.linspace(0, 4 * math.pi, 800)
+    mm = [(float(x), float(y)) for x, y in zip(200 * np.cos(t), 150 * np.sin(t))]
+    to_pixels = (0.8, 0.0, 400.0, 0.0, -0.8, 300.0)  # 0.8 px a mm, y up, origin centred
+    mapped, direct = _Trace(), _Trace()
+    simplify(mm, mapped, 0.4, to_pixels)
+    simplify([(0.8 * x + 400.0, -0.8 * y + 300.0) for x, y in mm], direct, 0.4)
+    assert np.allclose(mapped.kept, direct.kept) and len(mapped.kept) == len(direct.kept)
+    assert 10 < len(mapped.kept) < len(mm) / 3
