@@ -8,10 +8,11 @@ import sys
 
 import pytest
 
+from exmor.behaviours.explore.sectors import SectorState
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import ExploreOptions, Options
 from exmor.session.records import Outcome
-from tests.conftest import ROOT, WORLDS
+from tests.conftest import ROOT, TEST_WORLDS, WORLDS
 
 STOP = b"D,0,0"
 SHIPPED = sorted(p.stem for p in WORLDS.glob("*.toml"))
@@ -19,7 +20,9 @@ SHIPPED = sorted(p.stem for p in WORLDS.glob("*.toml"))
 
 def explore(world: str, *, ideal: bool = True, seed: int = 1, options: Options = Options(),
             max_time: float | None = None):
-    session = build_session(Experiment(level="explore", world=WORLDS / f"{world}.toml",
+    path = TEST_WORLDS / f"{world}.toml" if (TEST_WORLDS / f"{world}.toml").exists() \
+        else WORLDS / f"{world}.toml"
+    session = build_session(Experiment(level="explore", world=path,
                                        ideal=ideal, seed=seed, options=options,
                                        max_time=max_time))
     try:
@@ -51,6 +54,23 @@ def test_the_papers_figure_5_world_is_explored_round_its_obstacle():
     assert round_it and round_it[0]["unreachable"] > 0  # what it encloses is unreachable
     sectors = result.extra["exploration"]["sectors"]
     assert sectors["obstacle"] + sectors["unreachable"] + sectors["free"] == sectors["total"]
+
+
+def test_when_the_first_wall_met_is_an_obstacle_it_goes_round_it_then_finds_the_outer_wall():
+    # The start faces the box: the first loop turns the obstacle's way, so the robot turns
+    # away from it, seeks again and only builds the sectors from the outer wall's loop; the
+    # box met first is still marked (an obstacle, its inside unreachable)
+    result, session = explore("obstacle_first")
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    # ... and never circled again: the loop met first already marks it
+    assert [loop["kind"] for loop in report["loops"]] == ["obstacle", "outer wall"]
+    assert report["obstacles"]["found"] == 1 and report["coverage"] >= 0.9
+    assert report["sectors"]["unmarked"] == 0
+    grid = session.explore_level.grid
+    inside = grid.sector_of(155.0, 0.0)  # the box's centre, in the start frame
+    assert grid.state(inside) in (SectorState.UNREACHABLE, SectorState.OBSTACLE)
+    assert session.link.robot.port.device.transcript[-1].command == STOP
 
 
 def test_with_noise_it_still_ends_and_reports_what_it_did():
