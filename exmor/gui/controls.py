@@ -18,6 +18,9 @@ from exmor.gui.host import SessionHost
 
 SPEEDS: tuple[tuple[str, float | None], ...] = (
     ("real time", 1.0), ("2×", 2.0), ("10×", 10.0), ("as fast as possible", None))
+
+SPEED_TIP = ("the twin's speed (changes while it runs); as fast as possible, the window "
+             "draws only 2 or 3 frames a second, so that the loop keeps its full speed")
 """The twin's speeds, as PacedClock rates."""
 
 
@@ -39,7 +42,7 @@ class RunControls(QObject):
         self.reset = self._action(parent, "Reset", "Ctrl+R",
                                   "a new session: the robot back at the start", host.reset)
         self.speed = QComboBox()
-        self.speed.setToolTip("the twin's speed (changes while it runs)")
+        self.speed.setToolTip(SPEED_TIP)
         for label, rate in SPEEDS:
             self.speed.addItem(label, rate)
         self.speed.currentIndexChanged.connect(
@@ -89,5 +92,5 @@ class RunControls(QObject):
         self.stop.setEnabled(exists)
         self.reset.setEnabled(True)
         self.speed.setEnabled(self.host.paced)
-        self.speed.setToolTip("the twin's speed (changes while it runs)" if self.host.paced
+        self.speed.setToolTip(SPEED_TIP if self.host.paced
                               else "only the twin's speed can be changed")

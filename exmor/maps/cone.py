@@ -45,8 +45,11 @@ class ConeCells:
 
     @cached_property
     def theta(self) -> np.ndarray:
-        """The angle off the axis, rad (computed only for the methods that need it)."""
-        return np.arctan2(self.across, self.along)
+        """The angle off the axis, rad (computed only for the methods that need it). A cell
+        whose centre is the sensor itself lies on the axis (along may be -0.0 there, which
+        arctan2 would turn into pi)."""
+        along = np.where(self.along == 0.0, 0.0, self.along)
+        return np.arctan2(self.across, along)
 
 
 @dataclass(frozen=True)

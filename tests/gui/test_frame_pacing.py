@@ -33,6 +33,9 @@ def test_a_free_running_loop_gets_frames_spaced_by_their_cost():
     dear = FramePacer()
     dear.record(1.0)
     assert dear.interval(free_running=True) == dear.slowest_s
+    # the defaults: at most three frames a second while the loop runs free, at least two
+    assert 1 / cheap.interval(free_running=True) <= 3.05
+    assert 1 / dear.interval(free_running=True) >= 2
 
 
 def test_text_panels_are_refreshed_at_most_ten_times_a_second_unless_forced():

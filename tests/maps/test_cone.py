@@ -3,7 +3,7 @@
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from exmor.maps import SensorModel
@@ -39,6 +39,7 @@ def cells_of(cones, store, reading):
 @given(x=st.floats(-500, 500), y=st.floats(-500, 500), direction=st.floats(-10, 10),
        distance=st.one_of(st.floats(0, 70), st.just(math.inf)),
        cell=st.sampled_from([2.0, 5.0, 7.5]), width=st.sampled_from([10.0, 30.0, 60.0]))
+@example(x=1.0, y=1.0, direction=-2.0, distance=math.inf, cell=2.0, width=10.0)  # on a centre
 def test_templates_find_exactly_the_cone(x, y, direction, distance, cell, width):
     model = SensorModel(cone_width_deg=width)
     cones = Cones(model, cell)
