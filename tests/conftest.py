@@ -5,6 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
+
+# The property tests draw the same examples on every run (derived from each test's code),
+# so a run's verdict depends on the code alone: CI and a student's machine agree, and a
+# failure can be reproduced. To hunt for new failing inputs, draw fresh ones:
+# `pytest --hypothesis-profile=explore` (or `--hypothesis-seed=N` with it).
+settings.register_profile("repeatable", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile("repeatable")
 
 ROOT = Path(__file__).resolve().parents[1]
 WORLDS = ROOT / "examples" / "worlds"
