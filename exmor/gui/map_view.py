@@ -32,6 +32,8 @@ from exmor.gui.path_layer import PathLayer
 from exmor.gui.runner import Snapshot
 
 BACKGROUND = QColor(226, 228, 232)
+LEGEND_BACKING = QColor(255, 255, 255, 200)
+"""Under the legend: white, mostly opaque, so that the labels read over any map."""
 DRAG_PIXELS = 6  # a press that moves less than this is a click
 ZOOM_STEP = 1.15
 MIN_SCALE, MAX_SCALE = 0.05, 60.0  # pixels per mm
@@ -325,6 +327,7 @@ class MapView(QWidget):
             entries.insert(0, (paint.TRUE_COLOUR, Qt.PenStyle.SolidLine,
                                "true pose and path (twin)"))
         entries.append((paint.GOAL_COLOUR, Qt.PenStyle.SolidLine, "goal"))
+        self._paint_legend_backing(painter, entries, line)
         for colour, style, label in entries:
             painter.setPen(paint.pen(colour, 2.5, style))
             painter.drawLine(QPointF(10, y - line / 3), QPointF(34, y - line / 3))
@@ -352,6 +355,22 @@ class MapView(QWidget):
             hint = metrics.elidedText(HINT, Qt.TextElideMode.ElideRight, room)
             painter.drawText(QRectF(self.width() - room - 8, self.height() - line - 6, room,
                                     line), Qt.AlignmentFlag.AlignRight, hint)
+
+    def _paint_legend_backing(self, painter: QPainter, entries: list, line: int) -> None:
+        """A pale panel under the legend, so that it stays readable over sectors and maps."""
+        metrics = painter.fontMetrics()
+        width = max(40 + metrics.horizontalAdvance(label) for _, _, label in entries)
+        rows = len(entries)
+        if self._exploring():
+            sectors = metrics.horizontalAdvance("sectors: ") + sum(
+                26 + metrics.horizontalAdvance(state) for state in paint.SECTOR_FILLS)
+            width = max(width, 10 + sectors + 18 + metrics.horizontalAdvance("next"))
+            rows += 1
+        painter.save()
+        painter.setPen(Qt.PenStyle.NoPen)
+        painter.setBrush(LEGEND_BACKING)
+        painter.drawRoundedRect(QRectF(4, 4, width + 10, rows * (line + 2) + 6), 4, 4)
+        painter.restore()
 
     def _paint_scale_bar(self, painter: QPainter) -> None:
         mm = 100.0

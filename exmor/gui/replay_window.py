@@ -1,9 +1,9 @@
 """Looking back at a recorded run: `exmor replay LOG.csv`.
 
 The window shows a run log (real robot or twin) as the main window shows a live run: the
-map view with the pose, the paths and the grid map as it was at that moment, and the
-sensors panel with the readings, the active level and the fired rule. A time slider and
-Play/Pause move through the run. All it draws comes from `exmor.session.replay` (no Qt
+map view with the pose, the paths, the grid map and an exploration's sectors as they were at
+that moment, and the sensors panel with the readings, the active level and the fired rule.
+A time slider and Play/Pause move through the run. All it draws comes from `exmor.session.replay` (no Qt
 there): the recorded ticks, and the map rebuilt from the recorded readings.
 """
 
@@ -106,7 +106,8 @@ class ReplayWindow(QMainWindow):
                             self.recording.path_until(index),
                             self.recording.true_path_until(index), Rates(),
                             self.maps.image_at(index) if self.maps.enabled else None,
-                            None, None, index)
+                            None, None, index,
+                            exploration=self.recording.exploration_at(index))
         self.map_view.set_snapshot(snapshot)
         self.sensors.show_record(record)
         self.time_label.setText(f"t = {record.time:.1f} s of {self.recording.duration:.1f} s")

@@ -9,7 +9,8 @@ Inside: `experiment.json` (how the run was made; the files named by their place 
 zip), `summary.txt` (the result in words and how to rerun it), `result.json`, `options.toml`,
 `calibration.toml` (the IR profile the run used), `world.toml` (on the twin),
 `controllers/<level>.rules|.fcl` (every controller file, the shipped defaults too),
-`run.csv` and `run.json` (the log) and, when the run built one, `map.png`.
+`run.csv` and `run.json` (the log; `run.sectors.jsonl` too for an exploration, so that the
+unpacked log replays with its sectors) and, when the run built one, `map.png`.
 """
 
 from __future__ import annotations
@@ -29,6 +30,7 @@ from exmor.session.mapping import MapSettings
 from exmor.session.options import (SensorOptions, dump_options, load_options,
                                    resolve_profile)
 from exmor.session.records import RunResult
+from exmor.session.runlog import sectors_path
 
 FORMAT = 1
 
@@ -80,6 +82,9 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
         meta = exp.log_path.with_suffix(".json")
         if meta.exists():
             files["run.json"] = meta.read_bytes()
+        sectors = sectors_path(exp.log_path)
+        if sectors.exists():
+            files["run.sectors.jsonl"] = sectors.read_bytes()
     if map_png is not None:
         files["map.png"] = map_png
     data = result.to_json()

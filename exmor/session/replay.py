@@ -4,6 +4,7 @@ The run log (`runlog.py`) is the only thing a past run leaves, so replaying read
 strictly: a damaged field is reported as FILE:LINE:COL, as the rule files report errors,
 rather than shown as a wrong picture. The map is not stored in the log; it is rebuilt by
 feeding a fresh map the recorded percepts, the way the map level fed it during the run.
+An exploring run's sectors come from its sector log (`run.sectors.jsonl`), when there is one.
 """
 
 from __future__ import annotations
@@ -19,11 +20,12 @@ from pathlib import Path
 from typing import Any
 
 from exmor.behaviours.command import MotionCommand
+from exmor.behaviours.explore.level import ExplorePicture
 from exmor.behaviours.percept import Pose
 from exmor.maps import MapImage, MapSink
 from exmor.session.mapping import MapSettings
 from exmor.session.records import Outcome, TickRecord
-from exmor.session.runlog import COLUMNS, SENSORS
+from exmor.session.runlog import COLUMNS, SENSORS, sectors_path
 
 BUILTIN_WORLD = "<built-in empty box>"
 
@@ -127,6 +129,39 @@ def _read_sidecar(path: Path) -> dict[str, Any]:
     return data
 
 
+def _read_sector_log(path: Path) -> tuple[tuple[float, ExplorePicture], ...]:
+    """The exploration's pictures by time; () when the run kept no sector log."""
+    if not path.exists():
+        return ()
+    pictures: list[tuple[float, ExplorePicture]] = []
+    try:
+        with path.open(encoding="utf-8") as lines:
+            for line, text in enumerate(lines, start=1):
+                if not text.strip():
+                    continue
+                try:
+                    data = json.loads(text)
+                except json.JSONDecodeError as exc:
+                    raise ReplayError(f"{path}:{line}:{exc.colno}: not valid JSON: {exc.msg}") \
+                        from None
+                t = data.get("t") if isinstance(data, dict) else None
+                if isinstance(t, bool) or not isinstance(t, (int, float)) \
+                        or not math.isfinite(t):
+                    raise ReplayError(f"{path}:{line}:1: expected an object with a time `t` "
+                                      "(s) and a `picture`")
+                if pictures and t < pictures[-1][0]:
+                    raise ReplayError(f"{path}:{line}:1: time {t} goes back from "
+                                      f"{pictures[-1][0]}: the lines must be in time order")
+                try:
+                    pictures.append((float(t), ExplorePicture.from_json(data.get("picture"))))
+                except ValueError as exc:
+                    raise ReplayError(f"{path}:{line}:1: picture: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReplayError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") \
+            from None
+    return tuple(pictures)
+
+
 @dataclass(frozen=True)
 class Recording:
     """A run log and its sidecar, loaded whole (a slider jumps anywhere in the run)."""
@@ -135,6 +170,7 @@ class Recording:
     records: tuple[TickRecord, ...]
     settings: dict[str, Any]
     result: dict[str, Any] | None
+    explorations: tuple[tuple[float, ExplorePicture], ...] = ()  # (from time, picture)
 
     @classmethod
     def load(cls, path: str | Path) -> Recording:
@@ -142,7 +178,18 @@ class Recording:
         if not path.is_file():
             raise ReplayError(f"{path}: no such run log")
         meta = _read_sidecar(path.with_suffix(".json"))
-        return cls(path, _read_records(path), meta.get("settings") or {}, meta.get("result"))
+        return cls(path, _read_records(path), meta.get("settings") or {}, meta.get("result"),
+                   _read_sector_log(sectors_path(path)))
+
+    def exploration_at(self, index: int) -> ExplorePicture | None:
+        """The exploration's sectors, phase and target as they were at record `index`
+        (None before the first picture, or for a run that did not explore)."""
+        if not self.explorations or not self.records:
+            return None
+        time = self.records[max(0, min(index, len(self.records) - 1))].time
+        times = [t for t, _ in self.explorations]
+        at = bisect.bisect_right(times, time + 1e-9) - 1
+        return self.explorations[at][1] if at >= 0 else None
 
     @cached_property
     def _times(self) -> list[float]:

@@ -3,7 +3,9 @@
 Rows are written as the run goes, so the log is complete up to the last tick even when a
 run ends badly, and memory does not grow with the run. The JSON file beside the CSV
 (`run.csv` -> `run.json`) records how the run was made (world, seed, files, options) and,
-once it has ended, its result; it is written atomically.
+once it has ended, its result; it is written atomically. An exploring run also streams
+`run.sectors.jsonl`: a JSON line (`{"t": s, "picture": ...}`) each time its sectors, phase
+or target change, so that a replay can draw the sectors as they were.
 """
 
 from __future__ import annotations
@@ -36,12 +38,19 @@ def _num(value: float | None, digits: int = 2) -> str:
     return f"{value:.{digits}f}"
 
 
+def sectors_path(log: Path) -> Path:
+    """Where the sector log of the run log `log` (run.csv) lies: run.sectors.jsonl."""
+    return log.with_name(log.stem + ".sectors.jsonl")
+
+
 class RunLog:
     """Writes `path` (CSV) and its JSON sidecar."""
 
     def __init__(self, path: str | Path, settings: dict[str, Any]) -> None:
         self.path = Path(path)
         self.meta_path = self.path.with_suffix(".json")
+        self.sectors_path = sectors_path(self.path)
+        self._sectors: Any = None  # the sector log's file, opened at the first picture
         self.settings = settings
         self.rows = 0
         self.result: RunResult | None = None
@@ -69,9 +78,20 @@ class RunLog:
         if self.rows % 50 == 0:
             self._file.flush()
 
+    def write_exploration(self, time: float, picture: Any) -> None:
+        """One line of the sector log: the exploration's picture (an object with `to_json`)
+        from `time` on."""
+        if self._sectors is None:
+            self._sectors = self.sectors_path.open("w", encoding="utf-8")
+        line = {"t": round(time, 4), "picture": picture.to_json()}
+        self._sectors.write(json.dumps(line, separators=(",", ":")) + "\n")
+        self._sectors.flush()
+
     def finish(self, result: RunResult) -> None:
         self._file.flush()
         self._file.close()
+        if self._sectors is not None:
+            self._sectors.close()
         self.result = result
         self._write_meta(result)
 
@@ -87,6 +107,10 @@ class RunLog:
             self._file.flush()
         target.parent.mkdir(parents=True, exist_ok=True)
         write_bytes_atomically(target, self.path.read_bytes())
+        if self._sectors is not None:
+            if not self._sectors.closed:
+                self._sectors.flush()
+            write_bytes_atomically(sectors_path(target), self.sectors_path.read_bytes())
         data = {"log": target.name, "columns": COLUMNS, "settings": self.settings,
                 "result": None if self.result is None else self.result.to_json()}
         write_text_atomically(target.with_suffix(".json"), json.dumps(data, indent=2) + "\n")

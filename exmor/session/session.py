@@ -111,6 +111,7 @@ class Session:
         self._contacts = 0
         self._twin_blocked = 0
         self._was_blocked = False
+        self._logged_picture: object = None  # the exploration picture last logged
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
@@ -249,6 +250,7 @@ class Session:
         self.last = record
         if self.runlog is not None:
             self.runlog.write(record)
+            self._log_exploration(now)
         finished = next((lv for lv in self._finishers if lv.finished is not None), None)
         if arrived:
             self._end(Outcome.GOAL_REACHED, "the goal was reached")
@@ -257,6 +259,16 @@ class Session:
         elif self.max_time is not None and now >= self.max_time:
             self._end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
         return record
+
+    def _log_exploration(self, now: float) -> None:
+        """The exploration's picture into the sector log, when it changed this tick."""
+        level = self.explore_level
+        if level is None:
+            return
+        key = level.picture_key()
+        if key != self._logged_picture:
+            self._logged_picture = key
+            self.runlog.write_exploration(now, level.picture())
 
     def _observe_twin(self) -> Pose | None:
         """The twin's true pose in the start frame; also counts path length and contacts."""

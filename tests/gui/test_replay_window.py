@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from dataclasses import replace
 
 import pytest
 
@@ -81,3 +82,31 @@ def test_exmor_replay_saves_a_picture_and_refuses_a_damaged_log(recorded, tmp_pa
                          capture_output=True, text=True, timeout=120)
     assert out.returncode == 2
     assert f"{broken}:5:4" in out.stderr
+
+
+def test_an_exploration_replays_with_its_sectors(qtbot, tmp_path):
+    from exmor.gui.replay_window import ReplayWindow
+    from exmor.session.replay import Recording
+
+    log = tmp_path / "explore.csv"
+    session = build_session(Experiment(level="explore", world=WORLDS / "one_obstacle.toml",
+                                       ideal=True, log_path=log, max_time=150))
+    try:
+        session.run()
+    finally:
+        session.close()
+    recording = Recording.load(log)
+    window = ReplayWindow(recording)
+    qtbot.addWidget(window)
+    window.show()
+    window.slider.setValue(0)
+    assert window.map_view.snapshot.exploration.sectors is None  # the outer wall not yet done
+    window.slider.setValue(window.slider.maximum())
+    picture = window.map_view.snapshot.exploration
+    assert picture is not None and picture == recording.exploration_at(window.slider.maximum())
+    assert picture.sectors is not None
+    with_sectors = window.map_view.grab().toImage()
+    view = window.map_view
+    view.set_snapshot(replace(view.snapshot, exploration=None, version=-1))
+    without = view.grab().toImage()
+    assert with_sectors != without  # the sectors are drawn over the map

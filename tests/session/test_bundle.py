@@ -11,6 +11,7 @@ import pytest
 from exmor.cli import main as exmor_main
 from exmor.session.bundle import read_bundle
 from exmor.session.experiment import ExperimentError
+from exmor.session.replay import Recording
 from tests.conftest import ROOT, WORLDS
 
 RULES = ROOT / "examples" / "rules"
@@ -63,7 +64,10 @@ def test_an_exploration_bundle_keeps_its_wall_follower(tmp_path):
     with zipfile.ZipFile(bundle) as archive:
         assert archive.read("controllers/forward.rules") == \
             (RULES / "wall_follow_left.rules").read_bytes()
+        assert "run.sectors.jsonl" in archive.namelist()  # the log replays with its sectors
     experiment = read_bundle(bundle, tmp_path / "out")
+    replayed = Recording.load(tmp_path / "out" / "run.csv")
+    assert replayed.exploration_at(len(replayed.records) - 1).phase.value == "done"
     assert experiment.level == "explore" and experiment.ideal
     assert experiment.forward_file == tmp_path / "out" / "controllers" / "forward.rules"
 

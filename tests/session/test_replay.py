@@ -183,3 +183,73 @@ def test_empty_missing_and_headerless_files_are_file_errors(mapped, tmp_path):
         Recording.load(tmp_path / "nothing.csv")
     log, message = damaged(mapped, tmp_path, lambda lines: lines[1:])
     assert message.startswith(f"{log}: no header")
+
+
+@pytest.fixture(scope="module")
+def explored(tmp_path_factory):
+    """An ideal exploration of Figure 5's arena, its log and its pictures as they were made."""
+    log = tmp_path_factory.mktemp("explored") / "run.csv"
+    session = build_session(Experiment(level="explore", world=ONE_OBSTACLE, ideal=True,
+                                       log_path=log, max_time=None))
+    live = []  # (time, picture) whenever the picture changed
+    session.listeners.append(lambda record: live.append(
+        (record.time, session.explore_level.picture())))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    return log, live, result
+
+
+def test_an_exploration_replays_its_sectors_as_they_were(explored):
+    log, live, result = explored
+    rec = Recording.load(log)
+    assert result.outcome.value == "explored" and 5 < len(rec.explorations) < len(rec.records)
+    for index in (0, len(rec.records) // 3, len(rec.records) // 2, len(rec.records) - 1):
+        assert rec.exploration_at(index) == live[index][1], index
+    first_grid = next(i for i, (_, p) in enumerate(live) if p.sectors is not None)
+    assert rec.exploration_at(first_grid - 1).sectors is None  # before the outer wall closed
+    assert rec.exploration_at(first_grid).sectors is not None
+    last = rec.exploration_at(len(rec.records) - 1)
+    assert last.phase.value == "done" and last.sectors.states == live[-1][1].sectors.states
+
+
+def test_a_run_that_did_not_explore_has_no_sectors(mapped):
+    log = mapped[0]
+    assert Recording.load(log).explorations == ()
+    assert Recording.load(log).exploration_at(10) is None
+
+
+@pytest.mark.parametrize("damage, where, says", [
+    ('{"t": 1.0, "picture": ', ":2:", "not valid JSON"),
+    ('{"picture": {}}', ":2:1:", "a time `t`"),
+    ('{"t": 0.5, "picture": {"phase": "done", "sectors": null, "target": null}}', ":2:1:",
+     "goes back"),
+    ('{"t": 9999, "picture": {"phase": "dancing", "sectors": null, "target": null}}', ":2:1:",
+     "unknown phase 'dancing'"),
+    ('{"t": 9999, "picture": {"phase": "done", "target": null, "sectors": {"x0": 0, "y0": 0, '
+     '"size": 80, "rows": ["ufq"], "temporary": []}}}', ":2:1:", "unknown sector letter 'q'"),
+])
+def test_a_damaged_sector_log_is_reported_by_line(explored, tmp_path, damage, where, says):
+    log = explored[0]
+    copy_log = tmp_path / "run.csv"
+    shutil.copy(log, copy_log)
+    lines = (log.parent / "run.sectors.jsonl").read_text().splitlines()
+    (tmp_path / "run.sectors.jsonl").write_text("\n".join([lines[1], damage, *lines[2:]]) + "\n")
+    with pytest.raises(ReplayError) as caught:
+        Recording.load(copy_log)
+    message = str(caught.value)
+    assert message.startswith(str(tmp_path / "run.sectors.jsonl") + where), message
+    assert says in message
+
+
+def test_a_saved_copy_of_an_exploration_log_keeps_its_sectors(tmp_path):
+    session = build_session(Experiment(level="explore", world=ONE_OBSTACLE, ideal=True,
+                                       log_path=tmp_path / "live.csv", max_time=40))
+    try:
+        session.run()
+        copy_path = session.save_log(tmp_path / "copy.csv")
+    finally:
+        session.close()
+    original, copied = Recording.load(tmp_path / "live.csv"), Recording.load(copy_path)
+    assert copied.explorations == original.explorations and len(copied.explorations) > 1

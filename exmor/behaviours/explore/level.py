@@ -81,6 +81,29 @@ class ExplorePicture:
     sectors: SectorPicture | None  # None until the outer wall's loop has closed
     target: tuple[int, int] | None
 
+    def to_json(self) -> dict[str, object]:
+        return {"phase": self.phase.value,
+                "sectors": None if self.sectors is None else self.sectors.to_json(),
+                "target": None if self.target is None else list(self.target)}
+
+    @classmethod
+    def from_json(cls, data: object) -> ExplorePicture:
+        """The picture `to_json` wrote; ValueError (saying what was expected) otherwise."""
+        if not isinstance(data, dict):
+            raise ValueError("expected an object with phase, sectors and target")
+        try:
+            phase = Phase(data.get("phase"))
+        except ValueError:
+            raise ValueError(f"unknown phase {data.get('phase')!r}; expected one of "
+                             f"{', '.join(repr(p.value) for p in Phase)}") from None
+        sectors = data.get("sectors")
+        target = data.get("target")
+        if target is not None and not (isinstance(target, list) and len(target) == 2
+                                       and all(isinstance(v, int) for v in target)):
+            raise ValueError("expected `target`: null or a [column, row] pair")
+        return cls(phase, None if sectors is None else SectorPicture.from_json(sectors),
+                   None if target is None else (target[0], target[1]))
+
 
 class ExploreLevel:
     """The exploration; it steers `goal_level` and drives the wall follower itself."""
@@ -350,6 +373,10 @@ class ExploreLevel:
         return Proposal(STOP, fired="explored" if complete else "explore: gave up")
 
     # -- what others see ------------------------------------------------------------
+
+    def picture_key(self) -> tuple[object, ...]:
+        """Changes whenever `picture()` would: cheap enough to ask every tick."""
+        return (self.phase, -1 if self.grid is None else self.grid.version, self._target)
 
     def picture(self) -> ExplorePicture:
         return ExplorePicture(self.phase, self.grid.picture() if self.grid else None,

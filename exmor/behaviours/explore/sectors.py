@@ -46,6 +46,10 @@ class SectorState(str, Enum):
 
 _STATES = tuple(SectorState)
 _CODE = {state: code for code, state in enumerate(_STATES)}
+LETTERS = {"u": SectorState.UNMARKED, "f": SectorState.FREE, "o": SectorState.OBSTACLE,
+           "x": SectorState.UNREACHABLE}
+"""One letter per state in files (a run's sector log)."""
+_LETTER = {state: letter for letter, state in LETTERS.items()}
 _NEIGHBOURS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # +x, +y, -x, -y: the search order
 
 
@@ -68,6 +72,39 @@ class SectorPicture:
     states: tuple[tuple[SectorState, ...], ...]  # states[j][i]: row j, column i
     temporary: frozenset[Sector]
 
+    def to_json(self) -> dict[str, object]:
+        """A plain form for files: each row a string with a letter per sector (`LETTERS`)."""
+        return {"x0": self.x0, "y0": self.y0, "size": self.size,
+                "rows": ["".join(_LETTER[state] for state in row) for row in self.states],
+                "temporary": sorted([i, j] for i, j in self.temporary)}
+
+    @classmethod
+    def from_json(cls, data: dict[str, object]) -> SectorPicture:
+        """The picture `to_json` wrote; ValueError (saying what was expected) otherwise."""
+        if not isinstance(data, dict):
+            raise ValueError("expected an object with x0, y0, size, rows and temporary")
+        try:
+            x0, y0, size = (float(data[k]) for k in ("x0", "y0", "size"))  # type: ignore[arg-type]
+            rows, temporary = data["rows"], data["temporary"]
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"expected numbers x0, y0, size and lists rows, temporary ({exc})")
+        if not (math.isfinite(x0) and math.isfinite(y0) and math.isfinite(size) and size > 0):
+            raise ValueError(f"expected finite x0, y0 and a size above 0, got {x0}, {y0}, {size}")
+        if not isinstance(rows, list) or not rows or not all(isinstance(r, str) for r in rows) \
+                or len({len(r) for r in rows}) != 1 or not rows[0]:
+            raise ValueError("expected `rows`: strings of one length, a letter per sector")
+        try:
+            states = tuple(tuple(LETTERS[c] for c in row) for row in rows)
+        except KeyError as exc:
+            raise ValueError(f"unknown sector letter {exc}; expected one of "
+                             f"{', '.join(sorted(LETTERS))}") from None
+        if not isinstance(temporary, list) or not all(
+                isinstance(t, list) and len(t) == 2 and all(isinstance(v, int) for v in t)
+                for t in temporary):
+            raise ValueError("expected `temporary`: a list of [column, row] pairs")
+        return cls(x0, y0, size, len(rows[0]), len(rows), states,
+                   frozenset((i, j) for i, j in temporary))
+
     def counts(self) -> dict[str, int]:
         """Sectors per state and the temporary ones, as SectorGrid.counts."""
         return _counts((s for row in self.states for s in row), len(self.temporary))
@@ -85,6 +122,7 @@ class SectorGrid:
         self._columns, self._rows = int(columns), int(rows)
         self._codes = np.full((self._rows, self._columns), _CODE[SectorState.UNMARKED], np.int8)
         self._temporary: set[Sector] = set()
+        self.version = 0  # grows whenever a state or a temporary mark changes
 
     @classmethod
     def covering(cls, points: Iterable[tuple[float, float]], size: float) -> SectorGrid:
@@ -159,7 +197,10 @@ class SectorGrid:
     def set_state(self, sector: Sector, state: SectorState) -> None:
         """Record what was learnt of one sector (step 7 marks a reached sector free)."""
         i, j = self._check(sector)
-        self._codes[j, i] = _CODE[SectorState(state)]
+        code = _CODE[SectorState(state)]
+        if self._codes[j, i] != code:
+            self._codes[j, i] = code
+            self.version += 1
 
     def mark(self, sectors: Iterable[Sector], state: SectorState) -> None:
         """Give many sectors one state (step 5: the wall path becomes obstacle)."""
@@ -247,6 +288,7 @@ class SectorGrid:
         cells = {self._check(s) for s in loop}
         self.mark(cells, SectorState.OBSTACLE)
         self._temporary |= cells
+        self.version += 1
         return cells
 
     def mark_outside_temporary(self, loop: Iterable[Sector], box: Box) -> set[Sector]:
@@ -256,6 +298,7 @@ class SectorGrid:
         outside = set(self._flood(seeds, lambda s: s not in ring
                                   and box[0] <= s[0] <= box[2] and box[1] <= s[1] <= box[3]))
         self._temporary |= outside
+        self.version += 1
         return outside
 
     def mark_enclosed_unreachable(self, box: Box) -> set[Sector]:
@@ -269,7 +312,9 @@ class SectorGrid:
 
     def clear_temporary(self) -> None:
         """Step 13: the temporary marks only served steps 10-12."""
-        self._temporary.clear()
+        if self._temporary:
+            self._temporary.clear()
+            self.version += 1
 
     def enclose_obstacle(self, loop: Iterable[Sector]) -> dict[str, set[Sector]]:
         """Steps 9-13 for the sectors visited going round an obstacle (step 8): the loop
