@@ -132,3 +132,17 @@ def test_wall_following_on_its_own_goes_once_round_and_stops():
     assert loop["closed"] and loop["kind"] == "outer wall"
     assert 1200 < loop["length_mm"] < 1800  # once round the 600 x 450 box, not twice
     assert session.link.robot.port.device.transcript[-1].command == STOP
+
+
+def test_a_circle_that_follows_the_outer_wall_is_cut_short_as_a_revisit():
+    # Figure 5's arena with the twin's noise (seed 1): the drifted outer wall is taken for
+    # an obstacle, and the circle is ended once it has turned 225 degrees clockwise, not
+    # after a lap and a half.
+    result, _ = explore("one_obstacle", ideal=False, seed=1)
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED
+    cut = [loop for loop in report["loops"] if loop.get("cut_short")]
+    assert cut and all(loop["kind"] == "outer wall" and loop["revisit"] for loop in cut)
+    assert all(-300 < loop["turning_deg"] <= -225 for loop in cut)
+    assert not any(loop["kind"] == "outer wall" and loop["overshot"] for loop in report["loops"])
+    assert report["revisits"] >= len(cut)

@@ -17,7 +17,8 @@ The avoid level beneath still overrides every command near an obstacle.
 
 Position accuracy is the paper's known weakness: with odometry drift a known obstacle or the
 outer wall may be taken for a new one and circled again. Such loops are counted as
-`revisits`; a loop that never closes is abandoned at a length bound, a sector that cannot be
+`revisits`; a circle that turns clockwise far enough to be following the outer wall is cut
+short, a loop that never closes is abandoned at a length bound, a sector that cannot be
 reached in `target_timeout` seconds is marked unreachable, and the whole exploration gives up
 after `time_limit` seconds with the reason — it never loops forever.
 """
@@ -40,6 +41,12 @@ from exmor.maps.model import readings_from_percept
 
 APPROACH_S = 5.0
 """Seconds to get near an obstacle before circling it from wherever the robot is."""
+
+OUTER_WALL_TURN_DEG = 225.0
+"""A circle that has turned this far clockwise is following the outer wall, not an
+obstacle: going round an obstacle with it on the left turns counter-clockwise, and getting
+the obstacle onto the left turns only about a quarter turn the other way. The circle is cut
+short there (a revisit) rather than going a lap and a half round the room."""
 
 FRONT_SENSORS = (1, 2, 3, 4)
 """The sensors that spot an unknown obstacle on the way (45° and 10° left and right)."""
@@ -276,10 +283,12 @@ class ExploreLevel:
         proposal = self.follower.propose(percept)
         tracker = self.follower.tracker
         assert tracker is not None
-        if not tracker.done:
+        cut_short = not tracker.done and \
+            tracker.turning <= -math.radians(OUTER_WALL_TURN_DEG)
+        if not tracker.done and not cut_short:
             return _labelled(proposal, "circle")
         loop = grid.sectors_on_path(tracker.points)
-        summary = dict(tracker.summary(), sectors=len(set(loop)))
+        summary = dict(tracker.summary(), sectors=len(set(loop)), cut_short=cut_short)
         self.loops.append(summary)
         self.phase = Phase.NAVIGATE
         self._target = None
