@@ -48,6 +48,12 @@ obstacle: going round an obstacle with it on the left turns counter-clockwise, a
 the obstacle onto the left turns only about a quarter turn the other way. The circle is cut
 short there (a revisit) rather than going a lap and a half round the room."""
 
+STALL_PROGRESS_MM = 30.0
+"""Getting this much nearer the next waypoint counts as progress. A robot wedged against
+something its sensors cannot see (a sharp vertex between two IR cones) while the goal level
+and the avoid level take turns makes none, though its wheels turn and its odometry runs on:
+after `stall_timeout` seconds of that its target is given up, as after `target_timeout`."""
+
 FRONT_SENSORS = (1, 2, 3, 4)
 """The sensors that spot an unknown obstacle on the way (45° and 10° left and right)."""
 
@@ -70,10 +76,12 @@ class ExploreSettings:
     approach: float = 45.0  # mm: before circling, get this near to it
     seek: float = 60.0  # mm: a wall this near on the left or ahead starts step 2
     target_timeout: float = 60.0  # s to reach a target sector, else it is unreachable
+    stall_timeout: float = 20.0  # s without getting STALL_PROGRESS_MM nearer the next waypoint
     revisit_share: float = 0.6  # a loop whose sectors are this much known is a revisit
 
     def __post_init__(self) -> None:
-        for name in ("sector", "time_limit", "detect", "approach", "seek", "target_timeout"):
+        for name in ("sector", "time_limit", "detect", "approach", "seek", "target_timeout",
+                     "stall_timeout"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"the exploration's {name} must be a positive number, "
@@ -141,6 +149,8 @@ class ExploreLevel:
         self._target: tuple[int, int] | None = None
         self._waypoints: list[tuple[int, int]] = []
         self._target_since = 0.0
+        self.stalled = 0  # of `given_up`: targets given up for want of progress
+        self._progress: tuple[tuple[int, int] | None, float, float] = (None, math.inf, 0.0)
         self._early_loops: list[list[tuple[float, float]]] = []  # obstacles met first
         self._escaping = False
         self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
@@ -248,6 +258,14 @@ class ExploreLevel:
         while len(self._waypoints) > 1 and self._waypoints[0] == here:
             self._waypoints.pop(0)  # entering a waypoint's sector is enough on the way
         cx, cy = grid.centre(self._waypoints[0])
+        if self._stalled(self._waypoints[0], math.hypot(pose.x - cx, pose.y - cy),
+                         percept.time):
+            assert self._target is not None
+            grid.set_state(self._target, SectorState.UNREACHABLE)
+            self.given_up += 1
+            self.stalled += 1
+            self._target = None
+            return Proposal(STOP, fired="explore: no progress, target given up")
         if math.hypot(pose.x - cx, pose.y - cy) <= grid.size / 4:
             self._waypoints.pop(0)  # near the target's centre: its sensors have seen it
             if not self._waypoints:
@@ -259,6 +277,14 @@ class ExploreLevel:
             return Proposal(STOP, fired="explore: sector reached")
         return _labelled(proposal, "goal")
 
+    def _stalled(self, waypoint: tuple[int, int], distance: float, now: float) -> bool:
+        """Whether the robot has got no nearer `waypoint` for `stall_timeout` seconds."""
+        towards, closest, since = self._progress
+        if waypoint != towards or distance < closest - STALL_PROGRESS_MM:
+            self._progress = (waypoint, distance, now)
+            return False
+        return now - since > self.settings.stall_timeout
+
     def _plan(self, here: tuple[int, int], now: float) -> bool:
         grid = self.grid
         assert grid is not None
@@ -268,6 +294,7 @@ class ExploreLevel:
         self._target = path[-1]
         self._waypoints = path[1:] or [path[0]]
         self._target_since = now
+        self._progress = (None, math.inf, now)
         return True
 
     def _circle(self, percept: Percept) -> Proposal:
@@ -400,6 +427,7 @@ class ExploreLevel:
                 "time": None if self.finish_time is None else round(self.finish_time, 2),
                 "sector": self.settings.sector, "sectors": counts,
                 "revisits": self.revisits, "targets_given_up": self.given_up,
+                "targets_stalled": self.stalled,
                 "loops": list(self.loops)}
 
 
