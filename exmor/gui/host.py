@@ -15,24 +15,21 @@ from pathlib import Path
 
 from PySide6.QtCore import QObject, Signal
 
-from exmor.behaviours.controllers import DecisionTreeController, SlotController
+from exmor.behaviours.controllers import SlotController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
-                                      default_rules)
+                                      controller_problem, default_rules)
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
 from exmor.session.run_folder import KEEP, new_log_path, prune
 from exmor.session.session import Session, State
-from exmor.gui.adapters import apply_options_live, controller_message, kind_refusal
 from exmor.gui.runner import SessionRunner, Snapshot
 
 DEFAULT_GOAL = Goal(300.0, -200.0)
 """Where the goal starts before the user sets one: 300 mm ahead, 200 mm to the right."""
 
-RULE_LEVELS: tuple[str, ...] = ("avoid", "forward", "goal")
-"""The movement levels whose controller is a rule file."""
 
 
 @dataclass
@@ -354,7 +351,7 @@ class SessionHost(QObject):
     def _use_other_controller(self, level: str, path: Path) -> list[Diagnostic] | str:
         """A controller that is not a rule file (a fuzzy controller, .fcl): the core
         decides whether it can run it; it then takes over at the next reset."""
-        message = controller_message(self.experiment, level, path)
+        message = controller_problem(self.experiment, level, path)
         if message is not None:  # refused before the link was even opened
             return message
         self.choices.applied.pop(level, None)
@@ -365,11 +362,6 @@ class SessionHost(QObject):
             self.message.emit("the new controller takes over at the next reset")
         self.rules_changed.emit(level)
         return []
-
-    def refusal(self, level: str, suffix: str) -> str | None:
-        """The core's message when it cannot run a controller of this kind (`.fcl`
-        today) for a level; None when it can."""
-        return kind_refusal(self.experiment, level, suffix)
 
     def apply_rules(self, level: str, text: str, source: str) -> list[Diagnostic]:
         """Swap a level's running program for `text` between two ticks (only when it has
@@ -419,8 +411,7 @@ class SessionHost(QObject):
                 problems.append(f"{self.options_path}: cannot save: {exc.strerror or exc}")
         session = self._session
         if session is not None:
-            controllers = [c for c in map(self.controller, RULE_LEVELS) if c is not None]
-            problems += apply_options_live(session, options, controllers)
+            problems += session.apply_options(options)
             later = [t for t in ("robot", "link", "loop", "sensors", "map")
                      if getattr(old, t) != getattr(options, t)]
             if later:

@@ -46,12 +46,8 @@ class ControllerRow(QWidget):
         self.kind.addItem("fuzzy", FUZZY_KIND)
         self.kind.setItemData(0, "a decision tree from a rule file (.rules)",
                               Qt.ItemDataRole.ToolTipRole)
-        refusal = host.refusal(level, ".fcl")
-        self.fuzzy_refusal = refusal
-        if refusal is not None:
-            self.kind.model().item(1).setEnabled(False)
-            self.kind.setItemData(1, refusal, Qt.ItemDataRole.ToolTipRole)
-            self.kind.setToolTip(f"fuzzy controllers: {refusal}")
+        self.kind.setItemData(1, "a fuzzy controller from an IEC 61131-7 file (.fcl)",
+                              Qt.ItemDataRole.ToolTipRole)
         self.file = QPushButton()
         self.file.setToolTip("choose the controller's file")
         self.file.setMinimumWidth(60)

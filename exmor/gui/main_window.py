@@ -22,7 +22,6 @@ from exmor.body import Body
 from exmor.session.session import State
 from exmor.gui import switch_interval
 from exmor.gui.gc_guard import MainThreadCollector
-from exmor.gui.adapters import start_pose
 from exmor.gui.connect_dialog import ConnectDialog, LinkChoice
 from exmor.gui.controls import RunControls
 from exmor.gui.file_menu import build_file_menu
@@ -179,7 +178,7 @@ class MainWindow(QMainWindow):
         else:
             robot = self.host.options.robot
             body = Body(radius=robot.body_radius, wheel_base=robot.wheel_base)
-            self.map_view.set_scene(session.link.world, start_pose(session), body)
+            self.map_view.set_scene(session.link.world, session.start_world_pose, body)
             self.status.set_link(session.link.description, session.link.twin is not None)
             self.status.set_error(None)
             self.setWindowTitle(f"ExmoR — {session.link.description}")
@@ -228,7 +227,7 @@ class MainWindow(QMainWindow):
     def _draw(self, snap, *, force_text: bool) -> None:
         session = self.host.session
         if session is not None:
-            self.map_view.set_start(start_pose(session))
+            self.map_view.set_start(session.start_world_pose)
         self.map_view.set_snapshot(snap)
         if self.pacer.text_due(time.monotonic(), force=force_text):
             self.status.show_snapshot(snap)

@@ -27,7 +27,6 @@ from typing import Any
 from exmor.path import ThinnedPath
 from exmor.session.records import Outcome, RunResult, TickRecord
 from exmor.session.session import Session, SessionError, State
-from exmor.gui.adapters import halt_motors
 
 log = logging.getLogger(__name__)
 
@@ -156,7 +155,7 @@ class SessionRunner:
         if session.state in (State.RUNNING, State.PAUSED):
             session.request_stop(reason)  # no further tick starts after the current one
         with self._exclusive(timeout=2.0):
-            halt_motors(session)  # also when idle or ended: a stop is never harmful
+            session.halt()  # also when idle or ended: a stop is never harmful
 
     def join(self, timeout: float | None = None) -> bool:
         """Wait for the loop thread to end; True when it has (or never started)."""

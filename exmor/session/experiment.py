@@ -126,6 +126,17 @@ def _controller(path: Path, level: str, options: Options):
         raise ExperimentError(f"{path}: cannot read: {exc.strerror or exc}") from None
 
 
+def controller_problem(exp: Experiment, level: str, path: Path) -> str | None:
+    """Why the controller file (or plugin name) `path` cannot be `level`'s controller with
+    the experiment's named values, in the words `build_session` would use; None when it
+    can. Nothing is opened but the file."""
+    try:
+        _controller(path, level, exp.options)
+    except ExperimentError as exc:
+        return str(exc)
+    return None
+
+
 def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
     """Open the link and stack the levels; ExperimentError for anything the user set wrong."""
     if exp.level not in LEVEL_ORDER:

@@ -20,7 +20,7 @@ from typing import Any
 
 from exmor.behaviours.arbitration import Arbiter, TickResult
 from exmor.behaviours.command import STOP, MotionCommand, wheel_speeds
-from exmor.behaviours.levels import GoalLevel, Level
+from exmor.behaviours.levels import ForwardLevel, GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
 from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
 from exmor.calibration import CalibrationProfile
@@ -116,8 +116,36 @@ class Session:
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
         """The twin's true start pose in the world (x, y mm, heading rad): the start frame's
-        origin, for drawing the arena under the map. None on a real robot or before start."""
+        origin, for drawing the arena under the map. Before the run starts it is where the
+        twin stands now (nothing has moved it); None on a real robot."""
+        if self._start_true is None and self.link.twin is not None:
+            return self.link.twin.pose
         return self._start_true
+
+    def apply_options(self, options: Options) -> list[str]:
+        """Use new options between two ticks where that is safe: named values (the
+        programs are re-bound to them), goal tolerances, the forward speed and the motor
+        limits. The robot's geometry, the link, the loop, the sensors and the map stay as
+        the session was built. Returns the problems, e.g. a program that needs a name the
+        new values lack (that program keeps its old values)."""
+        problems: list[str] = []
+        slots: dict[int, Any] = {}  # one controller may serve two levels
+        for level in self.levels:
+            slot = getattr(getattr(level, "controller", None), "slot", None)
+            if slot is not None and hasattr(slot, "set_names"):
+                slots[id(slot)] = slot
+        for slot in slots.values():
+            problems += [d.render() for d in slot.set_names(options.names)]
+        for level in self.levels:
+            if isinstance(level, GoalLevel):
+                level.distance_tolerance = options.goal.distance_tolerance
+                level.heading_tolerance = options.goal.heading_tolerance
+            elif isinstance(level, ForwardLevel):
+                level.speed = options.forward_speed_mm_s()
+        # the loop reads the motor limits from here every tick
+        self.options = self.options.replace(motor=options.motor, names=options.names,
+                                            goal=options.goal)
+        return problems
 
     @property
     def goal(self) -> Goal | None:

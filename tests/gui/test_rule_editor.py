@@ -158,7 +158,7 @@ def test_a_broken_rule_file_is_refused_with_its_diagnostics(qtbot, window, host,
 
 def test_a_fuzzy_controller_runs_and_its_text_is_checked_and_applied(qtbot, window, host):
     row = window.levels.rows["avoid"]
-    assert row.kind.model().item(1).isEnabled() and row.fuzzy_refusal is None
+    assert row.kind.model().item(1).isEnabled()
     fcl = ROOT / "examples" / "fuzzy" / "avoid.fcl"
     assert host.set_rules_file("avoid", fcl) == []
     controller = host.controller("avoid")
@@ -206,7 +206,7 @@ def test_the_editor_follows_the_level_chosen(qtbot, window, host):
 def test_the_forward_level_takes_a_fuzzy_wall_follower_and_the_editor_shows_it(qtbot, window,
                                                                              host):
     row = window.levels.rows["forward"]
-    assert row.kind.model().item(1).isEnabled() and row.fuzzy_refusal is None
+    assert row.kind.model().item(1).isEnabled()
     fcl = ROOT / "examples" / "fuzzy" / "wall_follow_left.fcl"
     assert host.set_rules_file("forward", fcl) == []
     controller = host.controller("forward")
