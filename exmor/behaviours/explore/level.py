@@ -250,22 +250,14 @@ class ExploreLevel:
                 grid.mark_unreachable_from(here)  # what no path reaches: every sector marked
                 return self._finish(percept, True, "every sector is marked")
         if percept.time - self._target_since > self.settings.target_timeout:
-            assert self._target is not None
-            grid.set_state(self._target, SectorState.UNREACHABLE)
-            self.given_up += 1
-            self._target = None
-            return Proposal(STOP, fired="explore: target given up")
+            return self._give_up_target("explore: target given up")
         while len(self._waypoints) > 1 and self._waypoints[0] == here:
             self._waypoints.pop(0)  # entering a waypoint's sector is enough on the way
         cx, cy = grid.centre(self._waypoints[0])
         if self._stalled(self._waypoints[0], math.hypot(pose.x - cx, pose.y - cy),
                          percept.time):
-            assert self._target is not None
-            grid.set_state(self._target, SectorState.UNREACHABLE)
-            self.given_up += 1
             self.stalled += 1
-            self._target = None
-            return Proposal(STOP, fired="explore: no progress, target given up")
+            return self._give_up_target("explore: no progress, target given up")
         if math.hypot(pose.x - cx, pose.y - cy) <= grid.size / 4:
             self._waypoints.pop(0)  # near the target's centre: its sensors have seen it
             if not self._waypoints:
@@ -276,6 +268,14 @@ class ExploreLevel:
         if proposal is None or proposal.fired == ARRIVED:
             return Proposal(STOP, fired="explore: sector reached")
         return _labelled(proposal, "goal")
+
+    def _give_up_target(self, why: str) -> Proposal:
+        """The target sector cannot be reached: unreachable, and the next one is planned."""
+        assert self.grid is not None and self._target is not None
+        self.grid.set_state(self._target, SectorState.UNREACHABLE)
+        self.given_up += 1
+        self._target = None
+        return Proposal(STOP, fired=why)
 
     def _stalled(self, waypoint: tuple[int, int], distance: float, now: float) -> bool:
         """Whether the robot has got no nearer `waypoint` for `stall_timeout` seconds."""
