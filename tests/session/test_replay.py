@@ -9,6 +9,8 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from exmor.behaviours.percept import Goal
 from exmor.session.experiment import Experiment, build_session
@@ -253,3 +255,35 @@ def test_a_saved_copy_of_an_exploration_log_keeps_its_sectors(tmp_path):
         session.close()
     original, copied = Recording.load(tmp_path / "live.csv"), Recording.load(copy_path)
     assert copied.explorations == original.explorations and len(copied.explorations) > 1
+
+
+_SECTOR_LINES = st.sampled_from([
+    '{"t": 0.1, "picture": {"phase": "seek the outer wall", "sectors": null, "target": null}}',
+    '{"t": 5, "picture": {"phase": "done", "target": [1, 2], "sectors": {"x0": 0, "y0": -80,'
+    ' "size": 80, "rows": ["uf", "ox"], "temporary": [[0, 1]]}}}',
+    '{"t": 7, "picture": {"phase": "done", "sectors": {"x0": 0, "y0": 0, "size": 0, "rows":'
+    ' ["u"], "temporary": []}, "target": null}}',
+    '{"t": 8, "picture": {"phase": "done", "sectors": {"rows": ["uu", "u"]}, "target": 3}}',
+    '{"t": 9, "picture": {"phase": 4}}', '{"t": "soon"}', '{"t": NaN, "picture": null}',
+    '{"t": 1e400}', "[]", "null", "{", '{"t": 2, "picture": {"phase": "done", "sectors":'
+    ' {"x0": 0, "y0": 0, "size": 80, "rows": ["uz"], "temporary": [[0]]}, "target": null}}',
+    "", "   ", '{"t": true, "picture": {}}', "\x00", "ünïcode",
+])
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.lists(_SECTOR_LINES, max_size=8))
+def test_any_sector_log_gives_pictures_or_a_positioned_replay_error(mapped, tmp_path_factory,
+                                                                    lines):
+    folder = tmp_path_factory.mktemp("sectors")
+    shutil.copy(mapped[0], folder / "run.csv")
+    (folder / "run.sectors.jsonl").write_text("\n".join(lines) + "\n", encoding="utf-8")
+    try:
+        recording = Recording.load(folder / "run.csv")
+    except ReplayError as exc:
+        assert re.match(re.escape(str(folder / "run.sectors.jsonl")) + r":\d+:\d+: ", str(exc))
+    else:
+        times = [t for t, _ in recording.explorations]
+        assert times == sorted(times) and all(math.isfinite(t) for t in times)
+        middle = recording.exploration_at(len(recording.records) // 2)
+        assert middle is None or middle.phase.value in ("seek the outer wall", "done")
