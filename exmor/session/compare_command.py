@@ -18,7 +18,8 @@ from typing import TextIO
 
 from exmor.atomic import write_text_atomically
 from exmor.behaviours.percept import Goal
-from exmor.session.experiment import Experiment, ExperimentError, build_session
+from exmor.session.experiment import (Experiment, ExperimentError, build_session,
+                                      controller_problem)
 from exmor.session.options import OptionsError
 from exmor.session.records import Outcome
 from exmor.session.run_command import EXIT_BAD_INPUT, EXIT_DONE, read_options
@@ -201,13 +202,17 @@ def compare_command(args: argparse.Namespace, out: TextIO | None = None,
         return EXIT_BAD_INPUT
     base = Experiment(level="goal", world=args.world, ideal=args.ideal, avoid_file=args.avoid,
                       max_time=args.max_time, options=options, options_path=options_path)
-    # Check every file once before spending minutes on the runs.
+    # Check the world, the avoid file and every goal file before spending minutes on runs.
+    try:
+        build_session(base.with_(goal=goals[0])).close()
+    except ExperimentError as exc:
+        print(f"exmor compare: {exc}", file=err)
+        return EXIT_BAD_INPUT
     bad = 0
     for file in args.files:
-        try:
-            build_session(base.with_(goal_file=file, goal=goals[0])).close()
-        except ExperimentError as exc:
-            print(f"exmor compare: {exc}", file=err)
+        problem = controller_problem(base, "goal", file)
+        if problem is not None:
+            print(f"exmor compare: {problem}", file=err)
             bad += 1
     if bad:
         return EXIT_BAD_INPUT

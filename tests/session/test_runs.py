@@ -226,6 +226,13 @@ def test_exmor_compare_refuses_a_broken_file_before_running(tmp_path):
             in out.stderr)
 
 
+def test_exmor_compare_refuses_a_missing_world_before_running(tmp_path):
+    out = exmor("compare", str(ROOT / "examples" / "rules" / "goal_smooth.rules"),
+                "--world", str(tmp_path / "nowhere.toml"))
+    assert out.returncode == 2 and "nowhere.toml" in out.stderr
+    assert "[" not in out.stderr  # refused before any trial ran: no progress bar
+
+
 PLUGIN = '''
 from exmor.behaviours import ControlOutput, MotionCommand, Proposal
 
