@@ -178,10 +178,14 @@ def build_session(exp: Experiment, *, clock: Clock | None = None) -> Session:
         explore_settings=ExploreSettings(sector=options.explore.sector,
                                          time_limit=options.explore.time_limit))
     try:
-        levels += _plugin_levels(exp.plugin_levels, levels)
+        added = _plugin_levels(exp.plugin_levels, levels)
     except ExperimentError:
         link.close()
         raise
+    for level in added:  # a wall-following level follows with the forward file, if given
+        if hasattr(level, "wall_follower") and exp.forward_file is not None:
+            level.wall_follower = forward_controller
+    levels += added
     try:
         runlog = RunLog(exp.log_path, exp.settings()) if exp.log_path else None
     except OSError as exc:

@@ -77,3 +77,16 @@ def test_encloses_tells_inside_from_outside():
     circle = [(math.cos(a / 50 * math.tau) * 80, math.sin(a / 50 * math.tau) * 80)
               for a in range(50)]
     assert encloses(circle, 0, 0) and not encloses(circle, 0, 85)
+
+
+def test_a_u_turn_back_past_the_start_is_not_a_loop():
+    # out 150 mm along +x, half a turn on the spot, back past the start and on: a follower
+    # of the other side does this; it never went round anything
+    tracker = LoopTracker((0.0, 0.0, 0.0))
+    for k in range(1, 151):
+        tracker.update(float(k), 0.0, 0.0)
+    for k in range(1, 181):
+        tracker.update(150.0, 0.0, math.radians(k))
+    for k in range(1, 301):
+        assert not tracker.update(150.0 - k, 0.0, math.pi), k
+    assert not tracker.closed and abs(math.degrees(tracker.turning)) == pytest.approx(180)

@@ -134,6 +134,24 @@ def test_wall_following_on_its_own_goes_once_round_and_stops():
     assert session.link.robot.port.device.transcript[-1].command == STOP
 
 
+def test_wall_following_follows_with_the_forward_file_and_says_when_the_wall_was_lost():
+    # The right-hand follower, given for the left-hand loop: it turns away from the wall on
+    # its left, loses it, and the run ends stopped, not as a closed loop.
+    session = build_session(Experiment(level="forward", world=WORLDS / "empty.toml",
+                                       ideal=True, plugin_levels=("follow-wall",),
+                                       forward_file=ROOT / "examples" / "rules" /
+                                       "wall_follow_right.rules", max_time=300))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    follow = next(lv for lv in session.levels if lv.name == "follow-wall")
+    assert follow.wall_follower.name == "wall_follow_right.rules"
+    assert result.outcome is Outcome.STOPPED and "lost" in result.message
+    assert result.extra["follow_wall"]["loop"]["lost"]
+    assert session.link.robot.port.device.transcript[-1].command == STOP
+
+
 def test_a_circle_that_follows_the_outer_wall_is_cut_short_as_a_revisit():
     # Figure 5's arena with the twin's noise (seed 1): the drifted outer wall is taken for
     # an obstacle, and the circle is ended once it has turned 225 degrees clockwise, not

@@ -226,6 +226,40 @@ def test_exmor_compare_refuses_a_broken_file_before_running(tmp_path):
             in out.stderr)
 
 
+def test_exmor_compare_ranks_avoid_controllers_by_trials_without_a_contact(tmp_path):
+    timid = tmp_path / "timid.rules"
+    timid.write_text("// level: avoid\n"  # stops dead at anything ahead, turns on the spot
+                     "0: ir2<far; v=0, phi=l_fast\n1: ir3<far; v=0, phi=l_fast\n")
+    out = exmor("compare", "--level", "avoid", str(timid), str(RULES / "avoid.rules"),
+                "--world", str(WORLDS / "several_obstacles.toml"), "--seeds", "1", "--ideal",
+                "--max-time", "40", "--jobs", "1")
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert "no contact" in lines[0] and "mean time" not in lines[0]
+    assert [line.split()[1] for line in lines[2:]] == ["avoid.rules", "timid.rules"]
+    assert "1/1" in lines[2] and "0/1" in lines[3]
+
+
+def test_exmor_compare_ranks_wall_followers_by_loops_closed(tmp_path):
+    out_csv = tmp_path / "trials.csv"
+    out = exmor("compare", "--level", "follow-wall", str(RULES / "wall_follow_right.rules"),
+                str(RULES / "wall_follow_left.rules"), "--seeds", "1", "--jobs", "1",
+                "--csv", str(out_csv))
+    assert out.returncode == 0, out.stderr
+    lines = out.stdout.splitlines()
+    assert [line.split()[1] for line in lines[2:]] == ["wall_follow_left.rules",
+                                                        "wall_follow_right.rules"]
+    assert "1/1" in lines[2] and "0/1" in lines[3]  # the right-hand follower loses the wall
+    rows = out_csv.read_text().splitlines()
+    assert rows[0].split(",")[3] == "closed" and len(rows) == 3
+
+
+def test_exmor_compare_avoid_refuses_a_second_avoid_file():
+    out = exmor("compare", "--level", "avoid", str(RULES / "avoid.rules"),
+                "--avoid", str(RULES / "avoid.rules"))
+    assert out.returncode == 2 and "--avoid" in out.stderr
+
+
 def test_exmor_compare_refuses_a_missing_world_before_running(tmp_path):
     out = exmor("compare", str(ROOT / "examples" / "rules" / "goal_smooth.rules"),
                 "--world", str(tmp_path / "nowhere.toml"))

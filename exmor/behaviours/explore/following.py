@@ -70,16 +70,33 @@ class FollowWallLevel:
     """Follows the wall on its left once round, then stops and ends the run.
 
     Stack it on top (`exmor run --add-level follow-wall`): it drives whenever the avoid
-    level is silent. The result says how long the loop was and which way it turned."""
+    level is silent, with the forward level's controller when one was given (`--forward`).
+    The result says how long the loop was and which way it turned."""
 
     name = "follow-wall"
     passive = False
-    finish_outcome = "loop_closed"
     report_key = "follow_wall"
 
     def __init__(self, controller: Controller | None = None) -> None:
         self.follower = LoopFollower(controller or default_wall_follower())
         self.finished: str | None = None
+
+    @property
+    def finish_outcome(self) -> str:
+        """How the run ends: loop_closed when the loop came back to its start; stopped when
+        it was lost (no wall on the left) or abandoned (too long)."""
+        tracker = self.follower.tracker
+        return "loop_closed" if tracker is not None and tracker.closed else "stopped"
+
+    @property
+    def wall_follower(self) -> Controller:
+        """The controller that follows the wall; the session puts the forward level's
+        controller here when one was given (`exmor run --forward FILE`)."""
+        return self.follower.controller
+
+    @wall_follower.setter
+    def wall_follower(self, controller: Controller) -> None:
+        self.follower.controller = controller
 
     def propose(self, percept: Percept) -> Proposal | None:
         if self.finished is not None:

@@ -4,7 +4,9 @@ The paper's steps 2 and 8 follow a wall "till start position is reached". The tr
 watches the odometry pose: it counts the path length and the signed turning (the heading
 change summed tick by tick, so a full turn is 360 degrees, not 0), notes when the robot has
 left the start, and calls the loop closed when it comes back within `close_radius` of the
-start after turning at least half a turn. The sign of the turning says what was followed:
+start after turning at least `close_turn_deg` (225 degrees: a loop is back at its start
+about three quarters round, before its last corner, while a U-turn past the start, as a
+follower of the other side makes, turns only half a turn). The sign of the turning says what was followed:
 with the wall on the robot's left, going round an obstacle turns counter-clockwise
 (+360 degrees) and going round the inside of the outer wall turns clockwise (-360).
 
@@ -34,6 +36,7 @@ class LoopTracker:
     leave_radius: float = 80.0  # mm: first the robot must have been this far away
     max_length: float = 20_000.0  # mm: longer than this, the loop is abandoned
     overshoot_deg: float = 540.0  # turned this much without closing: closed, overshot
+    close_turn_deg: float = 225.0  # a loop closes only after turning at least this much
     lost_after: float = 300.0  # mm without a wall on the left: the wall is lost
     points: list[tuple[float, float]] = field(default_factory=list)
     length: float = 0.0  # mm travelled since the start
@@ -72,7 +75,7 @@ class LoopTracker:
         if away >= self.leave_radius:
             self.left_start = True
         if self.left_start and away <= self.close_radius \
-                and abs(self.turning) >= math.pi:
+                and abs(self.turning) >= math.radians(self.close_turn_deg):
             self.closed = True
         elif abs(self.turning) >= math.radians(self.overshoot_deg):
             self.closed = self.overshot = True
