@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import select
+import subprocess
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import pytest
@@ -48,3 +53,21 @@ def twin(twin_url):
     robot = connect(twin_url(), baud=9600, timeout=0.2)
     yield robot
     robot.close()
+
+
+@contextmanager
+def twin_on_pty(*extra: str) -> Iterator[tuple[subprocess.Popen, str]]:
+    """`exmor twin --pty` in another process (no noise, 38400 baud, the big empty world):
+    the process and the device path it printed; killed at the end if still running."""
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "exmor", "twin", "--pty", "--no-noise", "--baud", "38400",
+         "--world", str(TEST_WORLDS / "big_empty.toml"), *extra],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
+    try:
+        ready, _, _ = select.select([proc.stdout], [], [], 30)
+        assert ready, "exmor twin --pty printed no device path"
+        yield proc, proc.stdout.readline().strip()
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()

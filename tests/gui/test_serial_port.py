@@ -3,15 +3,11 @@ pseudo-terminal by `exmor twin --pty` (another process), reached through Connect
 
 from __future__ import annotations
 
-import select
-import subprocess
-import sys
-
 import pytest
 
 from exmor.khepera.ports import connect
 from exmor.session.session import State
-from tests.conftest import ROOT, TEST_WORLDS
+from tests.conftest import twin_on_pty
 from tests.gui.conftest import WAIT_MS, run_until
 
 pytestmark = pytest.mark.gui
@@ -19,15 +15,8 @@ pytestmark = pytest.mark.gui
 
 @pytest.fixture
 def device():
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "exmor", "twin", "--pty", "--no-noise", "--baud", "38400",
-         "--world", str(TEST_WORLDS / "big_empty.toml")],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
-    ready, _, _ = select.select([proc.stdout], [], [], 30)
-    assert ready, "exmor twin --pty printed no device path"
-    yield proc.stdout.readline().strip()
-    proc.kill()
-    proc.wait()
+    with twin_on_pty() as (_, path):
+        yield path
 
 
 def test_the_window_drives_a_robot_on_a_serial_device_and_stop_leaves_its_wheels_still(

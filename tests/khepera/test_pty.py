@@ -5,29 +5,18 @@ from __future__ import annotations
 import os
 import select
 import signal
-import subprocess
-import sys
 import time
 
 import pytest
 
 from exmor.khepera.ports import connect
-from tests.conftest import ROOT, TEST_WORLDS
+from tests.conftest import twin_on_pty
 
 
 @pytest.fixture
 def pty_twin():
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "exmor", "twin", "--pty", "--no-noise", "--baud", "38400",
-         "--world", str(TEST_WORLDS / "big_empty.toml")],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
-    ready, _, _ = select.select([proc.stdout], [], [], 30)
-    assert ready, "exmor twin --pty printed no device path"
-    path = proc.stdout.readline().strip()
-    yield proc, path
-    if proc.poll() is None:
-        proc.kill()
-        proc.wait()
+    with twin_on_pty() as served:
+        yield served
 
 
 def exchange(fd: int, command: bytes, timeout: float = 5.0) -> bytes:
