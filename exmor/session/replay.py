@@ -187,9 +187,12 @@ class Recording:
         if not self.explorations or not self.records:
             return None
         time = self.records[max(0, min(index, len(self.records) - 1))].time
-        times = [t for t, _ in self.explorations]
-        at = bisect.bisect_right(times, time + 1e-9) - 1
+        at = bisect.bisect_right(self._exploration_times, time + 1e-9) - 1
         return self.explorations[at][1] if at >= 0 else None
+
+    @cached_property
+    def _exploration_times(self) -> list[float]:
+        return [t for t, _ in self.explorations]
 
     @cached_property
     def _times(self) -> list[float]:
