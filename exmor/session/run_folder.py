@@ -12,8 +12,11 @@ from collections.abc import Mapping
 from datetime import datetime
 from pathlib import Path
 
+from exmor.session.runlog import sectors_path
+
 KEEP = 50
-"""How many runs the folder keeps (a CSV and its JSON sidecar each)."""
+"""How many runs the folder keeps (a CSV with its JSON sidecar and, for an exploration, its
+sector log)."""
 
 
 def default_runs_dir(*, environ: Mapping[str, str] | None = None,
@@ -49,7 +52,7 @@ def prune(folder: Path, keep: int = KEEP) -> list[Path]:
     logs = sorted(folder.glob("run-*.csv"), key=lambda p: p.stat().st_mtime, reverse=True)
     gone = []
     for log in logs[keep:]:
-        for path in (log, log.with_suffix(".json")):
+        for path in (log, log.with_suffix(".json"), sectors_path(log)):
             try:
                 path.unlink()
                 gone.append(path)

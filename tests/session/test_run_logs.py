@@ -72,16 +72,18 @@ def test_new_log_names_never_reuse_an_earlier_runs_name(tmp_path):
     assert new_log_path(tmp_path, now).name == "run-20261214-220300-3.csv"
 
 
-def test_the_folder_keeps_the_newest_runs_with_their_sidecars(tmp_path):
+def test_the_folder_keeps_the_newest_runs_with_their_sidecars_and_sector_logs(tmp_path):
     for i in range(6):
         log = tmp_path / f"run-2026121{i}-000000.csv"
         log.write_text("tick\n")
         log.with_suffix(".json").write_text("{}")
         os.utime(log, (1_000_000 + i, 1_000_000 + i))
+    (tmp_path / "run-20261210-000000.sectors.jsonl").write_text("")  # an exploration's
     (tmp_path / "notes.csv").write_text("mine")  # not a run: never touched
     gone = prune(tmp_path, keep=4)
     assert sorted(p.name for p in gone) == ["run-20261210-000000.csv",
                                             "run-20261210-000000.json",
+                                            "run-20261210-000000.sectors.jsonl",
                                             "run-20261211-000000.csv",
                                             "run-20261211-000000.json"]
     assert len(list(tmp_path.glob("run-*.csv"))) == 4 and (tmp_path / "notes.csv").exists()
