@@ -82,6 +82,9 @@ def check_places(places: Iterable[OutputPlace]) -> None:
 def place_problem(place: OutputPlace) -> str | None:
     """Why `place` cannot be written, or None."""
     target = place.target
+    if str(place.given) == "-":
+        return ("'-' is not standard output here: give a file name "
+                "(e.g. ./- for a file called '-')")
     try:
         info = target.stat()
     except (FileNotFoundError, NotADirectoryError):  # not there yet, or under a file

@@ -240,3 +240,15 @@ def test_a_goal_and_calibration_distances_must_be_finite(value, tmp_path):
                       f"5,{value}")
     assert distances.returncode == 2
     assert "exmor calibrate: --distances: distances must be finite" in distances.stderr
+
+
+@pytest.mark.parametrize("args", [("run", "--log", "-", *QUICK),
+                                  ("compare", "examples/rules/fig7a_turn_then_go.rules",
+                                   "--seeds", "1", "--csv", "-")])
+def test_a_dash_for_an_output_is_refused_before_the_run_and_no_file_called_dash_appears(
+        tmp_path, args):
+    done = exmor(*[str(ROOT / a) if a.startswith("examples/") else a for a in args],
+                 cwd=tmp_path)
+    assert done.returncode == 2, done.stderr
+    assert "'-' is not standard output here: give a file name" in done.stderr
+    assert list(tmp_path.iterdir()) == []
