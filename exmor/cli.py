@@ -114,7 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("ports", help="list the serial ports found on this machine")
     p.set_defaults(func=_cmd_ports)
 
-    from exmor.rules.check_command import add_check_parser
+    from exmor.session.check_command import add_check_parser
 
     add_check_parser(sub)
     add_session_parsers(sub)

@@ -8,7 +8,7 @@ import pytest
 
 from exmor import atomic
 from exmor.atomic import write_text_atomically
-from exmor.rules.names import DEFAULT_NAMES
+from exmor.language.names import DEFAULT_NAMES
 from exmor.session.options import Options, load_options, save_options
 
 

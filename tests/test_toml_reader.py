@@ -12,8 +12,8 @@ import pytest
 
 from exmor.calibration import CalibrationError, builtin_profile, load_profile
 from exmor.khepera.twin.world import WorldError, load_world
-from exmor.rules.names_file import NamesFileError, load_names
-from exmor.rules.vocabulary import CATEGORIES
+from exmor.language.names_file import NamesFileError, load_names
+from exmor.language.vocabulary import CATEGORIES
 from exmor.session.options import SECTIONS, OptionsError, load_options
 from exmor.toml_reader import MAX_NESTING, TomlError, nesting_position, read_toml
 from tests.conftest import ROOT

@@ -15,8 +15,9 @@ from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 from exmor.behaviours.command import MotionCommand
-from exmor.rules import (DEFAULT_NAMES, Diagnostic, NamedValues, ProgramSlot, RulesError,
-                         load_rules)
+from exmor.fuzzy import FuzzySlot, FuzzyTrace, load_fcl
+from exmor.language import DEFAULT_NAMES, Diagnostic, NamedValues, RulesError, Slot
+from exmor.rules import ProgramSlot, load_rules
 
 
 @dataclass(frozen=True)
@@ -49,9 +50,9 @@ class SlotController:
     """
 
     _load = staticmethod(load_rules)
-    _slot_class = ProgramSlot
+    _slot_class: type[Slot] = ProgramSlot
 
-    def __init__(self, slot: ProgramSlot, name: str = "rules") -> None:
+    def __init__(self, slot: Slot, name: str = "rules") -> None:
         self.slot = slot
         self.name = name
         self.diagnostics: tuple[Diagnostic, ...] = ()
@@ -93,3 +94,38 @@ class DecisionTreeController(SlotController):
             return None
         return ControlOutput(MotionCommand(decision.v, decision.phi), str(decision.fired),
                              tuple(str(number) for number in decision.visited))
+
+
+class FuzzyController(SlotController):
+    """Runs the fuzzy controller in a FuzzySlot; the slot's controller may be swapped
+    between ticks.
+
+    Silence follows the rule language: a fuzzy controller is silent on a tick when no rule
+    fires (every firing strength is 0), so the level proposes nothing and subsumption goes
+    on. When at least one rule fires it commands; an output that no firing rule gives
+    anything takes its DEFAULT (NC: the value it had last). `last_trace` keeps the whole
+    evaluation of the last tick (every rule's strength, DEFAULT used or not) for the GUI.
+    """
+
+    _load = staticmethod(load_fcl)
+    _slot_class = FuzzySlot
+
+    def __init__(self, slot: FuzzySlot, name: str = "fuzzy") -> None:
+        super().__init__(slot, name)
+        self.last_trace: FuzzyTrace | None = None
+        """The evaluation of the last tick (None before the first, or with no controller)."""
+        self._previous: dict[str, float] = {}
+
+    def decide(self, inputs: Mapping[str, float]) -> ControlOutput | None:
+        """This tick's command, or None when no rule fires (or there is no controller).
+        Raises MissingInputError or NonFiniteInputError for inputs it cannot use."""
+        program = self.slot.current
+        if program is None:
+            self.last_trace = None
+            return None
+        trace = program.evaluate(inputs, self._previous)
+        self.last_trace = trace
+        if trace.silent:
+            return None
+        self._previous = {"v": trace.v, "phi": trace.phi}
+        return ControlOutput(MotionCommand(trace.v, trace.phi), trace.fired, trace.visited)

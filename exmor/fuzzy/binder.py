@@ -16,9 +16,9 @@ from exmor.fuzzy.model import (ConditionModel, FuzzyModel, InputModel, OutputMod
 from exmor.fuzzy.problems import a, error, suggest
 from exmor.fuzzy.shapes import (KINDS, is_bounded, number_text, shape_problem,
                                turning_points)
-from exmor.rules.diagnostics import Diagnostic, show
-from exmor.rules.names import NamedValues
-from exmor.rules.vocabulary import CATEGORIES, VARIABLES
+from exmor.language.diagnostics import Diagnostic, show
+from exmor.language.names import NamedValues
+from exmor.language.vocabulary import CATEGORIES, VARIABLES
 
 
 def bind(layout: Layout, names: NamedValues, source: str, *,
@@ -133,7 +133,7 @@ class _Binder:
         values: list[float] = []
         for parameter, label, on_axis in zip(shorthand.parameters, kind.parameters,
                                              kind.on_axis):
-            if isinstance(parameter, s.NamedValue) and not on_axis:
+            if isinstance(parameter, s.NameRef) and not on_axis:
                 self.error(parameter.span, "bad-shape",
                            f"the {label} of {shorthand.kind} has no unit: write a number, "
                            f"not the named value {show(parameter.word)}", kind.usage)
@@ -187,7 +187,7 @@ class _Binder:
 
     def written(self, value: s.Value | None, number: float) -> str:
         """How a message shows a value: `close` (50), or 50."""
-        if isinstance(value, s.NamedValue):
+        if isinstance(value, s.NameRef):
             return f"{show(value.word)} ({number_text(number)})"
         return number_text(number)
 

@@ -16,9 +16,9 @@ from typing import NamedTuple
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.problems import a, error, suggest
 from exmor.fuzzy.rule_checker import RuleChecker
-from exmor.rules.diagnostics import Diagnostic, show
-from exmor.rules.vocabulary import (CATEGORIES, GOAL_VARIABLES, OUTPUTS, SENSOR_COUNT,
-                                    SENSOR_FAMILIES, VARIABLES)
+from exmor.language.diagnostics import Diagnostic, show
+from exmor.language.vocabulary import (CATEGORIES, GOAL_VARIABLES, OUTPUTS, SENSOR_COUNT,
+                                       SENSOR_FAMILIES, VARIABLES)
 
 _SENSOR = re.compile(r"(ir|amb|raw)(\d+)\Z")
 
@@ -35,7 +35,7 @@ class InputLayout:
     """One VAR_INPUT: the rule variables it reads and how it combines them."""
 
     name: str
-    category: str  # key of exmor.rules.vocabulary.CATEGORIES
+    category: str  # key of exmor.language.vocabulary.CATEGORIES
     sources: tuple[str, ...]  # rule variables
     combine: str | None  # "MIN", "MAX", or None for one variable read as it is
     block: s.VariableBlock

@@ -16,16 +16,17 @@ from exmor.fuzzy.checker import check
 from exmor.fuzzy.parser import parse
 from exmor.fuzzy.program import FuzzyProgram
 from exmor.fuzzy.syntax import FclFile
-from exmor.rules.compiler import CheckResult, read_rules_text
-from exmor.rules.diagnostics import Diagnostic, has_errors, sort_diagnostics
-from exmor.rules.names import DEFAULT_NAMES, NamedValues
-from exmor.rules.vocabulary import level_variables
+from exmor.language.diagnostics import has_errors, sort_diagnostics
+from exmor.language.names import DEFAULT_NAMES, NamedValues
+from exmor.language.result import CheckResult
+from exmor.language.text import read_controller_text
+from exmor.language.vocabulary import level_variables
 
 
 @dataclass(frozen=True)
 class FuzzyCheckResult(CheckResult):
     """A controller (None when there are errors) and every diagnostic, in reading order:
-    the rule language's `CheckResult`, holding a `FuzzyProgram` and an `FclFile`."""
+    the shared `CheckResult`, holding a `FuzzyProgram` and an `FclFile`."""
 
     program: FuzzyProgram | None
     syntax: FclFile | None = None
@@ -57,7 +58,7 @@ def load_fcl(path: str | os.PathLike[str], *, names: NamedValues = DEFAULT_NAMES
              available: Collection[str] | None = None) -> FuzzyCheckResult:
     """`compile_fcl` on the file at `path`, named in diagnostics as given; a file that
     cannot be read, or is not UTF-8, gives a diagnostic too."""
-    text, problems = read_rules_text(path)
+    text, problems = read_controller_text(path)
     if text is None:
         return FuzzyCheckResult(None, tuple(problems))
     return compile_fcl(text, str(path), names=names, level=level, available=available)

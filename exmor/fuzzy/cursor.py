@@ -13,7 +13,7 @@ from typing import Any
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.lexer import ASSIGN, BAD, COLON, EOF, NUMBER, SEMI, WORD, Token
 from exmor.fuzzy.problems import error
-from exmor.rules.diagnostics import Diagnostic, show
+from exmor.language.diagnostics import Diagnostic, show
 
 KEYWORDS = frozenset("""
     FUNCTION_BLOCK END_FUNCTION_BLOCK VAR_INPUT VAR_OUTPUT END_VAR REAL AGGREGATE
@@ -123,7 +123,7 @@ class Cursor:
             return s.Number(token.value, token.text, s.Span(*token.span))
         if token.kind == WORD and token.keyword not in KEYWORDS:
             self.advance()
-            return s.NamedValue(token.text, s.Span(*token.span))
+            return s.NameRef(token.text, s.Span(*token.span))
         raise self.fail(what)
 
     def number(self, what: str) -> s.Number:

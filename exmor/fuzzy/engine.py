@@ -27,8 +27,8 @@ import numpy as np
 from exmor.fuzzy.model import POINTS, FuzzyModel, InputModel, OutputModel, Shape
 from exmor.fuzzy.shapes import degree_function, grid_points, sampled
 from exmor.fuzzy.strengths import compile_strengths
-from exmor.rules.program import MissingInputError
-from exmor.rules.vocabulary import VARIABLES
+from exmor.language.program import MissingInputError
+from exmor.language.vocabulary import VARIABLES
 
 GRID_POINTS = 401
 """Samples over an output's RANGE, besides the terms' own breakpoints (COG, COA, BSUM)."""

@@ -12,26 +12,17 @@ formatted text reads back to an equal controller.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from decimal import Decimal
 
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.lexer import Comment
 from exmor.fuzzy.program import FuzzyProgram
+from exmor.language.text import format_number
 
 INDENT = "    "
 
 
-def format_number(value: float) -> str:
-    """`5`, `-2.5`, `0.001`: digits only, no exponent, no trailing zeros."""
-    if value == 0:
-        return "0"
-    if value.is_integer():
-        return str(int(value))
-    return format(Decimal(repr(value)), "f")
-
-
 def format_value(value: s.Value) -> str:
-    return value.word if isinstance(value, s.NamedValue) else format_number(value.value)
+    return value.word if isinstance(value, s.NameRef) else format_number(value.value)
 
 
 def format_condition(node: s.Condition) -> str:

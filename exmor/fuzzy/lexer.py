@@ -12,7 +12,8 @@ import re
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from exmor.rules.diagnostics import show
+from exmor.language.diagnostics import show
+from exmor.language.text import split_lines
 
 WORD, NUMBER, ASSIGN, COLON, SEMI, COMMA, LPAREN, RPAREN, DOTDOT, BAD, EOF = (
     "word", "number", "`:=`", "`:`", "`;`", "`,`", "`(`", "`)`", "`..`", "bad",
@@ -27,7 +28,7 @@ COMMENT_STYLES = "comments are `(* … *)`, `/* … */` or `//`"
 
 # Block comments: IEC 61131-7's `(* … *)`, and the C style `/* … */` that FCL files written
 # for jFuzzyLogic use. Neither nests.
-_CLOSERS = {"(*": "*)", "/*": "*/"}
+CLOSERS = {"(*": "*)", "/*": "*/"}
 
 _HINTS = {
     "\u2212": "use the ASCII minus `-`",
@@ -97,16 +98,6 @@ class Lexed:
     unclosed_comment: Token | None  # the `(*` or `/*` of a comment that never ends
 
 
-def split_lines(text: str) -> list[str]:
-    """Lines as an editor numbers them: split at LF, a CR before the LF dropped."""
-    if text.startswith("\ufeff"):
-        text = text[1:]
-    lines = text.split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    return [line[:-1] if line.endswith("\r") else line for line in lines]
-
-
 def lex(text: str) -> Lexed:
     """Every token and comment of `text` (a byte-order mark is skipped)."""
     if text.startswith("\ufeff"):
@@ -129,7 +120,7 @@ def lex(text: str) -> Lexed:
             pos = found.end()
         elif kind == "block_comment":
             opener = found.group()
-            end = text.find(_CLOSERS[opener], pos + 2)
+            end = text.find(CLOSERS[opener], pos + 2)
             if end < 0:
                 unclosed = Token(BAD, opener, line, col, col + 2)
                 comments.append(Comment(text[pos:].rstrip("\n\r"), line, col, line,

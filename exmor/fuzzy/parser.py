@@ -18,7 +18,7 @@ from exmor.fuzzy.lexer import (ASSIGN, BAD, COLON, COMMA, DOTDOT, EOF, LPAREN, N
 from exmor.fuzzy.problems import error
 from exmor.fuzzy.rule_parser import rule_block
 from exmor.fuzzy.shapes import KINDS
-from exmor.rules.diagnostics import Diagnostic, show
+from exmor.language.diagnostics import Diagnostic, show
 
 _OTHER_BLOCKS = {"VAR": "END_VAR", "VAR_IN_OUT": "END_VAR", "VAR_GLOBAL": "END_VAR",
                  "VAR_EXTERNAL": "END_VAR", "VAR_TEMP": "END_VAR", "VAR_ACCESS": "END_VAR",

@@ -1,8 +1,8 @@
 """The kinds of problem a fuzzy controller file can have, and one way to report each.
 
-The diagnostics are the rule language's (`exmor.rules.Diagnostic`): the same one-line
-form `FILE:LINE:COL: error: message (hint)` and the same caret rendering, so `exmor check`
-shows `.rules` and `.fcl` files alike. Each kind has a short name, listed in docs/fuzzy.md
+The diagnostics are the ones every language shares (`exmor.language.Diagnostic`): the same
+one-line form `FILE:LINE:COL: error: message (hint)` and the same caret rendering, so
+`exmor check` shows `.rules` and `.fcl` files alike. Each kind has a short name, listed in docs/fuzzy.md
 with an example; the golden files in tests/fuzzy/invalid/ show every one.
 """
 
@@ -11,7 +11,7 @@ from __future__ import annotations
 import difflib
 from collections.abc import Collection
 
-from exmor.rules.diagnostics import ERROR, WARNING, Diagnostic
+from exmor.language.diagnostics import ERROR, WARNING, Diagnostic
 
 FCL_CODES: dict[str, str] = {
     # reading (lexer, parser)

@@ -17,9 +17,9 @@ from exmor.fuzzy.checker import Layout
 from exmor.fuzzy.engine import Evaluator
 from exmor.fuzzy.lexer import Comment
 from exmor.fuzzy.model import FuzzyModel
-from exmor.rules.diagnostics import RulesError
-from exmor.rules.names import NamedValues
-from exmor.rules.vocabulary import VARIABLES
+from exmor.language.diagnostics import RulesError
+from exmor.language.names import NamedValues
+from exmor.language.vocabulary import VARIABLES
 
 
 class FuzzyTrace(NamedTuple):
@@ -104,7 +104,7 @@ class FuzzyProgram:
         for block in self.syntax.of_kind(s.VariableBlock):
             category = categories.get(block.variable.text)
             for value in _values(block):
-                if isinstance(value, s.NamedValue) and category is not None:
+                if isinstance(value, s.NameRef) and category is not None:
                     found.add((category, value.word))
         return frozenset(found)
 

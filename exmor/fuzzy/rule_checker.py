@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.problems import error, suggest, warning
-from exmor.rules.diagnostics import Diagnostic, show
+from exmor.language.diagnostics import Diagnostic, show
 
 PAIRS = {"MIN": "MAX", "PROD": "ASUM"}
 """IEC 61131-7 uses AND and OR in de Morgan pairs: AND : MIN with OR : MAX, PROD with ASUM."""

@@ -11,7 +11,7 @@ from __future__ import annotations
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.cursor import ALGORITHMS, KEYWORDS, MAX_RULE_NUMBER, Cursor
 from exmor.fuzzy.lexer import COLON, COMMA, LPAREN, NUMBER, RPAREN, SEMI, WORD
-from exmor.rules.diagnostics import show
+from exmor.language.diagnostics import show
 
 
 def rule_block(cursor: Cursor) -> s.RuleBlock:

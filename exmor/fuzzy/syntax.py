@@ -11,7 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Union
 
-from exmor.rules.syntax import NOWHERE, Span, span_field
+from exmor.language.syntax import NOWHERE, NameRef, Number, Span, Value, span_field
+
+__all__ = ["NOWHERE", "NameRef", "Number", "Span", "Value"]  # shared nodes FCL uses
 
 _span = span_field
 
@@ -24,22 +26,6 @@ class Name:
     span: Span = _span()
 
 
-@dataclass(frozen=True)
-class Number:
-    value: float
-    text: str = field(default="", compare=False)
-    span: Span = _span()
-
-
-@dataclass(frozen=True)
-class NamedValue:
-    """A word standing for a number, e.g. `close`, looked up in its variable's category."""
-
-    word: str
-    span: Span = _span()
-
-
-Value = Union[Number, NamedValue]
 
 
 @dataclass(frozen=True)

@@ -15,9 +15,10 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
-from exmor.rules import declared_level, read_rules_text
 from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
+from exmor.language import declared_level, read_controller_text
+from exmor.languages import FUZZY, RULES
 
 if TYPE_CHECKING:
     from exmor.gui.main_window import MainWindow
@@ -44,10 +45,10 @@ class FileMenu:
         open_rules = menu.addAction("Open rules…")
         open_rules.setShortcut(QKeySequence.StandardKey.Open)
         open_rules.triggered.connect(window.editor._ask_open)
-        self.rules = self._examples(menu, "Example rules", "rules", "*.rules",
+        self.rules = self._examples(menu, "Example rules", "rules", f"*{RULES.suffix}",
                                     self.use_example)
-        self.fuzzy = self._examples(menu, "Example fuzzy controllers", "fuzzy", "*.fcl",
-                                    self.use_example)
+        self.fuzzy = self._examples(menu, "Example fuzzy controllers", "fuzzy",
+                                    f"*{FUZZY.suffix}", self.use_example)
         save_rules = menu.addAction("Save rules")
         save_rules.setShortcut(QKeySequence.StandardKey.Save)
         save_rules.triggered.connect(window.editor.save)
@@ -91,7 +92,7 @@ class FileMenu:
         in the status bar, when it cannot be used."""
         window = self.window
         editor = window.editor
-        text, problems = read_rules_text(path)
+        text, problems = read_controller_text(path)
         if text is None:
             window.status.set_error("; ".join(d.render() for d in problems))
             return False

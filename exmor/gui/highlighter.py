@@ -1,15 +1,16 @@
-"""Syntax colours for rule files, from the rule language's own lexer.
+"""Syntax colours for controller files, from each language's own lexer.
 
 Colouring with the lexer the checker uses (instead of regular expressions of our own)
-means a word is coloured as a variable exactly when the checker reads it as one.
+means a word is coloured as a variable exactly when the checker reads it as one; the
+language (exmor.languages) says which parts to colour, the styles here how.
 """
 
 from __future__ import annotations
 
 from PySide6.QtGui import QColor, QFont, QSyntaxHighlighter, QTextCharFormat, QTextDocument
 
-from exmor.rules import DEFAULT_NAMES, VARIABLES, NamedValues
-from exmor.rules.lexer import BAD, COLON, HASH, IDENT, NUMBER, OP, Token, lex_line
+from exmor.language import DEFAULT_NAMES, NamedValues
+from exmor.languages import RULES, Language
 
 
 def _format(colour: str, *, bold: bool = False, italic: bool = False) -> QTextCharFormat:
@@ -23,6 +24,7 @@ def _format(colour: str, *, bold: bool = False, italic: bool = False) -> QTextCh
 
 STYLES: dict[str, QTextCharFormat] = {
     "rule": _format("#1f3f8f", bold=True),  # the rule number before `:`
+    "keyword": _format("#00609e", bold=True),  # FCL's FUZZIFY, TERM, IF, …
     "number": _format("#0a7a6a"),
     "variable": _format("#7a2d99", bold=True),
     "name": _format("#a65d00"),  # a named value: close, fast, r_slow
@@ -39,46 +41,36 @@ def utf16_offset(text: str, index: int) -> int:
     return len(head) + sum(1 for ch in head if ord(ch) > 0xFFFF)
 
 
-class RulesHighlighter(QSyntaxHighlighter):
-    """Numbers, variables, named values, operators, jumps and comments, line by line."""
+class ControllerHighlighter(QSyntaxHighlighter):
+    """Colours the text in the editor's language, line by line; the language's
+    `highlight` says what to colour, this only paints it."""
 
-    def __init__(self, document: QTextDocument, names: NamedValues = DEFAULT_NAMES) -> None:
+    def __init__(self, document: QTextDocument, names: NamedValues = DEFAULT_NAMES,
+                 language: Language = RULES) -> None:
         super().__init__(document)
         self._names = set(names.all_names())
+        self._language = language
+        self._states: dict[str, int] = {}  # a line's state handed on, as Qt's block state
 
     def set_names(self, names: NamedValues) -> None:
         self._names = set(names.all_names())
         self.rehighlight()
 
-    def highlightBlock(self, text: str) -> None:  # noqa: N802 - Qt's name
-        lexed = lex_line(text)
-        tokens = lexed.tokens
-        for i, token in enumerate(tokens):
-            style = self._style(token, tokens[i - 1] if i else None,
-                                tokens[i + 1] if i + 1 < len(tokens) else None)
-            if style is not None:
-                self._paint(text, token.col - 1, token.end_col - 1, STYLES[style])
-        if lexed.comment is not None:
-            self._paint(text, lexed.comment_col - 1, len(text), STYLES["comment"])
+    def set_language(self, language: Language) -> None:
+        if language is not self._language:
+            self._language = language
+            self.rehighlight()
 
-    def _style(self, token: Token, before: Token | None, after: Token | None) -> str | None:
-        if token.kind == NUMBER:
-            if before is None and after is not None and after.kind == COLON:
-                return "rule"
-            if before is not None and before.kind == HASH:
-                return "jump"
-            return "number"
-        if token.kind == HASH:
-            return "jump"
-        if token.kind == IDENT:
-            if token.text in VARIABLES:
-                return "variable"
-            return "name" if token.text in self._names else None
-        if token.kind == OP:
-            return "operator"
-        if token.kind == BAD:
-            return "bad"
-        return None
+    def highlightBlock(self, text: str) -> None:  # noqa: N802 - Qt's name
+        before = self._state_of(self.previousBlockState())
+        painted, after = self._language.highlight(text, self._names, before)
+        for start, end, style in painted:
+            self._paint(text, start, end, STYLES[style])
+        self.setCurrentBlockState(-1 if after is None else
+                                  self._states.setdefault(after, len(self._states)))
+
+    def _state_of(self, number: int) -> str | None:
+        return next((state for state, n in self._states.items() if n == number), None)
 
     def _paint(self, text: str, start: int, end: int, fmt: QTextCharFormat) -> None:
         first = utf16_offset(text, start)

@@ -18,7 +18,9 @@ from PySide6.QtCore import QObject, Signal
 from exmor.behaviours.controllers import SlotController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
-from exmor.rules import Diagnostic, compile_rules, read_rules_text
+from exmor.language import Diagnostic, read_controller_text
+from exmor.languages import RULES, known_language, language_of
+from exmor.rules import compile_rules
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       controller_problem, default_rules, twin_goal_problem)
 from exmor.session.mapping import MapSettings
@@ -229,7 +231,7 @@ class SessionHost(QObject):
         session = self._session
         if session is None or session.result is None:
             raise ValueError("no run has ended yet: stop the run first, then export it")
-        texts = {level: (text, Path(source).suffix or ".rules")
+        texts = {level: (text, language_of(source).suffix)
                  for level, (text, source) in self.choices.applied.items()}
         return write_bundle(path, self.built, session.result, map_png=map_png_bytes(session),
                             texts=texts)
@@ -365,12 +367,12 @@ class SessionHost(QObject):
         Returns the diagnostics (nothing changes when one is an error), or the core's
         message when it refuses the file (e.g. a fuzzy controller it cannot run yet).
         """
-        if path is not None and path.suffix.lower() != ".rules":
+        if path is not None and known_language(path) is not RULES:
             return self._use_other_controller(level, path)
         effective = path if path is not None or level == "forward" else self._default(level)
         text: str | None = None
         if effective is not None:
-            text, problems = read_rules_text(effective)
+            text, problems = read_controller_text(effective)
             if text is None:
                 return problems
             result = compile_rules(text, str(effective), names=self.options.names,

@@ -16,11 +16,12 @@ from PySide6.QtWidgets import (QComboBox, QDoubleSpinBox, QFileDialog, QFormLayo
                                QWidget)
 
 from exmor.behaviours.levels import LEVEL_ORDER
-from exmor.maps import METHODS
-from exmor.rules import Diagnostic
-from exmor.session.session import State
 from exmor.gui.host import SessionHost
 from exmor.gui.resources import examples_dir
+from exmor.language import Diagnostic
+from exmor.languages import LANGUAGES, language_of
+from exmor.maps import METHODS
+from exmor.session.session import State
 
 EXPLORE_TIP = ("explore the whole closed environment by virtual sectors (the paper's "
                "level 5): follow the outer wall, then visit every sector")
@@ -32,7 +33,6 @@ LEVEL_TIPS = {
     "explore": EXPLORE_TIP,
 }
 CONTROLLED = ("avoid", "forward", "goal")
-RULES_KIND, FUZZY_KIND = "rules", "fuzzy"
 
 
 class WrappedLabel(QLabel):
@@ -66,12 +66,10 @@ class ControllerRow(QWidget):
         self.host = host
         self.level = level
         self.kind = QComboBox()
-        self.kind.addItem("rules", RULES_KIND)
-        self.kind.addItem("fuzzy", FUZZY_KIND)
-        self.kind.setItemData(0, "a decision tree from a rule file (.rules)",
-                              Qt.ItemDataRole.ToolTipRole)
-        self.kind.setItemData(1, "a fuzzy controller from an IEC 61131-7 file (.fcl)",
-                              Qt.ItemDataRole.ToolTipRole)
+        for index, language in enumerate(LANGUAGES):
+            self.kind.addItem(language.key, language.key)
+            self.kind.setItemData(index, f"{language.kind} ({language.suffix})",
+                                  Qt.ItemDataRole.ToolTipRole)
         self.kind.activated.connect(self._kind_chosen)
         self.file = QPushButton()
         self.file.setToolTip("choose the controller's file")
@@ -101,8 +99,7 @@ class ControllerRow(QWidget):
         else:
             self.file.setText(path.name)
             self.file.setToolTip(str(path))
-        index = 1 if path is not None and path.suffix.lower() == ".fcl" else 0
-        self.kind.setCurrentIndex(index)
+        self.kind.setCurrentIndex(self.kind.findData(self._running_kind()))
 
     def _kind_chosen(self, index: int) -> None:
         """Another kind means another file: ask for it at once (the kind shown is always
@@ -112,11 +109,11 @@ class ControllerRow(QWidget):
 
     def _running_kind(self) -> str:
         path = self.host.rules_path(self.level)
-        return FUZZY_KIND if path is not None and path.suffix.lower() == ".fcl" else RULES_KIND
+        return language_of(path).key
 
     def _choose(self) -> None:
-        fuzzy = self.kind.currentData() == FUZZY_KIND
-        pattern = ("Fuzzy controllers (*.fcl)" if fuzzy else "Rule files (*.rules)")
+        pattern = next(language.file_filter for language in LANGUAGES
+                       if language.key == self.kind.currentData())
         current = self.host.rules_path(self.level)
         start = str(current.parent if current else examples_dir() / "rules")
         name, _ = QFileDialog.getOpenFileName(self, f"Controller of the {self.level} level",

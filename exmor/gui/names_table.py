@@ -15,9 +15,9 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (QHBoxLayout, QHeaderView, QLabel, QListWidget, QPushButton,
                                QTableWidget, QTableWidgetItem, QVBoxLayout, QWidget)
 
-from exmor.rules import CATEGORIES, DEFAULT_NAMES, NamedValues
-from exmor.rules.name_order import name_contradictions
-from exmor.rules.names import name_problem
+from exmor.language import CATEGORIES, DEFAULT_NAMES, NamedValues
+from exmor.language.name_order import name_contradictions
+from exmor.language.names import name_problem
 
 BAD = QColor(255, 205, 205)
 

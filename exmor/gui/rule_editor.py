@@ -26,14 +26,14 @@ from PySide6.QtWidgets import (QComboBox, QFileDialog, QHBoxLayout, QLabel, QLis
                                QWidget)
 
 from exmor.atomic import write_text_atomically
-from exmor.fuzzy.compiler import compile_fcl
-from exmor.fuzzy.slot import FuzzySlot
-from exmor.rules import Diagnostic, Program, compile_rules, read_rules_text
 from exmor.gui.autosave import Autosave, AutosaveError, UnsavedEdit, autosave_path
-from exmor.gui.highlighter import RulesHighlighter, utf16_offset
+from exmor.gui.highlighter import ControllerHighlighter, utf16_offset
 from exmor.gui.host import SessionHost
 from exmor.gui.resources import examples_dir, is_shipped
 from exmor.gui.unsaved import Button, RestoredBar, ask_save
+from exmor.language import Diagnostic, read_controller_text
+from exmor.languages import language_of, open_filters
+from exmor.rules import Program
 
 CHECK_DELAY_MS = 300
 """Typing pauses this long before the text is checked."""
@@ -51,14 +51,10 @@ class _Buffer:
     saved_text: str  # what its file holds ("" for no file): the text is modified if not this
 
 
-def _is_fcl(path: Path | None) -> bool:
-    return path is not None and path.suffix.lower() == ".fcl"
-
-
 def _disk_text(path: Path | None) -> str | None:
     if path is None:
         return None
-    text, _ = read_rules_text(path)
+    text, _ = read_controller_text(path)
     return text
 
 
@@ -103,7 +99,7 @@ class RuleEditor(QWidget):
         # long comments wrap at the dock's edge instead of being cut there; positions
         # (line:col in the problems and the status bar) count text lines, not screen rows
         self.edit.setLineWrapMode(QPlainTextEdit.LineWrapMode.WidgetWidth)
-        self.highlighter = RulesHighlighter(self.edit.document(), host.options.names)
+        self.highlighter = ControllerHighlighter(self.edit.document(), host.options.names)
         self.problems = QListWidget()
         self.problems.setToolTip("click a problem to go there")
         self.problems.setWordWrap(True)
@@ -219,7 +215,7 @@ class RuleEditor(QWidget):
 
     def open_file(self, path: Path) -> bool:
         """Load a rule file into the editor (not applied until Apply)."""
-        text, problems = read_rules_text(path)
+        text, problems = read_controller_text(path)
         if text is None:
             self.status.setText("; ".join(d.render() for d in problems))
             return False
@@ -230,7 +226,7 @@ class RuleEditor(QWidget):
         self.path = path
         self.edit.setPlainText(text)
         if saved is None and path is not None:  # an applied text: compare with its file
-            disk, _ = read_rules_text(path)
+            disk, _ = read_controller_text(path)
             saved = disk if disk is not None else ""
         self._saved_text = text if saved is None else saved
         self._fired_line = None
@@ -244,6 +240,7 @@ class RuleEditor(QWidget):
         star = " •modified" if self.modified else ""
         self.file_label.setText(f"{name}{where}{star}")
         self.file_label.setToolTip(str(self.path) if self.path else "")
+        self.highlighter.set_language(language_of(self.path))
         self.revert_button.setEnabled(self.path is not None and self.modified)
         index = self.level_box.findData(self.level)
         if index >= 0:  # the level's dot follows the typing
@@ -256,11 +253,9 @@ class RuleEditor(QWidget):
         self._timer.stop()
         source = str(self.path) if self.path else "<editor>"
         options = self.host.options
-        if source.lower().endswith(".fcl"):
-            result = compile_fcl(self.text, source, names=options.names, level=self.level)
-        else:  # beyond-limit warnings by the speed limit and wheel base the robot runs with
-            result = compile_rules(self.text, source, names=options.names, level=self.level,
-                                   limits=options.output_limits())
+        # beyond-limit warnings by the speed limit and wheel base the robot runs with
+        result = language_of(source).check(self.text, source, names=options.names,
+                                           level=self.level, limits=options.output_limits())
         self._diagnostics = sorted(result.diagnostics, key=lambda d: (d.line, d.col))
         self._program = result.program if isinstance(result.program, Program) else None
         self._fired_line = self._line_fired(*self._last_fired)
@@ -350,7 +345,7 @@ class RuleEditor(QWidget):
             return False
         source = str(self.path) if self.path else "<editor>"
         controller = self.host.controller(self.level)
-        if controller is not None and isinstance(controller.slot, FuzzySlot) != _is_fcl(self.path):
+        if controller is not None and not language_of(self.path).runs(controller):
             return self._use_as_controller()
         diagnostics = self.host.apply_rules(self.level, self.text, source)
         errors = [d for d in diagnostics if d.is_error]
@@ -367,7 +362,7 @@ class RuleEditor(QWidget):
         """The text is of the other kind than the level runs (a fuzzy controller for a
         decision tree, or the other way round): the core builds that kind from its file,
         so the file is made the level's controller; it must be saved first."""
-        kind = "fuzzy controller" if _is_fcl(self.path) else "rule file"
+        kind = language_of(self.path).noun
         if self.path is None or self.modified:
             self.status.setText(f"not applied: the {self.level} level runs another kind of "
                                 f"controller; save this {kind} first (Save), then Apply makes "
@@ -430,8 +425,7 @@ class RuleEditor(QWidget):
     def _ask_open(self) -> None:
         start = str(self.path.parent if self.path else examples_dir() / "rules")
         name, _ = QFileDialog.getOpenFileName(
-            self, "Open rules", start, "Controllers (*.rules *.fcl);;Rule files (*.rules);;"
-            "Fuzzy controllers (*.fcl);;All files (*)")
+            self, "Open rules", start, open_filters())
         if name and self.may_discard(doing=f"opening {Path(name).name}"):
             self.open_file(Path(name))
 
@@ -449,7 +443,7 @@ class RuleEditor(QWidget):
         """Where to save a level's text; None when the user cancels."""
         folder = path.parent if path is not None and not is_shipped(path) else Path.home()
         start = folder / path.name if path is not None else folder
-        pattern = "Fuzzy controllers (*.fcl)" if _is_fcl(path) else "Rule files (*.rules)"
+        pattern = language_of(path).file_filter
         name, _ = QFileDialog.getSaveFileName(self, f"Save the {level} rules as", str(start),
                                               pattern)
         return Path(name) if name else None

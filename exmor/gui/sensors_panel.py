@@ -19,7 +19,7 @@ from PySide6.QtWidgets import (QHeaderView, QLabel, QTableWidget, QTableWidgetIt
                                QVBoxLayout, QWidget)
 
 from exmor.body import SENSOR_COUNT, SENSOR_NAMES
-from exmor.rules import DEFAULT_NAMES, NamedValues
+from exmor.language import DEFAULT_NAMES, NamedValues
 from exmor.rules.explain import Explanation
 from exmor.session.records import TickRecord
 

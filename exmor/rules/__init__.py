@@ -4,7 +4,7 @@
     1: alpha>pos_small; v=0, phi=r_fast; #2
     ...
 
-Typical use (stdlib only, no Qt, no robot):
+Typical use (stdlib and exmor.language only, no Qt, no robot):
 
     result = compile_rules(text, "goal.rules", level="goal")
     for d in result.diagnostics: print(d)          # FILE:LINE:COL: error: ...
@@ -12,28 +12,18 @@ Typical use (stdlib only, no Qt, no robot):
                                         "v": 0, "phi": 0})
     decision.v, decision.phi, decision.silent, decision.visited, decision.fired
 
-The reference for students is docs/rules.md.
+What the rules share with the fuzzy controllers (diagnostics, named values, the variables,
+the slot) is in exmor.language. The reference for students is docs/rules.md.
 """
 
-from exmor.rules.compiler import CheckResult, compile_rules, load_rules, read_rules_text
-from exmor.rules.diagnostics import (CODES, ERROR, WARNING, Diagnostic, RulesError,
-                                     render_all, render_for_terminal)
+from exmor.rules.codes import CODES
+from exmor.rules.compiler import compile_rules, load_rules
 from exmor.rules.formatter import format_program, format_rules
-from exmor.rules.header import declared_level
-from exmor.rules.names import DEFAULT_NAMES, DEFAULT_VALUES, NamedValues
-from exmor.rules.names_file import NamesFileError, dump_names, load_names, parse_names, save_names
 from exmor.rules.parser import parse
-from exmor.rules.program import SILENCE, Decision, MissingInputError, Program
+from exmor.rules.program import SILENCE, Decision, Program
 from exmor.rules.slot import ProgramSlot
-from exmor.rules.vocabulary import (CATEGORIES, LEVELS_WITH_GOAL, VARIABLES,
-                                    available_variables, level_variables)
 
 __all__ = [
-    "CATEGORIES", "CODES", "DEFAULT_NAMES", "DEFAULT_VALUES", "ERROR", "LEVELS_WITH_GOAL",
-    "SILENCE", "VARIABLES", "WARNING", "CheckResult", "Decision", "Diagnostic",
-    "MissingInputError", "NamedValues", "NamesFileError", "Program", "ProgramSlot",
-    "RulesError", "available_variables", "compile_rules", "declared_level", "dump_names",
-    "format_program",
-    "format_rules", "level_variables", "load_names", "load_rules", "parse", "parse_names",
-    "read_rules_text", "render_all", "render_for_terminal", "save_names",
+    "CODES", "SILENCE", "Decision", "Program", "ProgramSlot", "compile_rules",
+    "format_program", "format_rules", "load_rules", "parse",
 ]

@@ -18,15 +18,16 @@ import difflib
 import re
 from collections.abc import Collection, Iterable
 
-from exmor.rules.diagnostics import ERROR, WARNING, Diagnostic, has_errors, show
-from exmor.rules.limits import DEFAULT_LIMITS, OutputLimits
-from exmor.rules.name_order import name_contradictions
-from exmor.rules.names import NamedValues
+from exmor.language.diagnostics import ERROR, WARNING, Diagnostic, has_errors, show
+from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
+from exmor.language.name_order import name_contradictions
+from exmor.language.names import NamedValues
+from exmor.language.syntax import NameRef, Number, Span, Value
+from exmor.language.vocabulary import (CATEGORIES, GOAL_VARIABLES, LEVELS_WITH_GOAL, OUTPUTS,
+                                       SENSOR_COUNT, SENSOR_FAMILIES, VARIABLES)
 from exmor.rules.parser import FLIPPED
 from exmor.rules.paths import follow_paths, test_text
-from exmor.rules.syntax import Act, Jump, NameRef, Number, Rule, RulesFile, Span, Value
-from exmor.rules.vocabulary import (CATEGORIES, GOAL_VARIABLES, LEVELS_WITH_GOAL, OUTPUTS,
-                                    SENSOR_COUNT, SENSOR_FAMILIES, VARIABLES)
+from exmor.rules.syntax import Act, Jump, Rule, RulesFile
 
 _NUMBERED = re.compile(r"(ir|amb|raw)([0-9]+)\Z")
 _GOAL_LEVELS = [name for name, goal in LEVELS_WITH_GOAL.items() if goal]

@@ -10,41 +10,18 @@ from __future__ import annotations
 import difflib
 import os
 from collections.abc import Collection
-from dataclasses import dataclass
-from pathlib import Path
 
+from exmor.language.diagnostics import (WARNING, Diagnostic, RulesError, has_errors,
+                                        sort_diagnostics)
+from exmor.language.header import level_header
+from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
+from exmor.language.names import DEFAULT_NAMES, NamedValues
+from exmor.language.result import CheckResult
+from exmor.language.text import read_controller_text
+from exmor.language.vocabulary import LEVELS_WITH_GOAL, level_variables
 from exmor.rules.checker import check
-from exmor.rules.diagnostics import (ERROR, WARNING, Diagnostic, RulesError, has_errors,
-                                     sort_diagnostics)
-from exmor.rules.header import level_header
-from exmor.rules.limits import DEFAULT_LIMITS, OutputLimits
-from exmor.rules.names import DEFAULT_NAMES, NamedValues
 from exmor.rules.parser import parse
 from exmor.rules.program import Program
-from exmor.rules.syntax import RulesFile
-from exmor.rules.vocabulary import LEVELS_WITH_GOAL, level_variables
-
-
-@dataclass(frozen=True)
-class CheckResult:
-    """A program (None when there are errors) and every diagnostic, in reading order."""
-
-    program: Program | None
-    diagnostics: tuple[Diagnostic, ...]
-    syntax: RulesFile | None = None
-    text: str = ""
-
-    @property
-    def ok(self) -> bool:
-        return self.program is not None
-
-    @property
-    def errors(self) -> tuple[Diagnostic, ...]:
-        return tuple(d for d in self.diagnostics if d.is_error)
-
-    @property
-    def warnings(self) -> tuple[Diagnostic, ...]:
-        return tuple(d for d in self.diagnostics if not d.is_error)
 
 
 def compile_rules(text: str, source: str = "<rules>", *, names: NamedValues = DEFAULT_NAMES,
@@ -84,33 +61,11 @@ def header_problems(text: str, source: str) -> list[Diagnostic]:
                        hint, "unknown-level")]
 
 
-def read_rules_text(path: str | os.PathLike[str]) -> tuple[str | None, list[Diagnostic]]:
-    """The text of a rule file, or diagnostics: unreadable, or not UTF-8 (with its place)."""
-    source = str(path)
-    try:
-        data = Path(path).read_bytes()
-    except OSError as exc:
-        reason = exc.strerror or str(exc)
-        return None, [Diagnostic(source, 0, 0, 0, ERROR, f"cannot read the file ({reason})",
-                                 code="unreadable")]
-    try:
-        return data.decode("utf-8-sig"), []
-    except UnicodeDecodeError as exc:
-        before = data[: exc.start]
-        line = before.count(b"\n") + 1
-        line_start = before.rfind(b"\n") + 1
-        col = len(before[line_start:].decode("utf-8", errors="replace")) + 1
-        return None, [Diagnostic(source, line, col, col + 1, ERROR,
-                                 f"the file is not UTF-8 text (byte 0x{data[exc.start]:02X} "
-                                 "cannot be read)", "save it as plain UTF-8 text",
-                                 "not-utf8")]
-
-
 def load_rules(path: str | os.PathLike[str], *, names: NamedValues = DEFAULT_NAMES,
                level: str | None = None, available: Collection[str] | None = None,
                limits: OutputLimits = DEFAULT_LIMITS) -> CheckResult:
     """`compile_rules` on the file at `path`, named in diagnostics as given."""
-    text, problems = read_rules_text(path)
+    text, problems = read_controller_text(path)
     if text is None:
         return CheckResult(None, tuple(problems))
     return compile_rules(text, str(path), names=names, level=level, available=available,

@@ -13,10 +13,11 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from exmor.rules.names import NamedValues
+from exmor.language.names import NamedValues
+from exmor.language.syntax import NameRef, Number, Value
+from exmor.language.vocabulary import VARIABLES
 from exmor.rules.program import COMPARISONS, Program
-from exmor.rules.syntax import Act, Jump, NameRef, Number, Outcome, Rule, Value
-from exmor.rules.vocabulary import VARIABLES
+from exmor.rules.syntax import Act, Jump, Outcome, Rule
 
 
 def _shown(number: float) -> str:

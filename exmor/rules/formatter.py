@@ -8,21 +8,11 @@ formatted text changes nothing, and the formatted text parses to an equal progra
 
 from __future__ import annotations
 
-from decimal import Decimal
-
+from exmor.language.syntax import NameRef, Value
+from exmor.language.text import format_number
+from exmor.language.vocabulary import OUTPUTS
 from exmor.rules.program import Program
-from exmor.rules.syntax import (Act, Blank, Comment, Jump, NameRef, Outcome, Rule,
-                                RulesFile, Test, Value)
-from exmor.rules.vocabulary import OUTPUTS
-
-
-def format_number(value: float) -> str:
-    """`5`, `-2.5`, `0.001`: digits only (the rule language has no exponent form)."""
-    if value == 0:
-        return "0"
-    if value.is_integer():
-        return str(int(value))
-    return format(Decimal(repr(value)), "f")
+from exmor.rules.syntax import Act, Blank, Comment, Jump, Outcome, Rule, RulesFile, Test
 
 
 def canonical_number_text(text: str) -> str:

@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from exmor.rules.diagnostics import show
+from exmor.language.diagnostics import show
 
 NUMBER, IDENT, OP, COLON, SEMI, COMMA, HASH, BAD, END = (
     "number", "word", "operator", "`:`", "`;`", "`,`", "`#`", "bad", "end of line")

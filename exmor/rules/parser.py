@@ -20,11 +20,13 @@ from __future__ import annotations
 
 from typing import NoReturn
 
-from exmor.rules.diagnostics import ERROR, Diagnostic, show
+from exmor.language.diagnostics import ERROR, Diagnostic, show
+from exmor.language.syntax import NameRef, Number, Span, Value
+from exmor.language.text import split_lines
 from exmor.rules.lexer import (BAD, COLON, COMMA, END, HASH, IDENT, NUMBER, OP, SEMI,
                                LexedLine, Token, lex_line)
-from exmor.rules.syntax import (Act, Assignment, Blank, Comment, Jump, NameRef, Number,
-                                Outcome, Rule, RulesFile, Span, Test, Value)
+from exmor.rules.syntax import (Act, Assignment, Blank, Comment, Jump, Outcome, Rule,
+                                RulesFile, Test)
 
 OPERATORS: tuple[str, ...] = ("<", ">", "<=", ">=", "=", "!=")
 
@@ -44,16 +46,6 @@ _RULE_EXAMPLE = "a rule looks like `0: ir0<close; v=0, phi=r_slow`"
 
 class _LineError(Exception):
     """Raised inside a line once its syntax error is reported: skip the rest of the line."""
-
-
-def split_lines(text: str) -> list[str]:
-    """Lines as an editor numbers them: split at LF, a CR before the LF dropped."""
-    if text.startswith("\ufeff"):
-        text = text[1:]
-    lines = text.split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    return [line[:-1] if line.endswith("\r") else line for line in lines]
 
 
 def parse(text: str, source: str = "<rules>") -> tuple[RulesFile, list[Diagnostic]]:

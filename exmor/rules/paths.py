@@ -17,9 +17,10 @@ import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
-from exmor.rules.names import NamedValues
-from exmor.rules.syntax import Jump, NameRef, Number, Rule, Test
-from exmor.rules.vocabulary import CATEGORIES, VARIABLES
+from exmor.language.names import NamedValues
+from exmor.language.syntax import NameRef, Number
+from exmor.language.vocabulary import CATEGORIES, VARIABLES
+from exmor.rules.syntax import Jump, Rule, Test
 
 MAX_STATES = 20000
 """Paths explored before giving up (a tree of a few dozen rules needs far fewer)."""

@@ -13,10 +13,12 @@ import operator
 from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING, Any, NamedTuple
 
-from exmor.rules.diagnostics import ERROR, Diagnostic, RulesError
-from exmor.rules.names import NamedValues
-from exmor.rules.syntax import Act, Jump, NameRef, Number, Outcome, Rule, RulesFile, Value
-from exmor.rules.vocabulary import CATEGORIES, VARIABLES
+from exmor.language.diagnostics import ERROR, Diagnostic, RulesError
+from exmor.language.names import NamedValues
+from exmor.language.program import MissingInputError
+from exmor.language.syntax import NameRef, Number, Value
+from exmor.language.vocabulary import CATEGORIES, VARIABLES
+from exmor.rules.syntax import Act, Jump, Outcome, Rule, RulesFile
 
 if TYPE_CHECKING:
     from exmor.rules.explain import Explanation
@@ -39,10 +41,6 @@ class Decision(NamedTuple):
 
 SILENCE = Decision(0.0, 0.0, True, (), None)
 """The decision of a slot with no program."""
-
-
-class MissingInputError(LookupError):
-    """An evaluation was given inputs without a variable the program reads."""
 
 
 # A compiled rule: (number, tests, outcome if the tests hold, outcome if not).

@@ -1,128 +1,24 @@
-"""The place a running level keeps its program, so the GUI can swap it between two ticks.
-
-The control loop reads `slot.current` (one attribute read, atomic in Python) or calls
-`slot.evaluate`, on its own thread, every tick; the GUI thread calls `replace` with new
-text or `set_names` with edited named values. A text with errors never replaces the running
-program: the old one keeps running and the diagnostics say why. Writers take a lock, so a
-`replace` racing a `set_names` cannot lose either change.
-"""
+"""The slot of a level that runs a decision tree: the shared slot, with the rule compiler
+and one tick's evaluation (a decision tree keeps no state between ticks)."""
 
 from __future__ import annotations
 
-import threading
-from collections.abc import Collection, Mapping
+from collections.abc import Mapping
 
+from exmor.language.slot import Slot
 from exmor.rules.compiler import compile_rules
-from exmor.rules.diagnostics import ERROR, Diagnostic, RulesError
-from exmor.rules.limits import OutputLimits
-from exmor.rules.names import DEFAULT_NAMES, NamedValues
-from exmor.rules.program import SILENCE, Decision, Program
-from exmor.rules.vocabulary import level_variables
+from exmor.rules.program import SILENCE, Decision
 
 
-class ProgramSlot:
-    """Holds a level's current program; replaced whole, never edited in place.
-
-    A subclass serves another language by naming its compiler (`_compile`): the fuzzy
-    controllers' slot does, so both kinds of controller swap under one contract.
-    """
+class ProgramSlot(Slot):
+    """Holds a level's current decision tree; replaced whole, never edited in place."""
 
     _compile = staticmethod(compile_rules)
-    _noun = "program"
-
-    def __init__(self, program: Program | None = None, *, names: NamedValues = DEFAULT_NAMES,
-                 level: str | None = None, available: Collection[str] | None = None,
-                 limits: OutputLimits | None = None) -> None:
-        """`level`/`available` fix the inputs the level gives; every program installed
-        here must read only those (checked at install time, not at tick time). `limits`:
-        what the wheels drive, for the warnings of `replace` (None: the default options')."""
-        self.limits = limits
-        self._lock = threading.Lock()
-        self._names = names
-        self._level = level
-        if available is None and level is not None:
-            available = level_variables(level)
-        self._available = None if available is None else frozenset(available)
-        self._generation = 0
-        self._current: Program | None = None
-        if program is not None:
-            problems = self.install(program)
-            if problems:
-                raise RulesError(problems)
-
-    @property
-    def current(self) -> Program | None:
-        """The program the next tick runs (None: the level is silent)."""
-        return self._current
-
-    @property
-    def names(self) -> NamedValues:
-        return self._names
-
-    @property
-    def level(self) -> str | None:
-        return self._level
-
-    @property
-    def generation(self) -> int:
-        """Counts the swaps: a reader can tell that the program changed since it looked."""
-        return self._generation
 
     def evaluate(self, inputs: Mapping[str, float]) -> Decision:
         """One tick with the current decision tree; silent when there is none."""
         program = self._current
         return SILENCE if program is None else program.evaluate(inputs)
 
-    def replace(self, text: str, source: str = "<rules>") -> list[Diagnostic]:
-        """Compile `text`; swap it in only if it has no errors. Returns all diagnostics."""
-        with self._lock:
-            extra = {} if self.limits is None else {"limits": self.limits}
-            result = self._compile(text, source, names=self._names, level=self._level,
-                                   available=self._available, **extra)
-            if result.program is not None:
-                self._swap(result.program)
-            return list(result.diagnostics)
-
-    def install(self, program: Program) -> list[Diagnostic]:
-        """Swap in an already compiled program (re-bound to this slot's named values) if
-        it reads only what the level gives; else keep the old one and say why."""
-        with self._lock:
-            if self._available is not None:
-                missing = sorted(program.missing_inputs(self._available))
-                if missing:
-                    where = f"level `{self._level}`" if self._level else "this level"
-                    listed = ", ".join(f"`{m}`" for m in missing)
-                    return [Diagnostic(program.source, 0, 0, 0, ERROR,
-                                       f"the {self._noun} reads {listed}, which {where} "
-                                       "does not give", code="not-available")]
-            try:
-                bound = program if program.names == self._names else program.rebind(
-                    self._names)
-            except RulesError as exc:
-                return list(exc.diagnostics)
-            self._swap(bound)
-            return []
-
-    def set_names(self, names: NamedValues) -> list[Diagnostic]:
-        """Use new named values from the next tick on: the running program is re-bound
-        (no reparsing). If it uses a name the new set lacks, nothing changes."""
-        with self._lock:
-            program = self._current
-            if program is not None:
-                try:
-                    program = program.rebind(names)
-                except RulesError as exc:
-                    return list(exc.diagnostics)
-            self._names = names
-            if program is not None:
-                self._swap(program)
-            return []
-
-    def clear(self) -> None:
-        """No program: the level stays silent."""
-        with self._lock:
-            self._swap(None)
-
-    def _swap(self, program: Program | None) -> None:
-        self._current = program
-        self._generation += 1
+    def replace(self, text: str, source: str = "<rules>"):
+        return super().replace(text, source)

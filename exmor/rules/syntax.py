@@ -7,45 +7,11 @@ Nodes compare equal when they mean the same rule: positions and the spelling of 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import NamedTuple
 
-
-class Span(NamedTuple):
-    """Where a part sits: 1-based line, columns [col, end_col)."""
-
-    line: int
-    col: int
-    end_col: int
-
-
-NOWHERE = Span(0, 0, 0)
-
-
-def span_field() -> Span:
-    """A dataclass field for a position: it never counts for equality or repr, so a tree
-    parsed from reformatted text equals the original."""
-    return field(default=NOWHERE, compare=False, repr=False)
+from exmor.language.syntax import Span, Value, span_field
 
 
 _span = span_field
-
-
-@dataclass(frozen=True)
-class Number:
-    value: float
-    text: str = field(default="", compare=False)
-    span: Span = _span()
-
-
-@dataclass(frozen=True)
-class NameRef:
-    """A named value such as `far`; its number depends on the variable it meets."""
-
-    word: str
-    span: Span = _span()
-
-
-Value = Number | NameRef
 
 
 @dataclass(frozen=True)

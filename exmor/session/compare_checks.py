@@ -12,7 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from exmor.rules import declared_level, read_rules_text
+from exmor.language import declared_level, read_controller_text
 from exmor.session.compare_exercise import Exercise
 from exmor.session.experiment import Experiment, controller_problem
 
@@ -60,7 +60,7 @@ def _column(line: str, level: str) -> int:
 def level_warning(path: Path, exercise: Exercise) -> str:
     """`FILE:LINE:COL: warning: …` when the file's header names a level this exercise does
     not compare; "" when it names the right one, none, or the file cannot be read."""
-    text, _ = read_rules_text(path)
+    text, _ = read_controller_text(path)
     found = header_level(text) if text is not None else None
     if found is None or found[0] in exercise.declared_levels:
         return ""

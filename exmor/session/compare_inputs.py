@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import os
 from pathlib import Path
 
-CONTROLLER_SUFFIXES = (".rules", ".fcl")
+from exmor.languages import known_language
 
 
 class InputError(ValueError):
@@ -26,7 +26,7 @@ def controller_files(folder: Path) -> list[Path]:
         below = path.relative_to(folder).parts
         if any(part.startswith(".") for part in below):
             continue
-        if path.suffix.lower() in CONTROLLER_SUFFIXES and path.is_file():
+        if known_language(path) is not None and path.is_file():
             found.append(below)
     return [folder.joinpath(*below) for below in sorted(found)]
 

@@ -11,8 +11,6 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from exmor.behaviours.controllers import DecisionTreeController
-from exmor.fuzzy.integration import controller_from_file
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.registry import ENTRY_POINT_CONTROLLERS
 from exmor.behaviours.arbitration import build_stack
@@ -20,6 +18,7 @@ from exmor.behaviours.explore.level import ExploreSettings
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
 from exmor.khepera.twin.world import World
+from exmor.languages import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
 from exmor.session.mapping import MapSettings, start_frame_to_world
 from exmor.session.options import Options, resolve_profile
@@ -141,9 +140,10 @@ class Experiment:
 
 
 def _controller(path: Path, level: str, options: Options):
-    """A rule file, or a controller registered by a plugin under that name."""
+    """A controller file (its language known by its suffix), or a controller registered by
+    a plugin under that name."""
     from exmor.behaviours.registry import PluginError, load_controller, registered_names
-    from exmor.rules import RulesError
+    from exmor.language import RulesError
 
     name = str(path)
     if not path.suffix and not path.exists() and name in registered_names(ENTRY_POINT_CONTROLLERS):
@@ -153,9 +153,7 @@ def _controller(path: Path, level: str, options: Options):
             raise ExperimentError(str(exc)) from None
 
     try:
-        if path.suffix.lower() == ".fcl":
-            return controller_from_file(path, level=level, names=options.names)
-        return DecisionTreeController.from_file(path, level=level, names=options.names)
+        return language_of(path).load_controller(path, level=level, names=options.names)
     except RulesError as exc:
         text = "\n".join(d.render() for d in exc.diagnostics)
         raise ExperimentError(text) from None

@@ -20,10 +20,10 @@ from typing import Any, Callable, ClassVar, Mapping, Sequence
 
 from exmor.atomic import write_text_atomically
 from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, builtin_profile, load_profile
+from exmor.language.limits import OutputLimits
+from exmor.language.names import DEFAULT_NAMES, NamedValues
+from exmor.language.names_file import NamesFileError, dump_names, parse_names
 from exmor.problems import FileProblems
-from exmor.rules.limits import OutputLimits
-from exmor.rules.names import DEFAULT_NAMES, NamedValues
-from exmor.rules.names_file import NamesFileError, dump_names, parse_names
 from exmor.toml_positions import locate
 from exmor.toml_reader import TomlError, read_toml
 

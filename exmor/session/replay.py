@@ -26,8 +26,9 @@ from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.explore.level import ExplorePicture
 from exmor.behaviours.percept import Goal, Pose
 from exmor.khepera.twin.world import World, WorldError, load_world, parse_world
+from exmor.language.text import split_lines
 from exmor.maps import MapImage, MapSink
-from exmor.rules.parser import parse as parse_rules, split_lines
+from exmor.rules.parser import parse as parse_rules
 from exmor.rules.syntax import Rule
 from exmor.session.link import BUILTIN_BOX, BUILTIN_OPEN_ARENA, builtin_world
 from exmor.session.mapping import MapSettings

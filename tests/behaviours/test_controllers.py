@@ -6,7 +6,8 @@ import pytest
 
 from exmor.behaviours import (ControlOutput, Controller, DecisionTreeController, Goal,
                               MotionCommand, Pose, wheel_speeds)
-from exmor.rules import DEFAULT_NAMES, ProgramSlot, RulesError
+from exmor.language import DEFAULT_NAMES, RulesError
+from exmor.rules import ProgramSlot
 
 from .helpers import RULES, percept
 

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from exmor.behaviours import (Goal, MotionCommand, Percept, Pose, goal_geometry,
                               wrap_degrees)
-from exmor.rules import level_variables
+from exmor.language import level_variables
 
 from .helpers import percept
 

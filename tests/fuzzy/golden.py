@@ -6,8 +6,7 @@ import dataclasses
 from pathlib import Path
 
 from exmor.fuzzy import FuzzyCheckResult, compile_fcl
-from exmor.rules import declared_level as header_level
-from exmor.rules import read_rules_text
+from exmor.language import declared_level as header_level, read_controller_text
 
 HERE = Path(__file__).parent
 ROOT = HERE.parents[1]
@@ -24,7 +23,7 @@ def declared_level(path: Path) -> str | None:
 def check_golden(path: Path) -> FuzzyCheckResult:
     """Check a file as `exmor check --level` would, naming it relative to tests/fuzzy."""
     name = path.relative_to(HERE).as_posix()
-    text, problems = read_rules_text(path)
+    text, problems = read_controller_text(path)
     if text is None:
         return FuzzyCheckResult(None, tuple(dataclasses.replace(d, file=name)
                                             for d in problems))

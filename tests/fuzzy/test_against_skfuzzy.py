@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from exmor.fuzzy import FuzzyProgram, load_fcl
 from exmor.fuzzy.reference import SkfuzzySystem, textbook_outputs
-from exmor.rules import VARIABLES
+from exmor.language import VARIABLES
 
 from .golden import EXAMPLES, VALID, declared_level
 

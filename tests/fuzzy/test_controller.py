@@ -9,11 +9,11 @@ import threading
 
 import pytest
 
-from exmor.behaviours.controllers import ControlOutput, Controller
+from exmor.behaviours.controllers import ControlOutput, Controller, FuzzyController
 from exmor.behaviours.levels import AvoidLevel
-from exmor.fuzzy import (FuzzyController, FuzzySlot, check_fcl_file, compile_fcl,
-                         controller_from_file, is_fcl)
-from exmor.rules import DEFAULT_NAMES, RulesError
+from exmor.fuzzy import FuzzySlot, compile_fcl, load_fcl
+from exmor.language import DEFAULT_NAMES, RulesError
+from exmor.languages import FUZZY, RULES, known_language, language_of
 
 from .golden import EXAMPLES
 
@@ -96,20 +96,23 @@ def test_from_file_keeps_warnings_and_raises_for_errors(tmp_path):
 
 def test_a_missing_file_raises_rules_error(tmp_path):
     with pytest.raises(RulesError) as caught:
-        controller_from_file(tmp_path / "gone.fcl", level="avoid", names=DEFAULT_NAMES)
+        language_of(tmp_path / "gone.fcl").load_controller(tmp_path / "gone.fcl",
+                                                           level="avoid", names=DEFAULT_NAMES)
     (diagnostic,) = caught.value.diagnostics
     assert diagnostic.code == "unreadable" and "cannot read the file" in diagnostic.message
 
 
-def test_the_integration_helpers(tmp_path):
-    assert is_fcl("a/b/AVOID.FCL") and not is_fcl("avoid.rules")
-    assert check_fcl_file(EXAMPLES / "avoid.fcl", level="avoid", names=DEFAULT_NAMES) == []
-    problems = check_fcl_file(EXAMPLES / "goal_approach.fcl", level="avoid",
-                              names=DEFAULT_NAMES)
+def test_the_registry_knows_a_fuzzy_controller_by_its_suffix_in_any_case(tmp_path):
+    assert language_of("a/b/AVOID.FCL") is FUZZY and language_of("avoid.rules") is RULES
+    assert known_language("notes.txt") is None and language_of("notes.txt") is RULES
+    assert load_fcl(EXAMPLES / "avoid.fcl", level="avoid", names=DEFAULT_NAMES).diagnostics == ()
+    problems = load_fcl(EXAMPLES / "goal_approach.fcl", level="avoid",
+                        names=DEFAULT_NAMES).diagnostics
     assert [d.code for d in problems] == ["goal-variable", "goal-variable"]
-    controller = controller_from_file(EXAMPLES / "goal_approach.fcl", level="goal",
-                                      names=DEFAULT_NAMES)
+    path = EXAMPLES / "goal_approach.fcl"
+    controller = language_of(path).load_controller(path, level="goal", names=DEFAULT_NAMES)
     assert isinstance(controller, FuzzyController) and controller.rule_count == 9
+    assert FUZZY.runs(controller) and not RULES.runs(controller)
 
 
 def test_a_controller_survives_pickling_as_its_text_and_named_values():

@@ -9,7 +9,7 @@ import pytest
 
 from exmor.fuzzy import NonFiniteInputError, compile_fcl
 from exmor.fuzzy.shapes import membership
-from exmor.rules import MissingInputError
+from exmor.language import MissingInputError
 
 INF = math.inf
 

@@ -8,9 +8,10 @@ import math
 import pytest
 
 from exmor.behaviours.arbitration import Arbiter
+from exmor.behaviours.controllers import FuzzyController
 from exmor.behaviours.levels import AvoidLevel
 from exmor.behaviours.percept import Goal
-from exmor.fuzzy import FuzzyController, format_fcl, load_fcl
+from exmor.fuzzy import format_fcl, load_fcl
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.records import Outcome
 

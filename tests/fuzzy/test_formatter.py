@@ -9,8 +9,9 @@ from hypothesis import strategies as st
 
 from exmor.fuzzy import compile_fcl, format_fcl
 from exmor.fuzzy import syntax as s
-from exmor.fuzzy.formatter import format_condition, format_number
+from exmor.fuzzy.formatter import format_condition
 from exmor.fuzzy.parser import parse
+from exmor.language.text import format_number
 
 from .golden import EXAMPLES, VALID
 

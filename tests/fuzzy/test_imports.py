@@ -1,5 +1,5 @@
-"""exmor.fuzzy stays a core package: stdlib, numpy, exmor.rules and two behaviours types;
-scikit-fuzzy only in the reference; exmor.behaviours never imports it; no Qt."""
+"""exmor.fuzzy stays a core package, a peer of exmor.rules: stdlib, numpy and
+exmor.language; scikit-fuzzy only in the reference; never the rules, the behaviours, Qt."""
 
 from __future__ import annotations
 
@@ -13,8 +13,7 @@ from tests.behaviours.test_imports import imported_modules
 
 FUZZY = Path(exmor.fuzzy.__file__).parent
 BEHAVIOURS = Path(exmor.behaviours.__file__).parent
-ALLOWED_EXMOR = ("exmor.rules", "exmor.fuzzy", "exmor.behaviours.command",
-                 "exmor.behaviours.controllers")
+ALLOWED_EXMOR = ("exmor.language", "exmor.fuzzy")
 
 
 def test_the_fuzzy_package_imports_only_what_it_may():
@@ -24,8 +23,6 @@ def test_the_fuzzy_package_imports_only_what_it_may():
             top = module.split(".")[0]
             if top == "exmor":
                 ok = any(module == a or module.startswith(a + ".") for a in ALLOWED_EXMOR)
-                ok = ok and (not module.startswith("exmor.behaviours")
-                             or path.name == "controller.py")
             elif top == "skfuzzy":
                 ok = path.name == "reference.py"
             else:
@@ -35,17 +32,18 @@ def test_the_fuzzy_package_imports_only_what_it_may():
     assert bad == {}
 
 
-def test_the_behaviours_never_import_the_fuzzy_package():
-    for path in sorted(BEHAVIOURS.glob("*.py")):
-        assert not any(m.startswith("exmor.fuzzy") for m in imported_modules(path)), path.name
+def test_only_the_controllers_module_of_the_behaviours_imports_the_fuzzy_package():
+    """The behaviours run both languages alike: one module wraps each in a Controller."""
+    users = {path.name for path in sorted(BEHAVIOURS.rglob("*.py"))
+             if any(m.startswith("exmor.fuzzy") for m in imported_modules(path))}
+    assert users == {"controllers.py"}
 
 
-def test_the_fuzzy_language_loads_neither_the_behaviours_nor_scikit_fuzzy_nor_qt():
-    """`exmor check` (in exmor.rules, below the behaviours) may import the compiler and
-    the writer; only FuzzyController, loaded when first asked for, needs the behaviours."""
+def test_the_fuzzy_language_loads_no_rules_no_behaviours_no_scikit_fuzzy_no_qt():
     probe = ("import sys, exmor.fuzzy, exmor.fuzzy.compiler, exmor.fuzzy.formatter\n"
              "print(sorted(m for m in sys.modules if m.split('.')[0] in "
-             "('skfuzzy', 'PySide6', 'shiboken6') or m.startswith('exmor.behaviours')))\n")
+             "('skfuzzy', 'PySide6', 'shiboken6') or m.startswith('exmor.behaviours')"
+             " or m.startswith('exmor.rules')))\n")
     out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True,
                          check=True, cwd=Path(__file__).resolve().parents[2])
     assert out.stdout.strip() == "[]"

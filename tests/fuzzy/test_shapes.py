@@ -11,11 +11,12 @@ import numpy as np
 import pytest
 from skfuzzy import membership as skm
 
-from exmor.fuzzy import FuzzyController, FuzzySlot, compile_fcl, load_fcl
+from exmor.behaviours.controllers import FuzzyController
+from exmor.fuzzy import FuzzySlot, compile_fcl, load_fcl
 from exmor.fuzzy.model import Shape
 from exmor.fuzzy.reference import SkfuzzySystem, reference_shape
 from exmor.fuzzy.shapes import degree_function, sampled, turning_points
-from exmor.rules.names import DEFAULT_NAMES
+from exmor.language.names import DEFAULT_NAMES
 
 from .golden import VALID
 

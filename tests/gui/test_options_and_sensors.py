@@ -9,7 +9,7 @@ import pytest
 from exmor.body import SENSOR_NAMES
 from exmor.gui.options_dialog import OptionsDialog
 from exmor.gui.sensors_panel import named_band
-from exmor.rules import DEFAULT_NAMES
+from exmor.language import DEFAULT_NAMES
 from exmor.session.options import load_options
 from tests.gui.conftest import WAIT_MS, run_until
 

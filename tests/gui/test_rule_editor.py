@@ -193,6 +193,32 @@ def test_the_highlighter_colours_the_parts_of_a_rule(qtbot, window):
     assert formats[(26, 5)] == colour["comment"]
 
 
+def test_a_fuzzy_controller_is_coloured_as_fcl_and_rules_again_after_it(qtbot, window):
+    from exmor.gui.highlighter import STYLES
+
+    colour = {name: fmt.foreground().color().name() for name, fmt in STYLES.items()}
+    editor = window.editor
+
+    def first_line_formats():
+        block = editor.edit.document().firstBlock()
+        return {(f.start, f.length): f.format.foreground().color().name()
+                for f in block.layout().formats()}
+
+    assert editor.open_file(ROOT / "examples" / "fuzzy" / "avoid.fcl")
+    line = editor.edit.document().firstBlock().text()
+    assert line.startswith("(*")  # the header comment
+    assert first_line_formats()[(0, len(line))] == colour["comment"]
+    block = editor.edit.document().firstBlock()
+    while not block.text().startswith("FUNCTION_BLOCK"):
+        block = block.next()
+    keyword = {(f.start, f.length): f.format.foreground().color().name()
+               for f in block.layout().formats()}
+    assert keyword[(0, len("FUNCTION_BLOCK"))] == colour["keyword"]
+    assert editor.open_file(RULES / "avoid.rules")
+    editor.edit.setPlainText("FUZZIFY ir0")  # words a rule file does not know
+    assert first_line_formats() == {(8, 3): colour["variable"]}
+
+
 def test_the_editor_follows_the_level_chosen(qtbot, window, host):
     editor = window.editor
     assert editor.level == "avoid"

@@ -6,7 +6,8 @@ import dataclasses
 import re
 from pathlib import Path
 
-from exmor.rules import LEVELS_WITH_GOAL, CheckResult, compile_rules, read_rules_text
+from exmor.language import LEVELS_WITH_GOAL, CheckResult, read_controller_text
+from exmor.rules import compile_rules
 
 HERE = Path(__file__).parent
 ROOT = HERE.parents[1]
@@ -28,7 +29,7 @@ def check_golden(path: Path) -> CheckResult:
     """Check a file as `exmor check` would (for the level its header names, if that is a
     level), naming it relative to tests/rules."""
     name = path.relative_to(HERE).as_posix()
-    text, problems = read_rules_text(path)
+    text, problems = read_controller_text(path)
     if text is None:
         return CheckResult(None, tuple(dataclasses.replace(d, file=name) for d in problems))
     level = declared_level(path)

@@ -7,7 +7,7 @@ import io
 
 import pytest
 
-from exmor.rules.check_command import add_check_parser, run_check
+from exmor.session.check_command import add_check_parser, run_check
 
 from .golden import EXAMPLES
 

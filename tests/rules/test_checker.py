@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from exmor.rules import ERROR, WARNING, available_variables, compile_rules, level_variables
+from exmor.language import ERROR, WARNING, available_variables, level_variables
+from exmor.rules import compile_rules
 
 
 def diagnostics(text: str, **kwargs):
@@ -101,7 +102,7 @@ def test_a_word_known_in_another_category_is_a_mismatch_not_unknown():
 
 
 def test_custom_names_are_checked_in_their_category():
-    from exmor.rules import DEFAULT_NAMES
+    from exmor.language import DEFAULT_NAMES
 
     names = DEFAULT_NAMES.with_value("v", "crawl", 10)
     assert diagnostics("0: ir0<far; v=crawl", names=names) == ()

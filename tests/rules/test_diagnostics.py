@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from exmor.rules import ERROR, WARNING, Diagnostic, compile_rules, render_all, render_for_terminal
-from exmor.rules.diagnostics import show
+from exmor.language import ERROR, WARNING, Diagnostic, render_all, render_for_terminal
+from exmor.language.diagnostics import show
+from exmor.rules import compile_rules
 
 
 def test_one_line_form_with_and_without_hint():

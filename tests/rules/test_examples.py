@@ -7,7 +7,8 @@ import math
 
 import pytest
 
-from exmor.rules import LEVELS_WITH_GOAL, load_rules
+from exmor.language import LEVELS_WITH_GOAL
+from exmor.rules import load_rules
 
 from .golden import EXAMPLES, declared_level
 

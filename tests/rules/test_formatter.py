@@ -5,12 +5,15 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from exmor.rules import DEFAULT_NAMES, compile_rules, format_program, format_rules
-from exmor.rules.formatter import canonical_number_text, format_number
-from exmor.rules.syntax import Act, Assignment, Blank, Comment, Jump, NameRef, Number, Rule
+from exmor.language import DEFAULT_NAMES
+from exmor.language.syntax import NameRef, Number
+from exmor.language.text import format_number
+from exmor.language.vocabulary import VARIABLES
+from exmor.rules import compile_rules, format_program, format_rules
+from exmor.rules.formatter import canonical_number_text
+from exmor.rules.syntax import Act, Assignment, Blank, Comment, Jump, Rule
 from exmor.rules.syntax import RulesFile
 from exmor.rules.syntax import Test as Comparison  # named so that pytest does not collect it
-from exmor.rules.vocabulary import VARIABLES
 
 
 def compiled(text: str):

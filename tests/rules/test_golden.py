@@ -7,7 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from exmor.rules import CODES, NamesFileError, compile_rules, format_program, parse_names
+from exmor.language import NamesFileError, parse_names
+from exmor.rules import CODES, compile_rules, format_program
 
 from .golden import (INVALID, NAMES_INVALID, ROOT, VALID, check_golden, declared_level,
                      rendered)

@@ -7,8 +7,8 @@ import pickle
 
 import pytest
 
-from exmor.rules import (DEFAULT_NAMES, NamedValues, NamesFileError, dump_names, load_names,
-                         parse_names, save_names)
+from exmor.language import (DEFAULT_NAMES, NamedValues, NamesFileError, dump_names, load_names,
+                            parse_names, save_names)
 
 PAPER_WORDS = {"far": "ir", "near": "rho", "pos_small": "angle", "neg_small": "angle",
                "slow": "v", "fast": "v", "l_slow": "phi", "r_slow": "phi", "l_fast": "phi",

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from exmor.rules import DEFAULT_NAMES, Decision, MissingInputError, compile_rules
+from exmor.language import DEFAULT_NAMES, MissingInputError
+from exmor.rules import Decision, compile_rules
 
 FIGURE_8A = """\
 0: rho<near; #1; #3

@@ -6,8 +6,9 @@ from __future__ import annotations
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from exmor.rules import compile_rules, format_program, render_all
-from exmor.rules.parser import split_lines
+from exmor.language import render_all
+from exmor.language.text import split_lines
+from exmor.rules import compile_rules, format_program
 
 _PIECES = ["0", "1", "12", "-5", "2.5", ".5", "1.", "99999999999", "1e3", "50mm", ":", ";",
            ",", "#", "=", "<", ">", "<=", ">=", "!=", "=>", "==", "!", "≤", "ir0", "ir9",

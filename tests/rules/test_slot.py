@@ -7,7 +7,8 @@ import threading
 
 import pytest
 
-from exmor.rules import DEFAULT_NAMES, SILENCE, ProgramSlot, RulesError, compile_rules
+from exmor.language import DEFAULT_NAMES, RulesError
+from exmor.rules import SILENCE, ProgramSlot, compile_rules
 
 GOOD = "0: ir0<close; v=0, phi=r_fast; v=fast"
 BETTER = "0: ir0<near; v=0, phi=l_fast; v=slow"

@@ -5,9 +5,10 @@ from __future__ import annotations
 
 import pytest
 
-from exmor.rules import DEFAULT_NAMES, WARNING, compile_rules
-from exmor.rules.limits import OutputLimits
-from exmor.rules.name_order import name_contradictions
+from exmor.language import DEFAULT_NAMES, WARNING
+from exmor.language.limits import OutputLimits
+from exmor.language.name_order import name_contradictions
+from exmor.rules import compile_rules
 
 from .golden import EXAMPLES
 from .test_check_command import rules, run  # noqa: F401  (the fixture)

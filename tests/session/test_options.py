@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from exmor.calibration import CalibrationError, builtin_profile, save_profile
-from exmor.rules.names import DEFAULT_NAMES
+from exmor.language.names import DEFAULT_NAMES
 from exmor.session.options import (GoalOptions, LinkOptions, LoopOptions, MotorOptions,
                                    Options, OptionsError, RobotOptions, SensorOptions,
                                    default_options_path, dump_options, load_options,

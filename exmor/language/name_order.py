@@ -13,8 +13,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from exmor.rules.names import NamedValues
-from exmor.rules.vocabulary import CATEGORIES
+from exmor.language.names import NamedValues
+from exmor.language.vocabulary import CATEGORIES
 
 ORDERS: dict[str, tuple[str, ...]] = {
     "ir": ("touching", "near", "close", "far"),

@@ -15,17 +15,14 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-from exmor.fuzzy.compiler import compile_fcl
-from exmor.fuzzy.formatter import format_fcl
-from exmor.rules.compiler import compile_rules, read_rules_text
-from exmor.rules.diagnostics import Diagnostic, render_all
-from exmor.rules.formatter import format_program
-from exmor.rules.header import declared_level
-from exmor.rules.limits import DEFAULT_LIMITS, OutputLimits
-from exmor.rules.names import DEFAULT_NAMES
-from exmor.rules.names_file import NamesFileError, load_names_with_warnings
-from exmor.rules.parser import split_lines
-from exmor.rules.vocabulary import LEVELS_WITH_GOAL
+from exmor.language.diagnostics import Diagnostic, render_all
+from exmor.language.header import declared_level
+from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
+from exmor.language.names import DEFAULT_NAMES
+from exmor.language.names_file import NamesFileError, load_names_with_warnings
+from exmor.language.text import read_controller_text, split_lines
+from exmor.language.vocabulary import LEVELS_WITH_GOAL
+from exmor.languages import language_of
 from exmor.toml_reader import TomlError, read_toml
 
 _LEVEL_HELP = ("check for this level: " + ", ".join(
@@ -68,18 +65,16 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
         limits = _limits_of(args.names)
     failed = False
     for path in args.files:
-        text, problems = read_rules_text(path)
+        text, problems = read_controller_text(path)
         if text is None:
             _print(report, problems, terminal, colour, {})
             failed = True
             continue
-        fuzzy = path.lower().endswith(".fcl")
-        compile_file = compile_fcl if fuzzy else compile_rules
+        language = language_of(path)
         header = declared_level(text)
         from_header = args.level is None and header in LEVELS_WITH_GOAL
         level = header if from_header else args.level
-        extra = {} if fuzzy else {"limits": limits}
-        result = compile_file(text, path, names=names, level=level, **extra)
+        result = language.check(text, path, names=names, level=level, limits=limits)
         _print(report, result.diagnostics, terminal, colour, {path: split_lines(text)})
         which = f" (level {level}, from its header)" if from_header else ""
         if result.program is None:
@@ -92,7 +87,7 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
         if args.format:
             if len(args.files) > 1:
                 print(f"==> {path} <==", file=out)
-            out.write(format_fcl(result.program) if fuzzy else format_program(result.program))
+            out.write(language.format(result.program))
         else:
             rules = _count(result.program.rules, "rule")
             status = (f"{rules}, {_count(result.warnings, 'warning')}" if result.warnings

@@ -1,4 +1,4 @@
-"""The words of the rule language: variables, the categories of named values, and levels.
+"""The words every controller reads: variables, the categories of named values, and levels.
 
 One table says, for every variable, what it measures, its unit and which category of named
 values it is compared with; the checker, the names loader and the docs all read it, so a

@@ -17,7 +17,7 @@ from collections.abc import Iterator, Mapping
 from types import MappingProxyType
 from typing import Any
 
-from exmor.rules.vocabulary import CATEGORIES, VARIABLES
+from exmor.language.vocabulary import CATEGORIES, VARIABLES
 
 NAME_PATTERN = re.compile(r"[A-Za-z_][A-Za-z0-9_]*\Z")
 

@@ -18,10 +18,10 @@ import re
 from pathlib import Path
 
 from exmor.atomic import write_text_atomically
-from exmor.rules.diagnostics import ERROR, WARNING, Diagnostic, RulesError
-from exmor.rules.name_order import name_contradictions
-from exmor.rules.names import DEFAULT_NAMES, NamedValues, name_problem
-from exmor.rules.vocabulary import CATEGORIES, VARIABLES
+from exmor.language.diagnostics import ERROR, WARNING, Diagnostic, RulesError
+from exmor.language.name_order import name_contradictions
+from exmor.language.names import DEFAULT_NAMES, NamedValues, name_problem
+from exmor.language.vocabulary import CATEGORIES, VARIABLES
 from exmor.toml_positions import locate, value_end
 from exmor.toml_reader import TomlError, read_toml
 

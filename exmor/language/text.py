@@ -1,0 +1,57 @@
+"""Controller files as text: reading one, numbering its lines, writing its numbers.
+
+Both languages read their files here, so a file that cannot be read or is not UTF-8 gets
+the same diagnostic whatever its language, and a line number means the same line in
+the editor, in `exmor check` and in a run log.
+"""
+
+from __future__ import annotations
+
+import os
+from decimal import Decimal
+from pathlib import Path
+
+from exmor.language.diagnostics import ERROR, Diagnostic
+
+
+def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list[Diagnostic]]:
+    """The text of a controller file, or diagnostics: unreadable, or not UTF-8 (with its
+    place)."""
+    source = str(path)
+    try:
+        data = Path(path).read_bytes()
+    except OSError as exc:
+        reason = exc.strerror or str(exc)
+        return None, [Diagnostic(source, 0, 0, 0, ERROR, f"cannot read the file ({reason})",
+                                 code="unreadable")]
+    try:
+        return data.decode("utf-8-sig"), []
+    except UnicodeDecodeError as exc:
+        before = data[: exc.start]
+        line = before.count(b"\n") + 1
+        line_start = before.rfind(b"\n") + 1
+        col = len(before[line_start:].decode("utf-8", errors="replace")) + 1
+        return None, [Diagnostic(source, line, col, col + 1, ERROR,
+                                 f"the file is not UTF-8 text (byte 0x{data[exc.start]:02X} "
+                                 "cannot be read)", "save it as plain UTF-8 text",
+                                 "not-utf8")]
+
+
+def split_lines(text: str) -> list[str]:
+    """Lines as an editor numbers them: split at LF, a CR before the LF dropped."""
+    if text.startswith("\ufeff"):
+        text = text[1:]
+    lines = text.split("\n")
+    if lines and lines[-1] == "":
+        lines.pop()
+    return [line[:-1] if line.endswith("\r") else line for line in lines]
+
+
+def format_number(value: float) -> str:
+    """`5`, `-2.5`, `0.001`: digits only, no exponent, no trailing zeros (what the rule
+    language can read, and the fuzzy one)."""
+    if value == 0:
+        return "0"
+    if value.is_integer():
+        return str(int(value))
+    return format(Decimal(repr(value)), "f")
