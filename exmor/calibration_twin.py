@@ -15,6 +15,7 @@ from typing import Sequence
 from exmor.body import KHEPERA_I, Body
 from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
 from exmor.calibration_measure import check_distances, measure_profile
+from exmor.khepera.twin.factory import make_twin
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import LIGHT_CONDITIONS, Obstacle, World
 
@@ -46,6 +47,14 @@ def calibration_world(light: str) -> World:
     return World(f"calibration wall, {light}", 1000.0, 1000.0, light, FAR_AWAY, (wall,))
 
 
+def calibration_twin(light: str, *, seed: int = 0, noise: bool = True,
+                     body: Body = KHEPERA_I) -> SimRobot:
+    """A twin before the calibration wall with only its IR noise: the robot is placed,
+    never driven, and the light stays steady, so wheel and ambient noise are off."""
+    return make_twin(calibration_world(light), body, seed=seed, noise=noise, wheel_noise=0.0,
+                     ambient_noise=0.0)
+
+
 def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
                 wall_y: float = WALL_FACE_Y, x: float = MEASURING_X
                 ) -> tuple[float, float, float]:
@@ -71,8 +80,7 @@ def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, 
     `noise` is off: they would all be equal.
     """
     check_distances(distances)
-    robot = SimRobot(calibration_world(light), body, seed=seed, wheel_noise=0.0,
-                     ir_noise=noise, ambient_noise=0.0)
+    robot = calibration_twin(light, seed=seed, noise=noise, body=body)
     return measure_profile(
         robot.proximity, twin_placer(robot, body), lambda: robot.place(*FAR_AWAY),
         light=light, distances=distances, samples=samples if noise else 1,

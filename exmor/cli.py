@@ -28,23 +28,18 @@ def _cmd_ports(args: argparse.Namespace) -> int:
 
 
 def _cmd_twin(args: argparse.Namespace) -> int:
-    from exmor.body import KHEPERA_I
     from exmor.clock import WallClock
     from exmor.khepera.twin.device import TwinDevice
-    from exmor.khepera.twin.port import DEFAULT_WORLD_TOML
+    from exmor.khepera.twin.factory import empty_box, make_twin
     from exmor.khepera.twin.pty_server import PtyTwinServer
-    from exmor.khepera.twin.robot import SimRobot
-    from exmor.khepera.twin.world import WorldError, load_world, parse_world
+    from exmor.khepera.twin.world import WorldError, load_world
 
     try:
-        world = (load_world(args.world) if args.world
-                 else parse_world(DEFAULT_WORLD_TOML, source="<built-in empty box>"))
+        world = load_world(args.world) if args.world else empty_box()
     except (WorldError, OSError) as exc:
         print(f"exmor twin: {exc}", file=sys.stderr)
         return 2
-    noise = not args.no_noise
-    robot = SimRobot(world, KHEPERA_I, seed=args.seed, wheel_noise=0.05 if noise else 0.0,
-                     ir_noise=noise, ambient_noise=0.05 if noise else 0.0)
+    robot = make_twin(world, seed=args.seed, noise=not args.no_noise)
     device = TwinDevice(robot, baud=args.baud, seed=args.seed)
     server = PtyTwinServer(device, WallClock())
     for sig in (signal.SIGINT, signal.SIGTERM):

@@ -16,11 +16,11 @@ from typing import TextIO
 from exmor.body import SENSOR_NAMES
 from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
 from exmor.calibration_measure import check_distances, measure_profile
-from exmor.calibration_twin import DEFAULT_DISTANCES, FAR_AWAY, calibration_world, twin_placer
+from exmor.calibration_twin import DEFAULT_DISTANCES, FAR_AWAY, calibration_twin, twin_placer
 from exmor.khepera.driver import Khepera
 from exmor.khepera.errors import KheperaError
 from exmor.khepera.ports import connect
-from exmor.khepera.twin.port import TwinPort
+from exmor.khepera.twin.port import open_twin_port
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import WorldError, load_world
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places
@@ -81,12 +81,8 @@ def add_calibrate_parser(subparsers: argparse._SubParsersAction) -> None:
 
 
 def _twin_driver(light: str, seed: int, ideal: bool) -> tuple[Khepera, SimRobot]:
-    robot = SimRobot(calibration_world(light), seed=seed, wheel_noise=0.0,
-                     ir_noise=not ideal, ambient_noise=0.0)
-    port = TwinPort(None, robot=robot, baudrate=38400, timeout=0.5)
-    port.port = "ksim://"
-    port.open()
-    return Khepera(port), robot
+    robot = calibration_twin(light, seed=seed, noise=not ideal)
+    return Khepera(open_twin_port(robot, baudrate=38400, timeout=0.5)), robot
 
 
 def calibrate(driver: Khepera, place, clear, *, light: str, distances, samples: int,

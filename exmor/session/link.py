@@ -12,7 +12,8 @@ from pathlib import Path
 from exmor.clock import Clock, SimClock, WallClock
 from exmor.khepera.driver import Khepera
 from exmor.khepera.ports import open_port
-from exmor.khepera.twin.port import DEFAULT_WORLD_TOML, TwinPort
+from exmor.khepera.twin.factory import BUILTIN_BOX, empty_box, make_twin
+from exmor.khepera.twin.port import TwinPort, open_twin_port
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import World, load_world, parse_world
 from exmor.session.options import Options
@@ -36,7 +37,6 @@ class Link:
         self.robot.close()
 
 
-BUILTIN_BOX = "<built-in empty box>"
 BUILTIN_OPEN_ARENA = "<built-in open arena>"
 
 OPEN_ARENA_TOML = """
@@ -60,9 +60,9 @@ def builtin_name(level: str | None) -> str:
 
 def builtin_world(level: str | None = None) -> World:
     """The world a twin run of `level` gets when no world is chosen (see builtin_name)."""
-    name = builtin_name(level)
-    text = OPEN_ARENA_TOML if name == BUILTIN_OPEN_ARENA else DEFAULT_WORLD_TOML
-    return parse_world(text, source=name)
+    if builtin_name(level) == BUILTIN_BOX:
+        return empty_box()
+    return parse_world(OPEN_ARENA_TOML, source=BUILTIN_OPEN_ARENA)
 
 
 def _driver(port, options: Options) -> Khepera:
@@ -81,14 +81,10 @@ def open_twin(world: World | Path | None = None, *, seed: int = 0, ideal: bool =
         world = builtin_world(level)
     elif not isinstance(world, World):
         world = load_world(world)
-    noise = 0.0 if ideal else 0.05
-    twin = SimRobot(world, seed=seed, wheel_noise=noise, ir_noise=not ideal,
-                    ambient_noise=noise)
+    twin = make_twin(world, seed=seed, noise=not ideal)
     clock = clock or SimClock()
-    port = TwinPort(None, clock=clock, robot=twin, baudrate=options.link.baud,
-                    timeout=options.link.timeout)
-    port.port = "ksim://"
-    port.open()
+    port = open_twin_port(twin, clock=clock, baudrate=options.link.baud,
+                          timeout=options.link.timeout)
     return Link(_driver(port, options), clock, twin, f"twin: {world.name} (seed {seed})")
 
 

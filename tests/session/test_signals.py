@@ -23,10 +23,9 @@ import pytest
 from exmor.body import KHEPERA_I
 from exmor.clock import WallClock
 from exmor.khepera.twin.device import TwinDevice
-from exmor.khepera.twin.port import DEFAULT_WORLD_TOML
+from exmor.khepera.twin.factory import empty_box
 from exmor.khepera.twin.pty_server import PtyTwinServer
 from exmor.khepera.twin.robot import SimRobot
-from exmor.khepera.twin.world import parse_world
 
 ROOT = Path(__file__).resolve().parents[2]
 WAIT = 60  # s: only a hung run ever waits this long
@@ -39,7 +38,7 @@ class Responder:
 
     def __init__(self, silent: Callable[[bytes], bool] = lambda line: False,
                  hold: Callable[[bytes], bool] = lambda line: False) -> None:
-        world = parse_world(DEFAULT_WORLD_TOML, source="<built-in empty box>")
+        world = empty_box()
         self.device = TwinDevice(SimRobot(world, KHEPERA_I, seed=0), baud=9600, seed=0)
         self.robot = self.device.robot
         self.silent, self.hold = silent, hold

@@ -13,23 +13,18 @@ buffering (a write never blocks).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 from urllib.parse import parse_qs, urlsplit
 
 from serial.serialutil import PortNotOpenError, SerialBase, SerialException
 
-from exmor.body import KHEPERA_I
 from exmor.clock import Clock, SimClock, WallClock
 from exmor.khepera.twin.device import DEFAULT_ERROR_REPLY, TwinDevice
 from exmor.khepera.twin.faults import FaultPlan
 from exmor.khepera.twin.outbox import Outbox
 
-DEFAULT_WORLD_TOML = """
-name = "empty box"
-width = 600
-height = 450
-light = "darkness"
-start = { x = 60, y = 60, heading = 90 }
-"""
+if TYPE_CHECKING:
+    from exmor.khepera.twin.robot import SimRobot
 
 URL_OPTIONS = {
     "world": "path of a world TOML file (default: the empty box)",
@@ -91,8 +86,8 @@ class TwinPort(SerialBase):
             self._pending.put(self.device.banner_output(self.clock.now()))
 
     def _build(self, opts: dict[str, str]) -> None:
-        from exmor.khepera.twin.robot import SimRobot
-        from exmor.khepera.twin.world import load_world, parse_world
+        from exmor.khepera.twin.factory import empty_box, make_twin
+        from exmor.khepera.twin.world import load_world
 
         seed = int(opts.get("seed", "0"))
         if self.clock is None:
@@ -105,13 +100,9 @@ class TwinPort(SerialBase):
                 raise ValueError(f"clock must be 'sim' or 'wall', got {kind!r}")
         if self.robot is None:
             noise = opts.get("noise", "1") != "0"
-            wheel_noise = float(opts.get("wheel_noise", "0.05")) if noise else 0.0
-            if "world" in opts:
-                world = load_world(Path(opts["world"]))
-            else:
-                world = parse_world(DEFAULT_WORLD_TOML, source="<built-in empty box>")
-            self.robot = SimRobot(world, KHEPERA_I, seed=seed, wheel_noise=wheel_noise,
-                                  ir_noise=noise, ambient_noise=0.05 if noise else 0.0)
+            wheel_noise = float(opts["wheel_noise"]) if noise and "wheel_noise" in opts else None
+            world = load_world(Path(opts["world"])) if "world" in opts else empty_box()
+            self.robot = make_twin(world, seed=seed, noise=noise, wheel_noise=wheel_noise)
         self.robot.advance_to(max(self.robot.time, self.clock.now()))
         robot_baud = int(opts.get("robot_baud", str(self._baudrate)))
         error = opts.get("error", DEFAULT_ERROR_REPLY.decode()).encode("ascii")
@@ -219,3 +210,12 @@ class TwinPort(SerialBase):
 
     def _update_break_state(self) -> None:
         """A break condition is accepted and ignored."""
+
+
+def open_twin_port(robot: SimRobot, *, baudrate: int, timeout: float | None,
+                   clock: Clock | None = None) -> TwinPort:
+    """An open port on `robot`, in simulated time unless a clock is given."""
+    port = TwinPort(None, clock=clock, robot=robot, baudrate=baudrate, timeout=timeout)
+    port.port = "ksim://"
+    port.open()
+    return port
