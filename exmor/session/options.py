@@ -20,6 +20,7 @@ from typing import Any, Callable, ClassVar, Mapping, Sequence
 
 from exmor.atomic import write_text_atomically
 from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, builtin_profile, load_profile
+from exmor.maps import METHODS
 from exmor.problems import FileProblems
 from exmor.rules.limits import OutputLimits
 from exmor.rules.names import DEFAULT_NAMES, NamedValues
@@ -222,10 +223,6 @@ class SensorOptions(_Section):
                         "IR calibration (a relative path starts at this file's folder)"),)
 
 
-MAP_METHODS = ("elfes", "beckerman-oblow", "borenstein-koren", "log-odds")
-"""The map methods (exmor.maps.METHODS; a test keeps the two the same)."""
-
-
 @dataclass(frozen=True)
 class MapOptions(_Section):
     method: str = "elfes"
@@ -236,7 +233,7 @@ class MapOptions(_Section):
     TABLE = "map"
     SETTINGS = (
         Setting("method", "choice", "", "how a grid map is built, when one is built",
-                choices=MAP_METHODS),
+                choices=METHODS),
         Setting("storage", "choice", "",
                 "dynamic: grows in tiles as the robot goes; static: one fixed array",
                 choices=("dynamic", "static")),

@@ -408,10 +408,6 @@ def test_any_mix_of_plausible_lines_gives_options_or_an_options_error(lines):
 
 
 def test_the_map_table_is_read_checked_and_written_back(tmp_path):
-    from exmor.maps import METHODS
-    from exmor.session.options import MAP_METHODS
-
-    assert MAP_METHODS == METHODS
     options = parse_options("[map]\nmethod = \"log-odds\"\ncell = 2.5\nsensors = [0, 5]\n",
                             "opts.toml")
     assert options.map.method == "log-odds" and options.map.sensors == (0, 5)
