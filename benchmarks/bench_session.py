@@ -17,7 +17,8 @@ import time
 from pathlib import Path
 
 from exmor.behaviours.percept import Goal
-from exmor.session.compare_command import DEFAULT_GOALS, Trial, run_trials
+from exmor.commands.compare import DEFAULT_GOALS
+from exmor.session.compare_trials import Trial, run_trials
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import Options
 

@@ -14,9 +14,9 @@ from hypothesis import strategies as st
 from exmor.body import KHEPERA_I
 from exmor.calibration import (CalibrationError, CalibrationProfile, SensorTable,
                                builtin_profile, load_profile, parse_profile, save_profile)
-from exmor.calibration_twin import (DEFAULT_DISTANCES, calibration_world, facing_pose,
+from exmor.calibration.twin import (DEFAULT_DISTANCES, calibration_world, facing_pose,
                                     measure_on_twin, shipped_profile)
-from exmor.calibration_measure import monotone_non_increasing
+from exmor.calibration.measure import monotone_non_increasing
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import parse_world
 
@@ -365,7 +365,7 @@ def test_the_shipped_profiles_match_an_ideal_measurement(ideal_profiles, light):
 @pytest.mark.parametrize("light", ["darkness", "daylight"])
 def test_the_shipped_profiles_are_what_their_documented_call_measures(light):
     assert shipped_profile(light) == builtin_profile(light), (
-        "the twin changed: regenerate with exmor.calibration_twin.write_shipped_profiles()")
+        "the twin changed: regenerate with exmor.calibration.twin.write_shipped_profiles()")
 
 
 def test_an_unknown_light_has_no_builtin_profile():

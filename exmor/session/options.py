@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import difflib
-import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -27,6 +26,7 @@ from exmor.rules.names import DEFAULT_NAMES, NamedValues
 from exmor.rules.names_file import NamesFileError, dump_names, parse_names
 from exmor.toml_positions import locate
 from exmor.toml_reader import TomlError, read_toml
+from exmor.toml_text import show, toml_key, toml_number
 
 MAX_FORWARD_SPEED_MM_S = 1000.0
 """About 120 speed units: the Khepera's top speed is 127 units, about 1 m/s."""
@@ -54,7 +54,7 @@ class Setting:
     def allowed(self) -> str:
         """The allowed values in words, as messages and file comments give them."""
         if self.kind == "choice":
-            return ", ".join(_show(c) for c in self.choices)
+            return ", ".join(show(c) for c in self.choices)
         if self.kind == "profile":
             return '"darkness", "daylight" or the path of a profile file'
         if self.kind == "sensors":
@@ -62,9 +62,9 @@ class Setting:
         if self.kind == "bool":
             return "true or false"
         if self.above_low:
-            span = f"more than {_number(self.low)}"
-            return span + (f", at most {_number(self.high)}" if self.high is not None else "")
-        span = f"{_number(self.low)}..{_number(self.high)}"
+            span = f"more than {toml_number(self.low)}"
+            return span + (f", at most {toml_number(self.high)}" if self.high is not None else "")
+        span = f"{toml_number(self.low)}..{toml_number(self.high)}"
         return f"0, or {span}" if self.or_zero else span
 
     def described(self) -> str:
@@ -80,35 +80,35 @@ class Setting:
             if value in self.choices and type(value) is type(self.choices[0]):
                 return None
             hint = _suggest(value, self.choices)
-            return (f"{_show(value)} is not an allowed value"
-                    + (f" (did you mean {_show(hint)}?)" if hint is not None else "")
+            return (f"{show(value)} is not an allowed value"
+                    + (f" (did you mean {show(hint)}?)" if hint is not None else "")
                     + f"; allowed: {self.allowed()}{unit}")
         if self.kind == "profile":
             if isinstance(value, str) and value.strip() and "\0" not in value:
                 return None
-            return f"expected {self.allowed()}, got {_show(value)}"
+            return f"expected {self.allowed()}, got {show(value)}"
         if self.kind == "sensors":
             ok = (isinstance(value, (list, tuple)) and value
                   and all(isinstance(v, int) and not isinstance(v, bool) and 0 <= v <= 7
                           for v in value)
                   and len(set(value)) == len(value))
-            return None if ok else f"expected {self.allowed()}, got {_show(value)}"
+            return None if ok else f"expected {self.allowed()}, got {show(value)}"
         if self.kind == "bool":
             return None if isinstance(value, bool) else \
-                f"expected true or false, got {_show(value)}"
+                f"expected true or false, got {show(value)}"
         if self.kind == "speed" and isinstance(value, str):
             return None if value else "expected a named speed or a number (mm/s), got \"\""
         whole = self.kind == "int"
         if not _is_number(value) or (whole and not isinstance(value, int)):
             form = ("a named speed or a number" if self.kind == "speed"
                     else "a whole number" if whole else "a number")
-            return f"expected {form} {self.allowed()}{unit}, got {_show(value)}"
+            return f"expected {form} {self.allowed()}{unit}, got {show(value)}"
         assert self.low is not None
         inside = ((value > self.low if self.above_low else value >= self.low)
                   and (self.high is None or value <= self.high))
         if inside or (self.or_zero and value == 0):
             return None
-        return f"{_show(value)} is outside the allowed range {self.allowed()}{unit}"
+        return f"{show(value)} is outside the allowed range {self.allowed()}{unit}"
 
 
 class _Section:
@@ -311,13 +311,13 @@ def forward_speed_problem(speed: str | float, names: NamedValues) -> str | None:
     if value is None:
         hint = _suggest(speed, known)
         number = speed.strip().lstrip("+-").replace(".", "", 1).isdigit()
-        return (f"{_show(speed)} is not a named speed"
-                + (f" (did you mean {_show(hint)}?)" if hint else "")
+        return (f"{show(speed)} is not a named speed"
+                + (f" (did you mean {show(hint)}?)" if hint else "")
                 + ("; write numbers without quotes" if number else
                    f"; the named speeds are {', '.join(known)}, or give a number in mm/s"))
     if not 0 <= value <= MAX_FORWARD_SPEED_MM_S:
-        return (f"{_show(speed)} means {_number(value)} mm/s, outside the allowed range "
-                f"0..{_number(MAX_FORWARD_SPEED_MM_S)} (mm/s)")
+        return (f"{show(speed)} means {toml_number(value)} mm/s, outside the allowed range "
+                f"0..{toml_number(MAX_FORWARD_SPEED_MM_S)} (mm/s)")
     return None
 
 
@@ -368,9 +368,9 @@ def parse_options(text: str, source: str = "<options>") -> Options:
         if table == "names":
             continue
         if table not in SECTIONS:
-            fail(_key(table), _unknown_top(table, value), at_key=True)
+            fail(toml_key(table), _unknown_top(table, value), at_key=True)
         elif not isinstance(value, dict):
-            fail(table, f"expected a table [{table}], got {_show(value)}")
+            fail(table, f"expected a table [{table}], got {show(value)}")
         else:
             sections[table] = _read_section(SECTIONS[table], value, fail)
     names: NamedValues | None = None
@@ -399,7 +399,7 @@ def _read_section(cls: type[_Section], table: dict[str, Any],
     settings = {s.key: s for s in cls.SETTINGS}
     good = {}
     for key, value in table.items():
-        path = f"{cls.TABLE}.{_key(key)}"
+        path = f"{cls.TABLE}.{toml_key(key)}"
         setting = settings.get(key)
         if setting is None:
             fail(path, _unknown_key(cls, key), at_key=True)
@@ -456,8 +456,8 @@ def dump_options(options: Options) -> str:
             unit = f" ({setting.unit})" if setting.unit else ""
             out.append(f"# {setting.help}")
             out.append(f"# allowed: {setting.described()}{unit}; default "
-                       f"{_show(getattr(defaults, setting.key))}")
-            out.append(f"{setting.key} = {_show(value, limit=None)}")
+                       f"{show(getattr(defaults, setting.key))}")
+            out.append(f"{setting.key} = {show(value, limit=None)}")
         out.append("")
     return "\n".join(out) + "\n" + dump_names(options.names)
 
@@ -501,38 +501,3 @@ def _suggest(value: Any, candidates: Sequence[Any]) -> Any:
 def _is_number(value: Any) -> bool:
     return (isinstance(value, (int, float)) and not isinstance(value, bool)
             and math.isfinite(value))
-
-
-def _key(key: str) -> str:
-    """A key as a segment of a dotted path (quoted unless bare)."""
-    bare = key and key.isascii() and all(c.isalnum() or c in "_-" for c in key)
-    return key if bare else json.dumps(key)
-
-
-def _number(value: float | None) -> str:
-    if value is None:
-        return ""
-    if isinstance(value, int) and not isinstance(value, bool):
-        return str(value)
-    if math.isfinite(value) and float(value).is_integer() and abs(value) < 1e15:
-        return str(int(value))
-    return repr(float(value))
-
-
-def _show(value: Any, limit: int | None = 60) -> str:
-    """A value as TOML writes it (`limit`: shortened for messages)."""
-    if isinstance(value, bool):
-        text = "true" if value else "false"
-    elif isinstance(value, int):
-        text = str(value)
-    elif isinstance(value, float):
-        text = repr(value) if math.isfinite(value) else str(value)
-    elif isinstance(value, str):
-        text = json.dumps(value, ensure_ascii=False).replace("\x7f", "\\u007f")
-    elif isinstance(value, (list, tuple)):
-        text = "[" + ", ".join(_show(v) for v in value) + "]"
-    elif isinstance(value, dict):
-        text = "{ " + ", ".join(f"{_key(k)} = {_show(v)}" for k, v in value.items()) + " }"
-    else:
-        text = str(value)  # dates and times
-    return text if limit is None or len(text) <= limit else text[: limit - 3] + "..."

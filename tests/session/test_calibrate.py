@@ -8,10 +8,10 @@ import io
 import pytest
 
 from exmor.calibration import builtin_profile, load_profile
-from exmor.calibration_twin import calibration_world, twin_placer
+from exmor.calibration.twin import calibration_world, twin_placer
 from exmor.cli import build_parser
 from exmor.khepera.twin.robot import SimRobot
-from exmor.session.calibrate_command import calibrate_command
+from exmor.commands.calibrate import calibrate_command
 
 FEW = "10,20,30,40,50,60"
 

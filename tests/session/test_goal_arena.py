@@ -12,13 +12,13 @@ import pytest
 
 from exmor.behaviours.percept import Goal
 from exmor.body import KHEPERA_I
-from exmor.session.compare_command import DEFAULT_GOALS, compare_command
+from exmor.commands.compare import DEFAULT_GOALS, compare_command
 from exmor.session.experiment import (Experiment, GoalRefused, build_session, goal_problem,
                                       twin_goal_problem)
 from exmor.session.link import builtin_world
 from exmor.session.mapping import start_frame_to_world
 from exmor.session.records import Outcome
-from exmor.session.run_command import EXIT_BAD_INPUT, run_command
+from exmor.commands.run import EXIT_BAD_INPUT, run_command
 from tests.conftest import ROOT, WORLDS, twin_on_pty
 
 RULES = ROOT / "examples" / "rules"

@@ -14,7 +14,9 @@ import statistics
 from pathlib import Path
 
 from exmor.behaviours.percept import Goal
-from exmor.session.compare_command import DEFAULT_GOALS, Trial, rank, run_trials
+from exmor.commands.compare import DEFAULT_GOALS
+from exmor.session.compare_ranking import rank
+from exmor.session.compare_trials import Trial, run_trials
 from exmor.session.experiment import Experiment
 from tests.conftest import ROOT
 

@@ -15,7 +15,7 @@ from exmor.khepera.twin.world import load_world
 from exmor.session.experiment import Experiment, build_session, default_rules
 from exmor.session.options import Options, OptionsError, parse_options
 from exmor.session.replay import Recording
-from exmor.session.run_command import add_run_parser
+from exmor.commands.run import add_parser as add_run_parser
 from tests.conftest import ROOT
 from tests.session.behind_goals import goals_behind
 
@@ -110,7 +110,7 @@ def test_goal_escape_in_the_options_file_must_be_true_or_false():
 def test_exmor_run_no_escape_reports_the_stall_in_words():
     import argparse
 
-    from exmor.session.run_command import run_command
+    from exmor.commands.run import run_command
 
     parser = argparse.ArgumentParser()
     add_run_parser(parser.add_subparsers())

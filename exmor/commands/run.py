@@ -31,7 +31,7 @@ STOP_SIGNALS = {signal.SIGINT: "Ctrl-C (SIGINT) stopped the run",
                 signal.SIGTERM: "SIGTERM stopped the run"}
 
 
-def add_run_parser(subparsers: argparse._SubParsersAction) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "run", help="run one experiment headless, on the twin or on a robot",
         description="Run one experiment without the window. Exit status: 0 when the run "

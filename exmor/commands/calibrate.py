@@ -8,20 +8,17 @@ sensors through the same driver either way.
 from __future__ import annotations
 
 import argparse
-import datetime
 import sys
 from pathlib import Path
 from typing import TextIO
 
-from exmor.body import SENSOR_NAMES
-from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
-from exmor.calibration_measure import check_distances, measure_profile
-from exmor.calibration_twin import DEFAULT_DISTANCES, FAR_AWAY, calibration_twin, twin_placer
-from exmor.khepera.driver import Khepera
+from exmor.calibration.guide import CalibrationAborted, GuidedPositioner
+from exmor.calibration.measure import calibrate, check_distances
+from exmor.calibration.profile import BUILTIN_LIGHTS
+from exmor.calibration.profile_file import save_profile
+from exmor.calibration.twin import DEFAULT_DISTANCES, FAR_AWAY, twin_driver, twin_placer
 from exmor.khepera.errors import KheperaError
 from exmor.khepera.ports import connect
-from exmor.khepera.twin.port import open_twin_port
-from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import WorldError, load_world
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places
 from exmor.session.runlog import write_problem
@@ -29,36 +26,7 @@ from exmor.session.runlog import write_problem
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
-class CalibrationAborted(Exception):
-    """The user chose to stop; nothing is written."""
-
-
-class GuidedPositioner:
-    """Asks the user to put the robot where the measurement needs it."""
-
-    def __init__(self, ask: TextIO, answers: TextIO) -> None:
-        self.ask = ask
-        self.answers = answers
-        self.steps = 0
-
-    def wait_for_user(self, instruction: str) -> None:
-        self.steps += 1
-        self.ask.write(f"{instruction}\n  Press Enter when it is there (q and Enter to stop): ")
-        self.ask.flush()
-        reply = self.answers.readline()
-        if reply == "" or reply.strip().lower() in ("q", "quit"):
-            raise CalibrationAborted("calibration stopped by the user; nothing was written")
-
-    def clear(self) -> None:
-        self.wait_for_user("Put the robot on the floor with nothing within 20 cm of it "
-                           "(the noise floor is read there).")
-
-    def place(self, sensor: int, distance: float) -> None:
-        self.wait_for_user(f"Sensor {sensor} ({SENSOR_NAMES[sensor]}): turn the robot so that "
-                           f"this sensor faces a white wall squarely, {distance:g} mm from it.")
-
-
-def add_calibrate_parser(subparsers: argparse._SubParsersAction) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "calibrate", help="measure an IR calibration profile (raw value to mm per sensor)",
         description="Measure how each IR sensor's raw value depends on the distance to a "
@@ -78,20 +46,6 @@ def add_calibrate_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--baud", type=int, default=9600, help="a real robot's baud rate")
     p.set_defaults(func=calibrate_command)
-
-
-def _twin_driver(light: str, seed: int, ideal: bool) -> tuple[Khepera, SimRobot]:
-    robot = calibration_twin(light, seed=seed, noise=not ideal)
-    return Khepera(open_twin_port(robot, baudrate=38400, timeout=0.5)), robot
-
-
-def calibrate(driver: Khepera, place, clear, *, light: str, distances, samples: int,
-              how: str) -> CalibrationProfile:
-    """Measure through the driver (the same code path for the twin and the robot)."""
-    driver.stop()
-    return measure_profile(driver.proximity, place, clear, light=light, distances=distances,
-                           samples=samples, name=f"{how}, {light}",
-                           how=f"exmor calibrate {how}, {datetime.date.today().isoformat()}")
 
 
 def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
@@ -115,7 +69,7 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
         if args.port is None:
             if light is None:
                 light = load_world(args.world).light if args.world else "darkness"
-            driver, robot = _twin_driver(light, args.seed, args.ideal)
+            driver, robot = twin_driver(light, seed=args.seed, noise=not args.ideal)
             place, clear = twin_placer(robot), (lambda: robot.place(*FAR_AWAY))
             how = "on the twin"
         else:

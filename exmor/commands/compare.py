@@ -28,23 +28,18 @@ from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number, number_list
 from exmor.session.compare_checks import check_file
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
-from exmor.session.compare_csv import summary_path, trials_csv_text, write_csvs
+from exmor.session.compare_csv import summary_path, write_csvs
 from exmor.session.compare_exercise import EXERCISES, Exercise
 from exmor.session.compare_inputs import InputError, expand_arguments
 from exmor.session.compare_names import distinct_names
-from exmor.session.compare_ranking import Ranking, format_table, rank, standings
+from exmor.session.compare_ranking import format_table, standings
 from exmor.session.compare_report import ReportSettings, write_report
-from exmor.session.compare_trials import (Interrupted, Trial, TrialResult, run_trial,
-                                          run_trials)
+from exmor.session.compare_trials import Interrupted, Trial, TrialResult, run_trials
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       goal_text, twin_goal_problem)
 from exmor.session.options import OptionsError
-from exmor.session.run_command import (EXIT_BAD_INPUT, EXIT_DONE, EXIT_FAILED,
-                                       EXIT_INTERRUPTED, read_options)
-
-__all__ = ["DEFAULT_GOALS", "EXERCISES", "EXIT_INTERRUPTED", "Exercise", "Ranking", "Trial",
-           "TrialResult", "add_compare_parser", "compare_command", "format_table", "rank",
-           "run_trial", "run_trials", "trials_csv_text"]
+from exmor.commands.run import (EXIT_BAD_INPUT, EXIT_DONE, EXIT_FAILED, EXIT_INTERRUPTED,
+                                read_options)
 
 
 DEFAULT_GOALS = ("0,-450", "200,-450", "350,350", "-300,350", "-250,-400", "-450,0")
@@ -61,7 +56,7 @@ def log_path(folder: Path, name: str, goal: Goal | None, seed: int) -> Path:
     return folder / name.replace("/", "__") / f"{trial}-seed{seed}.csv"
 
 
-def add_compare_parser(subparsers: argparse._SubParsersAction) -> None:
+def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
         "compare", help="run students' controller files on the twin and rank them",
         description="The paper's exercise (--level goal): every rule file drives the goal "

@@ -13,9 +13,12 @@ from pathlib import Path
 from typing import Sequence
 
 from exmor.body import KHEPERA_I, Body
-from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, save_profile
-from exmor.calibration_measure import check_distances, measure_profile
+from exmor.calibration.measure import check_distances, measure_profile
+from exmor.calibration.profile import BUILTIN_LIGHTS, CalibrationProfile
+from exmor.calibration.profile_file import save_profile
+from exmor.khepera.driver import Khepera
 from exmor.khepera.twin.factory import make_twin
+from exmor.khepera.twin.port import open_twin_port
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import LIGHT_CONDITIONS, Obstacle, World
 
@@ -53,6 +56,13 @@ def calibration_twin(light: str, *, seed: int = 0, noise: bool = True,
     never driven, and the light stays steady, so wheel and ambient noise are off."""
     return make_twin(calibration_world(light), body, seed=seed, noise=noise, wheel_noise=0.0,
                      ambient_noise=0.0)
+
+
+def twin_driver(light: str, *, seed: int = 0, noise: bool = True) -> tuple[Khepera, SimRobot]:
+    """The driver on a calibration twin (measured through the link, as a robot is), and
+    the twin, which the program places itself."""
+    robot = calibration_twin(light, seed=seed, noise=noise)
+    return Khepera(open_twin_port(robot, baudrate=38400, timeout=0.5)), robot
 
 
 def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
@@ -112,7 +122,7 @@ def shipped_profile(light: str) -> CalibrationProfile:
 def write_shipped_profiles(folder: str | Path | None = None) -> list[Path]:
     """Measure and write darkness.toml and daylight.toml (default: into the package)."""
     target = Path(folder) if folder is not None else (
-        Path(__file__).resolve().parent / "data" / "calibration")
+        Path(__file__).resolve().parents[1] / "data" / "calibration")
     target.mkdir(parents=True, exist_ok=True)
     written = []
     for light in BUILTIN_LIGHTS:

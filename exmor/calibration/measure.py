@@ -8,12 +8,13 @@ on the twin, the user (guided step by step) on a real robot.
 
 from __future__ import annotations
 
+import datetime
 import math
-
 from collections.abc import Callable, Sequence
+from typing import Protocol
 
 from exmor.body import SENSOR_COUNT
-from exmor.calibration import CalibrationProfile, SensorTable
+from exmor.calibration.profile import CalibrationProfile, SensorTable
 
 ReadProximity = Callable[[], Sequence[int]]
 """One N reading: eight values."""
@@ -23,6 +24,14 @@ Place = Callable[[int, float], None]
 
 Clear = Callable[[], None]
 """Put the robot where no sensor sees anything (to read the noise floor)."""
+
+
+class ProximityDriver(Protocol):
+    """What the measurement needs of a driver (exmor.khepera.driver.Khepera has it)."""
+
+    def stop(self) -> object: ...
+
+    def proximity(self) -> Sequence[int]: ...
 
 
 def check_distances(distances: Sequence[float]) -> tuple[float, ...]:
@@ -83,3 +92,12 @@ def monotone_non_increasing(values: Sequence[float]) -> list[float]:
     for total, count in blocks:
         out += [total / count] * int(count)
     return out
+
+
+def calibrate(driver: ProximityDriver, place: Place, clear: Clear, *, light: str,
+              distances: Sequence[float], samples: int, how: str) -> CalibrationProfile:
+    """Measure through the driver (the same code path for the twin and the robot)."""
+    driver.stop()
+    return measure_profile(driver.proximity, place, clear, light=light, distances=distances,
+                           samples=samples, name=f"{how}, {light}",
+                           how=f"exmor calibrate {how}, {datetime.date.today().isoformat()}")

@@ -1,0 +1,206 @@
+"""Calibration profile files: reading one (every problem at once, each with its
+FILE:LINE:COL), writing one, and the profiles shipped in exmor/data/calibration/."""
+
+from __future__ import annotations
+
+import math
+import os
+from functools import lru_cache
+from importlib import resources
+from pathlib import Path
+from typing import Any, Sequence
+
+from exmor.atomic import write_text_atomically
+from exmor.body import SENSOR_COUNT
+from exmor.calibration.profile import (BUILTIN_LIGHTS, MAX_RAW, CalibrationError,
+                                       CalibrationProfile, SensorTable, rise_problem)
+from exmor.toml_positions import locate
+from exmor.toml_reader import TomlError, read_toml
+from exmor.toml_text import show, toml_key, toml_number
+
+_TOP_KEYS = ("name", "light", "measured", "detection_threshold", "max_range", "distances",
+             "sensor")
+_SENSOR_KEYS = ("raw",)
+_RAW_FORM = f"a number from 0 to {MAX_RAW}"
+
+
+def load_profile(path: str | os.PathLike[str]) -> CalibrationProfile:
+    """Read a profile file; CalibrationError naming FILE:LINE:COL when it is wrong."""
+    source = str(path)
+    try:
+        text = Path(path).read_bytes().decode("utf-8-sig")
+    except OSError as exc:
+        raise CalibrationError([f"{source}: cannot read the calibration profile "
+                                f"({exc.strerror or exc})"]) from None
+    except UnicodeDecodeError as exc:
+        raise CalibrationError([f"{source}: not UTF-8 text (byte {exc.start})"]) from None
+    return parse_profile(text, source)
+
+
+def save_profile(path: str | os.PathLike[str], profile: CalibrationProfile) -> None:
+    """Write `profile` atomically (a temporary file, then a rename)."""
+    write_text_atomically(path, profile.to_toml())
+
+
+def parse_profile(text: str, source: str = "<profile>") -> CalibrationProfile:
+    """A profile from TOML text; `source` names it in messages. All problems at once."""
+    try:
+        data = read_toml(text)
+    except TomlError as exc:
+        raise CalibrationError([exc.message(source)]) from None
+    reader = _Reader(source, text)
+    profile = reader.profile(data)
+    if profile is None:
+        raise CalibrationError(reader.problems or [f"{source}: not a calibration profile"])
+    return profile
+
+
+@lru_cache(maxsize=None)
+def builtin_profile(light: str) -> CalibrationProfile:
+    """The profile shipped for `light` ("darkness" or "daylight"), measured on the twin."""
+    if light not in BUILTIN_LIGHTS:
+        raise CalibrationError([f"no built-in calibration profile for light {light!r}; "
+                                f"built-in: {', '.join(BUILTIN_LIGHTS)}"])
+    resource = resources.files("exmor").joinpath("data", "calibration", f"{light}.toml")
+    return parse_profile(resource.read_text(encoding="utf-8"),
+                         f"exmor/data/calibration/{light}.toml")
+
+
+class _Reader:
+    """Checks a decoded profile key by key, collecting every problem with its position."""
+
+    def __init__(self, source: str, text: str) -> None:
+        self.source = source
+        self.text = text
+        self.found: list[tuple[tuple[int, int], str]] = []
+
+    def fail(self, key: str, message: str, *, at_key: bool = False) -> None:
+        where = locate(self.text, key, at_key=at_key)
+        place = f"{self.source}:{where[0]}:{where[1]}" if where else self.source
+        self.found.append(((where or (0, 0)), f"{place}: {key}: {message}"))
+
+    @property
+    def problems(self) -> list[str]:
+        """Every message, in the order of the file."""
+        return [message for _, message in sorted(self.found, key=lambda f: f[0])]
+
+    def expected(self, key: str, form: str, value: Any) -> None:
+        self.fail(key, f"expected {form}, got {show(value)}")
+
+    def unknown_keys(self, table: dict[str, Any], allowed: Sequence[str], prefix: str,
+                     where: str) -> None:
+        for key in table:
+            if key not in allowed:
+                self.fail(prefix + key, f"unknown key; allowed {where}: {', '.join(allowed)}",
+                          at_key=True)
+
+    def get(self, data: dict[str, Any], key: str, form: str, ok: Any, *,
+            required: bool = True, path: str | None = None) -> Any:
+        """data[key] when `ok(value)` holds; else report it (or its absence) and None."""
+        path = path or key
+        if key not in data:
+            if required:
+                self.fail(path, f"missing; expected {form}")
+            return None
+        value = data[key]
+        if not ok(value):
+            self.expected(path, form, value)
+            return None
+        return value
+
+    def profile(self, data: dict[str, Any]) -> CalibrationProfile | None:
+        self.unknown_keys(data, _TOP_KEYS, "", "at the top level")
+        text = "a string"
+        default_name = "profile" if self.source.startswith("<") else Path(self.source).stem
+        name = self.get(data, "name", text, _is_string, required=False)
+        light = self.get(data, "light", 'a non-empty string such as "darkness"',
+                         lambda v: _is_string(v) and v.strip())
+        measured = self.get(data, "measured", text, _is_string, required=False)
+        threshold = self.get(data, "detection_threshold",
+                             f"a whole number from 0 to {MAX_RAW} (readings at or below it "
+                             "mean nothing seen)", lambda v: _is_whole(v) and 0 <= v <= MAX_RAW)
+        distances = self.distances(data)
+        if distances is None:
+            form, ok = "a positive number (mm)", lambda v: _is_number(v) and v > 0
+        else:
+            form = (f"a number from {toml_number(distances[0])} to {toml_number(distances[-1])} "
+                    "(mm, within the measured distances)")
+            ok = lambda v: _is_number(v) and distances[0] <= v <= distances[-1]  # noqa: E731
+        max_range = self.get(data, "max_range", form, ok, required=False)
+        tables = self.sensor_tables(data, distances)
+        if self.found or tables is None or distances is None:
+            return None
+        return CalibrationProfile(name or default_name, light, tables, threshold,
+                                  distances[-1] if max_range is None else max_range,
+                                  measured or "")
+
+    def numbers(self, data: dict[str, Any], key: str, path: str, form: str, each: str,
+                ok: Any) -> list[float] | None:
+        """A list of numbers, each checked by `ok`; every bad one is reported."""
+        value = self.get(data, key, form, lambda v: isinstance(v, list), path=path)
+        if value is None:
+            return None
+        bad = [i for i, v in enumerate(value) if not (_is_number(v) and ok(v))]
+        for i in bad:
+            self.expected(f"{path}[{i}]", each, value[i])
+        return None if bad else value
+
+    def distances(self, data: dict[str, Any]) -> tuple[float, ...] | None:
+        form = "a list of at least 2 increasing distances (mm)"
+        value = self.numbers(data, "distances", "distances", form, "a positive number (mm)",
+                             lambda v: v > 0)
+        if value is None:
+            return None
+        if len(value) < 2:
+            self.expected("distances", form, value)
+            return None
+        for i in range(1, len(value)):
+            if value[i] <= value[i - 1]:
+                self.fail("distances", f"expected increasing distances (mm), but "
+                          f"{toml_number(value[i])} follows {toml_number(value[i - 1])}")
+                return None
+        return tuple(float(d) for d in value)
+
+    def sensor_tables(self, data: dict[str, Any], distances: tuple[float, ...] | None
+                      ) -> tuple[SensorTable, ...] | None:
+        sensors = self.get(data, "sensor", f"tables [sensor.0] .. [sensor.{SENSOR_COUNT - 1}]"
+                           ", each with raw = [...]", lambda v: isinstance(v, dict))
+        if sensors is None:
+            return None
+        for key in sensors:
+            if key not in [str(i) for i in range(SENSOR_COUNT)]:
+                self.fail(f"sensor.{toml_key(key)}", f"unknown sensor; expected sensors 0 to "
+                          f"{SENSOR_COUNT - 1}", at_key=True)
+        count = f"{len(distances)} values, one per distance" if distances else "values"
+        tables = []
+        for index in range(SENSOR_COUNT):
+            key = f"sensor.{index}"
+            table = self.get(sensors, str(index), f"a table [{key}] with raw = [{count}]",
+                             lambda v: isinstance(v, dict), path=key)
+            if table is None:
+                continue
+            self.unknown_keys(table, _SENSOR_KEYS, key + ".", "in a sensor table")
+            raw = self.numbers(table, "raw", key + ".raw", f"a list of {count}", _RAW_FORM,
+                               lambda v: 0 <= v <= MAX_RAW)
+            if raw is None or distances is None:
+                continue
+            if len(raw) != len(distances):
+                self.fail(key + ".raw", f"expected {count}, got {len(raw)}")
+            elif rise := rise_problem(distances, raw):
+                self.fail(key + ".raw", rise)
+            else:
+                tables.append(SensorTable(distances, tuple(raw)))
+        return tuple(tables) if len(tables) == SENSOR_COUNT else None
+
+
+def _is_string(value: Any) -> bool:
+    return isinstance(value, str)
+
+
+def _is_whole(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _is_number(value: Any) -> bool:
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value))

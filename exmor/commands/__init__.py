@@ -1,0 +1,3 @@
+"""The `exmor` subcommands, one module each: its arguments (`add_parser`) and what it
+does. `exmor.cli` only builds the parser from them and dispatches; `exmor check` lives
+in exmor.rules.check_command for now."""
