@@ -26,7 +26,8 @@ sys.path.insert(0, str(ROOT))
 
 from exmor.geometry import polygon_is_simple  # noqa: E402
 from exmor.khepera.twin.robot import SimRobot  # noqa: E402
-from exmor.khepera.twin.world import MAX_POLYGON_POINTS, load_world  # noqa: E402
+from exmor.khepera.twin.world import MAX_POLYGON_POINTS  # noqa: E402
+from exmor.khepera.twin.world_file import load_world  # noqa: E402
 from exmor.session.experiment import Experiment, build_session  # noqa: E402
 from tests.khepera.twin.big_worlds import largest_world, round_points  # noqa: E402
 

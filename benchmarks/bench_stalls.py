@@ -20,7 +20,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from exmor.behaviours.percept import Goal  # noqa: E402
-from exmor.khepera.twin.world import load_world  # noqa: E402
+from exmor.khepera.twin.world_file import load_world  # noqa: E402
 from exmor.session.experiment import Experiment, build_session, default_rules  # noqa: E402
 from exmor.session.options import Options  # noqa: E402
 from tests.session.behind_goals import goals_behind  # noqa: E402

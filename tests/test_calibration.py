@@ -18,7 +18,7 @@ from exmor.calibration.twin import (DEFAULT_DISTANCES, calibration_world, facing
                                     measure_on_twin, shipped_profile)
 from exmor.calibration.measure import monotone_non_increasing
 from exmor.khepera.twin.robot import SimRobot
-from exmor.khepera.twin.world import parse_world
+from exmor.khepera.twin.world_file import parse_world
 
 ROOT = Path(__file__).resolve().parents[1]
 DATA = ROOT / "exmor" / "data" / "calibration"

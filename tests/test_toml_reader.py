@@ -11,7 +11,7 @@ import tomllib
 import pytest
 
 from exmor.calibration import CalibrationError, builtin_profile, load_profile
-from exmor.khepera.twin.world import WorldError, load_world
+from exmor.khepera.twin.world_file import WorldError, load_world
 from exmor.rules.names_file import NamesFileError, load_names
 from exmor.rules.vocabulary import CATEGORIES
 from exmor.session.options import SECTIONS, OptionsError, load_options

@@ -19,7 +19,7 @@ from exmor.calibration.profile_file import save_profile
 from exmor.calibration.twin import DEFAULT_DISTANCES, FAR_AWAY, twin_driver, twin_placer
 from exmor.khepera.errors import KheperaError
 from exmor.khepera.ports import connect
-from exmor.khepera.twin.world import WorldError, load_world
+from exmor.khepera.twin.world_file import WorldError, load_world
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places
 from exmor.session.runlog import write_problem
 

@@ -28,7 +28,7 @@ def twin_command(args: argparse.Namespace) -> int:
     from exmor.khepera.twin.device import TwinDevice
     from exmor.khepera.twin.factory import empty_box, make_twin
     from exmor.khepera.twin.pty_server import PtyTwinServer
-    from exmor.khepera.twin.world import WorldError, load_world
+    from exmor.khepera.twin.world_file import WorldError, load_world
 
     try:
         world = load_world(args.world) if args.world else empty_box()

@@ -290,7 +290,7 @@ def _plugin_levels(names: tuple[str, ...], below: list) -> list:
 
 def _open_link(exp: Experiment, clock: Clock | None) -> Link:
     from exmor.khepera.errors import KheperaError
-    from exmor.khepera.twin.world import WorldError
+    from exmor.khepera.twin.world_file import WorldError
 
     try:
         if exp.port is not None:

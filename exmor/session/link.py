@@ -15,7 +15,8 @@ from exmor.khepera.ports import open_port
 from exmor.khepera.twin.factory import BUILTIN_BOX, empty_box, make_twin
 from exmor.khepera.twin.port import TwinPort, open_twin_port
 from exmor.khepera.twin.robot import SimRobot
-from exmor.khepera.twin.world import World, load_world, parse_world
+from exmor.khepera.twin.world import World
+from exmor.khepera.twin.world_file import load_world, parse_world
 from exmor.session.options import Options
 
 TERMINATORS = {"LF": b"\n", "CR": b"\r", "CRLF": b"\r\n"}

@@ -25,7 +25,8 @@ from typing import Any
 from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.explore.level import ExplorePicture
 from exmor.behaviours.percept import Goal, Pose
-from exmor.khepera.twin.world import World, WorldError, load_world, parse_world
+from exmor.khepera.twin.world import World
+from exmor.khepera.twin.world_file import WorldError, load_world, parse_world
 from exmor.maps import MapImage, MapSink
 from exmor.rules.parser import parse as parse_rules, split_lines
 from exmor.rules.syntax import Rule

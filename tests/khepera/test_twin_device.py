@@ -4,7 +4,7 @@ import pytest
 
 from exmor.khepera.twin.device import TwinDevice
 from exmor.khepera.twin.robot import SimRobot
-from exmor.khepera.twin.world import load_world
+from exmor.khepera.twin.world_file import load_world
 from tests.conftest import TEST_WORLDS
 from tests.khepera import transcript
 

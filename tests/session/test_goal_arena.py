@@ -86,7 +86,7 @@ def test_a_goal_outside_the_arena_is_refused_with_where_it_would_be():
 
 
 def test_a_goal_on_an_obstacle_or_against_a_wall_is_refused_naming_it():
-    from exmor.khepera.twin.world import load_world
+    from exmor.khepera.twin.world_file import load_world
 
     world = load_world(WORLDS / "one_obstacle.toml")
     box = world.obstacles[0]

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from exmor.behaviours.percept import Goal
-from exmor.khepera.twin.world import load_world
+from exmor.khepera.twin.world_file import load_world
 from exmor.session.experiment import Experiment, build_session, default_rules
 from exmor.session.options import Options, OptionsError, parse_options
 from exmor.session.replay import Recording

@@ -8,7 +8,8 @@ from __future__ import annotations
 
 from exmor.body import KHEPERA_I, Body
 from exmor.khepera.twin.robot import SimRobot
-from exmor.khepera.twin.world import World, parse_world
+from exmor.khepera.twin.world import World
+from exmor.khepera.twin.world_file import parse_world
 
 WHEEL_NOISE = 0.05
 """Wheel slip, standard deviation as a fraction of the distance each wheel travels."""

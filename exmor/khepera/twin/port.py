@@ -87,7 +87,7 @@ class TwinPort(SerialBase):
 
     def _build(self, opts: dict[str, str]) -> None:
         from exmor.khepera.twin.factory import empty_box, make_twin
-        from exmor.khepera.twin.world import load_world
+        from exmor.khepera.twin.world_file import load_world
 
         seed = int(opts.get("seed", "0"))
         if self.clock is None:

@@ -16,7 +16,8 @@ import pytest
 from exmor.geometry import (Circle, Polygon, Scene, _segments_touch, box_polygon,
                             polygon_is_simple)
 from exmor.khepera.twin.world import (MAX_CORNERS, MAX_OBSTACLES, MAX_POLYGON_POINTS,
-                                      MAX_WORLD_BYTES, WorldError, load_world)
+                                      MAX_WORLD_BYTES)
+from exmor.khepera.twin.world_file import WorldError, load_world
 from tests.conftest import ROOT
 from tests.khepera.twin.big_worlds import (boxes_world, largest_world, polygon_world,
                                            round_points)

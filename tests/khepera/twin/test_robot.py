@@ -9,7 +9,8 @@ import pytest
 
 from exmor.khepera.twin.robot import (ANALOG_DEFAULT, DEFAULT_POSITION_PID, DEFAULT_SPEED_PID,
                                       SimRobot)
-from exmor.khepera.twin.world import Obstacle, World, load_world
+from exmor.khepera.twin.world import Obstacle, World
+from exmor.khepera.twin.world_file import load_world
 
 EXAMPLES = Path(__file__).parents[3] / "examples" / "worlds"
 ROOM = load_world(EXAMPLES / "several_obstacles.toml")

@@ -10,7 +10,8 @@ import pytest
 from exmor.geometry import box_polygon
 from exmor.khepera.twin.rooms import (SHAPES, SURFACES, RoomSpec, generate_room,
                                       narrowest_passage, shape_gap)
-from exmor.khepera.twin.world import LIGHT_CONDITIONS, parse_world
+from exmor.khepera.twin.world import LIGHT_CONDITIONS
+from exmor.khepera.twin.world_file import parse_world
 from tests.conftest import ROOT
 
 SEEDS = range(60)

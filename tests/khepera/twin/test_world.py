@@ -10,8 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from exmor.body import KHEPERA_I
-from exmor.khepera.twin.world import (SURFACE_REFLECTANCE, Obstacle, World, WorldError,
-                                      load_world, parse_world)
+from exmor.khepera.twin.world import SURFACE_REFLECTANCE, Obstacle, World
+from exmor.khepera.twin.world_file import WorldError, load_world, parse_world
 
 HERE = Path(__file__).parent
 EXAMPLES = Path(__file__).parents[3] / "examples" / "worlds"
@@ -79,10 +79,29 @@ def test_defaults_name_from_file_stem_darkness_and_lower_left_start(tmp_path):
 
 @pytest.mark.parametrize("path", INVALID, ids=lambda p: p.stem)
 def test_invalid_file_message_names_file_key_and_expected_form(path):
-    expected = path.read_text().splitlines()[0].removeprefix("# expect: ")
+    expected = [line.removeprefix("# expect: ").replace("{file}", str(path))
+                for line in path.read_text().splitlines() if line.startswith("# expect: ")]
     with pytest.raises(WorldError) as caught:
         load_world(path)
-    assert str(caught.value) == expected.replace("{file}", str(path))
+    assert list(caught.value.problems) == expected
+
+
+def test_every_problem_of_a_world_file_is_told_at_once_in_the_order_of_the_file():
+    text = ('width = 600\nheight = -450\nlight = "dusk"\nstart = { x = 100, y = "up" }\n'
+            '[[obstacle]]\nshape = "box"\nx = 1\ny = 1\nw = 0\nh = 5\ncolour = "red"\n'
+            '[[obstacle]]\nshape = "circle"\nx = 300\ny = 200\nr = 20\nsurface = "grey"\n')
+    with pytest.raises(WorldError) as caught:
+        parse_world(text, "w.toml")
+    assert caught.value.problems == (
+        "w.toml:2:10: height: expected a positive number (mm), got -450",
+        'w.toml:3:9: light: expected one of "darkness", "daylight", got "dusk"',
+        'w.toml:4:24: start.y: expected a number (mm), got "up"',
+        "w.toml:9:5: obstacle[0].w: expected a positive number (mm), got 0",
+        'w.toml:11:1: obstacle[0].colour: unknown key; allowed for a box: shape, x, y, w, h, '
+        "surface",
+        'w.toml:17:11: obstacle[1].surface: expected "white", "black" or a number from 0 to 1, '
+        'got "grey"')
+    assert str(caught.value) == "\n".join(caught.value.problems)
 
 
 def test_the_message_shape_from_the_brief():
