@@ -8,15 +8,14 @@ import os
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 from exmor.atomic import write_text_atomically
 from exmor.body import SENSOR_COUNT
 from exmor.calibration.profile import (BUILTIN_LIGHTS, MAX_RAW, CalibrationError,
                                        CalibrationProfile, SensorTable, rise_problem)
-from exmor.toml_positions import locate
-from exmor.toml_reader import TomlError, read_toml
-from exmor.toml_text import show, toml_key, toml_number
+from exmor.toml_problems import TomlProblems, decode
+from exmor.toml_text import toml_key, toml_number
 
 _TOP_KEYS = ("name", "light", "measured", "detection_threshold", "max_range", "distances",
              "sensor")
@@ -44,14 +43,12 @@ def save_profile(path: str | os.PathLike[str], profile: CalibrationProfile) -> N
 
 def parse_profile(text: str, source: str = "<profile>") -> CalibrationProfile:
     """A profile from TOML text; `source` names it in messages. All problems at once."""
-    try:
-        data = read_toml(text)
-    except TomlError as exc:
-        raise CalibrationError([exc.message(source)]) from None
+    data = decode(text, source, CalibrationError)
     reader = _Reader(source, text)
     profile = reader.profile(data)
     if profile is None:
-        raise CalibrationError(reader.problems or [f"{source}: not a calibration profile"])
+        reader.problems.raise_if_any(CalibrationError)
+        raise CalibrationError([f"{source}: not a calibration profile"])
     return profile
 
 
@@ -67,32 +64,11 @@ def builtin_profile(light: str) -> CalibrationProfile:
 
 
 class _Reader:
-    """Checks a decoded profile key by key, collecting every problem with its position."""
+    """Checks a decoded profile key by key; every problem goes to `problems`."""
 
     def __init__(self, source: str, text: str) -> None:
         self.source = source
-        self.text = text
-        self.found: list[tuple[tuple[int, int], str]] = []
-
-    def fail(self, key: str, message: str, *, at_key: bool = False) -> None:
-        where = locate(self.text, key, at_key=at_key)
-        place = f"{self.source}:{where[0]}:{where[1]}" if where else self.source
-        self.found.append(((where or (0, 0)), f"{place}: {key}: {message}"))
-
-    @property
-    def problems(self) -> list[str]:
-        """Every message, in the order of the file."""
-        return [message for _, message in sorted(self.found, key=lambda f: f[0])]
-
-    def expected(self, key: str, form: str, value: Any) -> None:
-        self.fail(key, f"expected {form}, got {show(value)}")
-
-    def unknown_keys(self, table: dict[str, Any], allowed: Sequence[str], prefix: str,
-                     where: str) -> None:
-        for key in table:
-            if key not in allowed:
-                self.fail(prefix + key, f"unknown key; allowed {where}: {', '.join(allowed)}",
-                          at_key=True)
+        self.problems = TomlProblems(source, text)
 
     def get(self, data: dict[str, Any], key: str, form: str, ok: Any, *,
             required: bool = True, path: str | None = None) -> Any:
@@ -100,16 +76,16 @@ class _Reader:
         path = path or key
         if key not in data:
             if required:
-                self.fail(path, f"missing; expected {form}")
+                self.problems.missing(path, form)
             return None
         value = data[key]
         if not ok(value):
-            self.expected(path, form, value)
+            self.problems.expected(path, form, value)
             return None
         return value
 
     def profile(self, data: dict[str, Any]) -> CalibrationProfile | None:
-        self.unknown_keys(data, _TOP_KEYS, "", "at the top level")
+        self.problems.unknown_keys(data, _TOP_KEYS, "", "at the top level")
         text = "a string"
         default_name = "profile" if self.source.startswith("<") else Path(self.source).stem
         name = self.get(data, "name", text, _is_string, required=False)
@@ -128,7 +104,7 @@ class _Reader:
             ok = lambda v: _is_number(v) and distances[0] <= v <= distances[-1]  # noqa: E731
         max_range = self.get(data, "max_range", form, ok, required=False)
         tables = self.sensor_tables(data, distances)
-        if self.found or tables is None or distances is None:
+        if self.problems or tables is None or distances is None:
             return None
         return CalibrationProfile(name or default_name, light, tables, threshold,
                                   distances[-1] if max_range is None else max_range,
@@ -142,7 +118,7 @@ class _Reader:
             return None
         bad = [i for i, v in enumerate(value) if not (_is_number(v) and ok(v))]
         for i in bad:
-            self.expected(f"{path}[{i}]", each, value[i])
+            self.problems.expected(f"{path}[{i}]", each, value[i])
         return None if bad else value
 
     def distances(self, data: dict[str, Any]) -> tuple[float, ...] | None:
@@ -152,11 +128,11 @@ class _Reader:
         if value is None:
             return None
         if len(value) < 2:
-            self.expected("distances", form, value)
+            self.problems.expected("distances", form, value)
             return None
         for i in range(1, len(value)):
             if value[i] <= value[i - 1]:
-                self.fail("distances", f"expected increasing distances (mm), but "
+                self.problems.add("distances", f"expected increasing distances (mm), but "
                           f"{toml_number(value[i])} follows {toml_number(value[i - 1])}")
                 return None
         return tuple(float(d) for d in value)
@@ -169,7 +145,7 @@ class _Reader:
             return None
         for key in sensors:
             if key not in [str(i) for i in range(SENSOR_COUNT)]:
-                self.fail(f"sensor.{toml_key(key)}", f"unknown sensor; expected sensors 0 to "
+                self.problems.add(f"sensor.{toml_key(key)}", f"unknown sensor; expected sensors 0 to "
                           f"{SENSOR_COUNT - 1}", at_key=True)
         count = f"{len(distances)} values, one per distance" if distances else "values"
         tables = []
@@ -179,15 +155,15 @@ class _Reader:
                              lambda v: isinstance(v, dict), path=key)
             if table is None:
                 continue
-            self.unknown_keys(table, _SENSOR_KEYS, key + ".", "in a sensor table")
+            self.problems.unknown_keys(table, _SENSOR_KEYS, key + ".", "in a sensor table")
             raw = self.numbers(table, "raw", key + ".raw", f"a list of {count}", _RAW_FORM,
                                lambda v: 0 <= v <= MAX_RAW)
             if raw is None or distances is None:
                 continue
             if len(raw) != len(distances):
-                self.fail(key + ".raw", f"expected {count}, got {len(raw)}")
+                self.problems.add(key + ".raw", f"expected {count}, got {len(raw)}")
             elif rise := rise_problem(distances, raw):
-                self.fail(key + ".raw", rise)
+                self.problems.add(key + ".raw", rise)
             else:
                 tables.append(SensorTable(distances, tuple(raw)))
         return tuple(tables) if len(tables) == SENSOR_COUNT else None
