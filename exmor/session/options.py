@@ -2,9 +2,9 @@
 
 The paper's option dialogs change the named values (`close` = 50 mm) and the settings
 of each part. Here they live in one file a person can read and mail: `[names.*]` tables
-(read by `exmor.rules.names_file`) and one table per part below. Every key may be left
-out; a wrong or unknown key is refused with FILE:LINE:COL and the allowed range, all
-problems at once. The format is documented in docs/options.md.
+(read by `exmor.rules.names_file`) and one table per part (`option_tables`). Every key
+may be left out; a wrong or unknown key is refused with FILE:LINE:COL and the allowed
+range, all problems at once. The format is documented in docs/options.md.
 """
 
 from __future__ import annotations
