@@ -31,7 +31,7 @@ _LEVEL_HELP = ("check for this level: " + ", ".join(
       "does; without either, every variable is allowed")
 
 
-def add_check_parser(subparsers: Any) -> argparse.ArgumentParser:
+def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add `check` to an argparse subparsers object; it runs `run_check`."""
     parser: argparse.ArgumentParser = subparsers.add_parser(
         "check", help="check rule files and fuzzy controllers and show every problem",
