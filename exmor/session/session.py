@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-import math
 import threading
 import time
 from pathlib import Path
@@ -19,19 +18,22 @@ from collections.abc import Callable, Sequence
 from enum import Enum
 from typing import Any
 
+from exmor.behaviours.abilities import (CorrectsPose, Finishes, Pictured, SteersGoal, every,
+                                        first, renamable_slots)
 from exmor.behaviours.arbitration import Arbiter, TickResult
 from exmor.behaviours.command import STOP, MotionCommand, wheel_speeds
 from exmor.behaviours.levels import ForwardLevel, GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
-from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
+from exmor.behaviours.percept import Goal, Percept, Pose
 from exmor.calibration import CalibrationProfile
 from exmor.khepera.errors import KheperaError, RobotReset
-from exmor.path import ThinnedPath
 from exmor.session.link import Link
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
-from exmor.session.runlog import LogWriteFailed, RunLog, write_problem
+from exmor.session.report import end_of_run
+from exmor.session.runlog import LogWriteFailed, RunLog
 from exmor.session.stalls import StallRecorder
+from exmor.session.truth import GroundTruth
 from exmor.session.watchdog import Watchdog
 
 log = logging.getLogger(__name__)
@@ -50,9 +52,6 @@ class SessionError(RuntimeError):
 
 
 TickListener = Callable[[TickRecord], None]
-
-PATH_STEP_MM = 2.0
-"""The true path keeps a point each time the robot has moved this far (bounded memory)."""
 
 
 class Session:
@@ -83,14 +82,15 @@ class Session:
         self.controllers = controllers or {}
         self.map_sink = map_sink  # the map being built, when mapping is on
         self.map_settings = map_settings  # exmor.session.mapping.MapSettings
-        self.true_path = ThinnedPath(PATH_STEP_MM)  # twin only, start frame, bounded
-        self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
+        self.truth = GroundTruth(link.twin)  # twin only: the true pose, path and contacts
+        self.goal_level: GoalLevel | None = first(self.levels, GoalLevel)
         # A level that steers the goal level (exploration) makes its arrivals waypoints;
-        # a level with a `finished` message ends the run (exploration, wall following).
-        self._goal_ends_run = self.goal_level is not None and not any(
-            getattr(lv, "steers_goal", False) for lv in self.levels)
-        self._finishers = [lv for lv in self.levels if hasattr(lv, "finished")]
-        self.explore_level = next((lv for lv in self.levels if lv.name == "explore"), None)
+        # a level that finishes ends the run (exploration, wall following).
+        self._goal_ends_run = self.goal_level is not None and \
+            first(self.levels, SteersGoal) is None
+        self._finishers: list[Finishes] = every(self.levels, Finishes)
+        self._pose_fixers: list[CorrectsPose] = every(self.levels, CorrectsPose)
+        self.pictured: Pictured | None = first(self.levels, Pictured)  # the exploration
         self.odometry = Odometry(options.robot.wheel_base)
         self.state = State.IDLE
         self.listeners: list[TickListener] = []
@@ -103,30 +103,31 @@ class Session:
         self._stop_outcome = Outcome.STOPPED
         self.writing_results = False  # the run has ended and its files are being written:
         # a second signal must not cut them (exmor.session.run_command.SignalStop)
-        self._link_failed = False
+        self.link_failed = False
         self.last_command_wall = time.monotonic()
         self._watchdog: Watchdog | None = None
         self._resets = getattr(self.robot, "resets", 0)
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
-        self._t0 = 0.0
-        self._wall0 = 0.0
-        self._start_true: tuple[float, float, float] | None = None
-        self._last_true: tuple[float, float] | None = None
-        self._path_length = 0.0
-        self._contacts = 0
-        self._twin_blocked = 0
-        self._was_blocked = False
+        self.started_at = 0.0  # the run clock's time at the start
+        self.started_wall = 0.0  # perf_counter at the start
         self._logged_picture: object = None  # the exploration picture last logged
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
         """The twin's true start pose in the world (x, y mm, heading rad): the start frame's
-        origin, for drawing the arena under the map. Before the run starts it is where the
-        twin stands now (nothing has moved it); None on a real robot."""
-        if self._start_true is None and self.link.twin is not None:
-            return self.link.twin.pose
-        return self._start_true
+        origin, for drawing the arena under the map (GroundTruth.start_world_pose)."""
+        return self.truth.start_world_pose
+
+    @property
+    def true_path(self) -> Any:
+        """The twin's true path in the start frame (empty on a real robot)."""
+        return self.truth.path
+
+    @property
+    def explore_level(self) -> Any:
+        """The level that draws its progress (the exploration), or None."""
+        return self.pictured
 
     def set_max_time(self, seconds: float | None) -> None:
         """Change the time limit, also while the run goes (None: until stopped): every
@@ -153,16 +154,7 @@ class Session:
         the session was built. Returns the problems, e.g. a program that needs a name the
         new values lack (that program keeps its old values)."""
         problems: list[str] = []
-        slots: dict[int, Any] = {}  # one controller may serve two levels
-        for level in self.levels:
-            slot = getattr(getattr(level, "controller", None), "slot", None)
-            if slot is not None and hasattr(slot, "set_names"):
-                slots[id(slot)] = slot
-        escape = getattr(self.goal_level, "escape", None)
-        slot = getattr(getattr(escape, "follower", None), "slot", None)
-        if slot is not None and hasattr(slot, "set_names"):
-            slots[id(slot)] = slot
-        for slot in slots.values():
+        for slot in renamable_slots(self.levels):
             problems += [d.render() for d in slot.set_names(options.names)]
         for level in self.levels:
             if isinstance(level, GoalLevel):
@@ -191,23 +183,19 @@ class Session:
             with self._lock:
                 self.robot.set_position(0, 0)
         except KheperaError as exc:  # no robot answers: the run ends before it began
-            self._link_failed = True
-            self._t0, self._wall0 = self.clock.now(), time.perf_counter()
+            self.link_failed = True
+            self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
             self.state = State.RUNNING
             self._end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         self.odometry.reset((0, 0))
-        self._t0 = self.clock.now()
-        self._wall0 = time.perf_counter()
+        self.started_at = self.clock.now()
+        self.started_wall = time.perf_counter()
         self.last_command_wall = time.monotonic()
         if hasattr(self.clock, "rate"):  # a purely simulated clock cannot stall a robot
             self._watchdog = Watchdog(self, self.options.loop.watchdog)
-        twin = self.link.twin
-        if twin is not None:
-            self._start_true = twin.pose
-            self._last_true = twin.pose[:2]
-            self._twin_blocked = twin.collisions
-            self.stalls.start = self._start_true
+        self.truth.begin()
+        self.stalls.start = self.truth.start
         self.state = State.RUNNING
 
     def pause(self) -> None:
@@ -232,7 +220,7 @@ class Session:
 
     @property
     def elapsed(self) -> float:
-        return self.clock.now() - self._t0 if self.state is not State.IDLE else 0.0
+        return self.clock.now() - self.started_at if self.state is not State.IDLE else 0.0
 
     # -- one tick -------------------------------------------------------------------
 
@@ -265,7 +253,7 @@ class Session:
                     return None  # stopped or paused meanwhile: their D,0,0 stands
                 record = self._act(percept, decision, arrived)
         except KheperaError as exc:
-            self._link_failed = True
+            self.link_failed = True
             self._end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         except LogWriteFailed as exc:  # a full disk: stop rather than drive on unrecorded
@@ -290,7 +278,7 @@ class Session:
             self._resets = resets
             raise RobotReset()
         pose = self.odometry.update(counts)
-        now = self.clock.now() - self._t0
+        now = self.clock.now() - self.started_at
         return Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
                        self._command, self.goal)
 
@@ -307,7 +295,7 @@ class Session:
         self.last_command_wall = time.monotonic()
         self._command = decision.command
         self._correct_pose()
-        true_pose = self._observe_twin()
+        true_pose = self.truth.observe()
         now = percept.time
         record = TickRecord(self.ticks, now, percept.raw, percept.distances, self._ambient,
                             percept.pose, true_pose, decision.command, wheels, decision.level,
@@ -331,11 +319,10 @@ class Session:
     def _correct_pose(self) -> None:
         """The exploration found its odometry ran on while the robot pushed: back to where
         it was (docs/explore.md, *Pushing, the odometry is taken back*)."""
-        level = self.explore_level
-        fix = None if level is None else level.pose_correction
-        if fix is not None:
-            self.odometry.correct(fix)
-            level.pose_correction = None
+        for level in self._pose_fixers:
+            if level.pose_correction is not None:
+                self.odometry.correct(level.pose_correction)
+                level.pose_correction = None
 
     def _watch_stalls(self, record: TickRecord) -> TickRecord:
         """Feed the stall detector; while a stall lasts the record says so in words."""
@@ -352,31 +339,13 @@ class Session:
 
     def _log_exploration(self, now: float) -> None:
         """The exploration's picture into the sector log, when it changed this tick."""
-        level = self.explore_level
+        level = self.pictured
         if level is None:
             return
         key = level.picture_key()
         if key != self._logged_picture:
             self._logged_picture = key
             self.runlog.write_exploration(now, level.picture())
-
-    def _observe_twin(self) -> Pose | None:
-        """The twin's true pose in the start frame; also counts path length and contacts."""
-        twin = self.link.twin
-        if twin is None or self._start_true is None:
-            return None
-        x, y, heading = twin.pose
-        lx, ly = self._last_true
-        self._path_length += math.hypot(x - lx, y - ly)
-        self._last_true = (x, y)
-        blocked = twin.collisions
-        if blocked > self._twin_blocked and not self._was_blocked:
-            self._contacts += 1
-        self._was_blocked = blocked > self._twin_blocked
-        self._twin_blocked = blocked
-        pose = to_start_frame((x, y, heading), self._start_true)
-        self.true_path.add(pose.x, pose.y)
-        return pose
 
     # -- whole runs -----------------------------------------------------------------
 
@@ -389,7 +358,7 @@ class Session:
         try:
             if self.state is State.IDLE:
                 if self._stop_request is not None:
-                    self._t0, self._wall0 = self.clock.now(), time.perf_counter()
+                    self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
                     self._end(self._stop_outcome, self._stop_request)
                     return self.result
                 try:
@@ -414,8 +383,8 @@ class Session:
                     next_tick += period
                     self.clock.sleep_until(next_tick)
         except KeyboardInterrupt:
-            if not self._t0:
-                self._t0, self._wall0 = self.clock.now(), time.perf_counter()
+            if not self.started_at:
+                self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
             self._end(Outcome.INTERRUPTED, "Ctrl-C (SIGINT) stopped the run")
         finally:
             if self.state is State.STOPPING:
@@ -460,19 +429,7 @@ class Session:
         self.halt()
         self.writing_results = True
         self.state = State.FINISHED
-        self.result = self._result(outcome, message)
-        now = self.last.time if self.last is not None else 0.0
-        self.result.extra["stalls"] = self.stalls.finish(now)
-        link_counts = getattr(self.robot, "link_counts", None)  # the driver's tallies
-        if link_counts is not None:
-            self.result.extra["link"] = link_counts()
-        escape = getattr(self.goal_level, "escape", None)
-        if escape is not None:
-            escape.end(now, None, "the run ended")
-            self.result.extra["escapes"] = [e.to_json() for e in escape.episodes]
-        if self.map_sink is not None:
-            self._finish_map()
-        self._finish_levels()
+        self.result = end_of_run(self, outcome, message)
         if self.runlog is not None:
             self.runlog.finish(self.result)
 
@@ -502,37 +459,6 @@ class Session:
                                   f"could not stop the motors: {problem}")
             log.warning("watchdog: %s; could not stop the motors: %s", stalled, problem)
 
-    def _finish_levels(self) -> None:
-        """The reports of the levels that make one (the exploration's, with its coverage
-        of the reachable free area and the map's scores on the twin)."""
-        for level in self._finishers:
-            key = getattr(level, "report_key", None)
-            if key is None or not hasattr(level, "report"):
-                continue
-            try:
-                report = level.report()
-                if level is self.explore_level:
-                    report.update(self._exploration_extras())
-            except Exception:  # a report must never lose the run's result
-                log.exception("the %s level's report failed", level.name)
-                continue
-            self.result.extra[key] = report
-
-    def _exploration_extras(self) -> dict:
-        from exmor.session.mapping import exploration_coverage
-
-        extras: dict = {"coverage": None, "obstacles": None, "map_scores": None}
-        if self.explore_level.finish_time is None:  # ended from outside: time limit, stop
-            extras["time"] = round(self.result.sim_time, 2)
-        map_report = self.result.extra.get("map")
-        if map_report:
-            extras["map_scores"] = map_report.get("scores")
-        if self.map_sink is not None and self.link.world is not None \
-                and self._start_true is not None:
-            extras.update(exploration_coverage(self.map_sink, self.link.world,
-                                               self._start_true))
-        return extras
-
     def save_log(self, path: str | Path) -> Path:
         """Copy the run log so far (CSV and JSON sidecar) between two ticks; ValueError
         when this run keeps no log, OSError when the copy cannot be written."""
@@ -551,56 +477,6 @@ class Session:
         with self._lock, self.map_sink.lock:  # the map is updated outside the session's lock
             save_map(path, self.map_sink.grid_map, self.map_sink.path_xy)
 
-    def _finish_map(self) -> None:
-        """Score the map against the twin's truth, and save it when asked."""
-        from exmor.maps.export import save_map
-        from exmor.session.mapping import map_report
-
-        out = self.map_settings.out
-        try:
-            self.result.extra["map"] = map_report(
-                self.map_settings, self.map_sink, world=self.link.world,
-                start_world_pose=self._start_true, true_path=self.true_path)
-            if out is not None:
-                save_map(out, self.map_sink.grid_map, self.map_sink.path_xy)
-                self.result.extra["map"]["file"] = str(out)
-        except OSError as exc:
-            failure = f"{exc.filename or out}: the map could not be saved: {write_problem(exc)}"
-            log.warning("%s", failure)
-            self.result.extra.setdefault("map", {})["error"] = failure
-            self.result.extra.setdefault("write_failures", []).append(failure)
-        except ValueError as exc:
-            log.warning("the map could not be scored or saved: %s", exc)
-            self.result.extra.setdefault("map", {})["error"] = str(exc)
-
-    def _result(self, outcome: Outcome, message: str) -> RunResult:
-        true_pose = self.last.true_pose if self.last is not None else None
-        pose = self.odometry.pose
-        goal_error = None
-        if self.goal is not None and true_pose is not None:
-            geometry = goal_geometry(true_pose, self.goal)
-            heading_error = None
-            if self.goal.heading is not None:
-                heading_error = round(_wrap_deg(math.degrees(true_pose.heading)
-                                                - self.goal.heading), 2)
-            goal_error = {"distance": round(geometry.rho, 2), "heading": heading_error}
-        twin = self.link.twin is not None
-        return RunResult(
-            outcome=outcome,
-            sim_time=self.clock.now() - self._t0,
-            wall_time=time.perf_counter() - self._wall0,
-            ticks=self.ticks,
-            pose=pose,
-            true_pose=true_pose,
-            path_length=self._path_length if twin else None,
-            collisions=self._contacts if twin else None,
-            goal=self.goal,
-            goal_error=goal_error,
-            controllers=self.controllers,
-            message=message,
-            link_failed=self._link_failed,
-        )
-
     def close(self) -> None:
         """End the run if it still goes, then stop the motors and close the link."""
         if self.state is not State.FINISHED:
@@ -618,17 +494,3 @@ class Session:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def _wrap_deg(angle: float) -> float:
-    return -((-angle + 180.0) % 360.0 - 180.0)
-
-
-def to_start_frame(world_pose: tuple[float, float, float],
-                   start: tuple[float, float, float]) -> Pose:
-    """A world pose (x, y, heading rad) seen from the start pose: x ahead, y left."""
-    x0, y0, h0 = start
-    dx, dy = world_pose[0] - x0, world_pose[1] - y0
-    c, s = math.cos(h0), math.sin(h0)
-    heading = math.remainder(world_pose[2] - h0, 2 * math.pi)
-    return Pose(c * dx + s * dy, -s * dx + c * dy, heading)

@@ -9,6 +9,7 @@ of its own (`exmor run --add-level follow-wall`), which ends the run once round.
 
 from __future__ import annotations
 
+from exmor.behaviours.abilities import Finishes, Reports
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import Controller, DecisionTreeController
 from exmor.behaviours.explore.loop import LoopTracker
@@ -70,7 +71,7 @@ class LoopFollower:
         return proposal
 
 
-class FollowWallLevel:
+class FollowWallLevel(Finishes, Reports):
     """Follows the wall on its left once round, then stops and ends the run.
 
     Stack it on top (`exmor run --add-level follow-wall`): it drives whenever the avoid

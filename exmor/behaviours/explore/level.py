@@ -31,6 +31,7 @@ import math
 from dataclasses import dataclass
 from enum import Enum
 
+from exmor.behaviours.abilities import CorrectsPose, Explores, Finishes, Pictured, SteersGoal
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import Controller
 from exmor.behaviours.explore.following import WALL_SEEN_MM, LoopFollower
@@ -192,12 +193,12 @@ class ExplorePicture:
                    None if target is None else (target[0], target[1]))
 
 
-class ExploreLevel:
-    """The exploration; it steers `goal_level` and drives the wall follower itself."""
+class ExploreLevel(SteersGoal, Finishes, Explores, CorrectsPose, Pictured):
+    """The exploration; it steers `goal_level` and drives the wall follower itself (so the
+    goal level's arrivals are waypoints, not the end of the run)."""
 
     name = "explore"
     passive = False
-    steers_goal = True  # the goal level's arrivals are waypoints, not the end of the run
     report_key = "exploration"
 
     def __init__(self, goal_level: GoalLevel, wall_follower: Controller, *,

@@ -1,0 +1,119 @@
+"""What a level can do beyond proposing a command, said by the level's type.
+
+The session asks each level once, when it is built, which of these small protocols it
+follows, instead of probing attributes by name every tick. A level declares an ability by
+naming the protocol among its bases (`class ExploreLevel(SteersGoal, Finishes, ...)`), or
+simply by having its members: the protocols are runtime-checkable, so a plugin's level
+that has `finished` and `finish_outcome` ends the run like the built-in ones.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any, Protocol, runtime_checkable
+
+from exmor.behaviours.levels import GoalLevel
+from exmor.behaviours.percept import Pose
+
+
+@runtime_checkable
+class SteersGoal(Protocol):
+    """A level that moves the goal level's goal (the exploration): the goal level's
+    arrivals are then waypoints, not the end of the run."""
+
+    goal_level: GoalLevel
+
+
+@runtime_checkable
+class Finishes(Protocol):
+    """A level that ends the run itself: once `finished` says why, the run ends with
+    `finish_outcome` (an `Outcome` value such as "explored" or "loop_closed")."""
+
+    finished: str | None
+
+    @property
+    def finish_outcome(self) -> str: ...
+
+
+@runtime_checkable
+class Reports(Protocol):
+    """A level whose report goes into the run's result under `report_key`."""
+
+    report_key: str
+
+    def report(self) -> dict[str, Any]: ...
+
+
+@runtime_checkable
+class Explores(Reports, Protocol):
+    """A level that explores the arena: its report is completed by the session with the
+    map's scores and, on the twin, the coverage of the reachable free area; `finish_time`
+    stays None when the run was ended from outside (then the run's time is reported)."""
+
+    finish_time: float | None
+
+
+@runtime_checkable
+class CorrectsPose(Protocol):
+    """A level that finds the odometry ran on while the wheels slipped: the session
+    resets the odometry to `pose_correction` and clears it."""
+
+    pose_correction: Pose | None
+
+
+@runtime_checkable
+class Pictured(Protocol):
+    """A level with a picture of its progress (the exploration's sectors and phase), for
+    the window and the run log's sector log."""
+
+    def picture_key(self) -> tuple[object, ...]:
+        """Changes whenever `picture()` would; cheap enough to ask every tick."""
+        ...
+
+    def picture(self) -> Any: ...
+
+
+@runtime_checkable
+class Renamable(Protocol):
+    """A program slot whose named values can be bound anew between two ticks."""
+
+    def set_names(self, names: Any) -> list[Any]: ...
+
+
+@runtime_checkable
+class Slotted(Protocol):
+    """A controller whose program lives in a slot (decision trees, fuzzy controllers)."""
+
+    slot: Any
+
+
+@runtime_checkable
+class Driven(Protocol):
+    """A level that delegates its decision to a controller."""
+
+    controller: Any
+
+
+def first(levels: Iterable[object], ability: type) -> Any:
+    """The lowest level with `ability`, or None."""
+    return next((level for level in levels if isinstance(level, ability)), None)
+
+
+def every(levels: Iterable[object], ability: type) -> list[Any]:
+    """The levels with `ability`, bottom to top."""
+    return [level for level in levels if isinstance(level, ability)]
+
+
+def renamable_slots(levels: Sequence[object]) -> list[Renamable]:
+    """The program slots of the levels' controllers (and of the goal level's escape
+    follower) that take new named values; one controller may serve two levels, so each
+    slot comes once."""
+    controllers = [level.controller for level in levels if isinstance(level, Driven)]
+    controllers += [level.escape.follower for level in levels
+                    if isinstance(level, GoalLevel) and level.escape is not None]
+    slots: dict[int, Renamable] = {}
+    for controller in controllers:
+        slot = controller.slot if isinstance(controller, Slotted) else None
+        if isinstance(slot, Renamable):
+            slots[id(slot)] = slot
+    return list(slots.values())
