@@ -16,6 +16,7 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
 from exmor.rules import declared_level, read_rules_text
+from exmor.session.commands import SaveLog, SaveMap
 from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
 
@@ -158,7 +159,7 @@ class FileMenu:
         if not name:
             return
         try:
-            saved = session.save_log(name)
+            saved = self.window.host.runner.ask(SaveLog(Path(name)))  # between two ticks
         except (OSError, ValueError) as exc:
             QMessageBox.warning(self.window, "Save run log", f"Cannot write {name}: {exc}")
             return
@@ -176,7 +177,7 @@ class FileMenu:
         if not name:
             return
         try:
-            session.save_map(name)
+            self.window.host.runner.ask(SaveMap(Path(name)))
         except (OSError, ValueError) as exc:
             QMessageBox.warning(self.window, "Save map", f"Cannot write {name}: {exc}")
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from PySide6.QtCore import QObject, Signal
 
@@ -19,6 +20,8 @@ from exmor.behaviours.controllers import SlotController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
 from exmor.rules import Diagnostic, compile_rules, read_rules_text
+from exmor.session.commands import (ApplyRules, Command, NotServed, SetGoal, SetMaxTime,
+                                     SetOptions)
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       controller_problem, default_rules, twin_goal_problem)
 from exmor.session.mapping import MapSettings
@@ -327,7 +330,7 @@ class SessionHost(QObject):
         if state is State.FINISHED:
             self.message.emit(f"{_limit_text(seconds)}: from the next run on")
             return
-        session.set_max_time(seconds)
+        self._ask(SetMaxTime(seconds))
         if self.built is not None:  # the run's bundle says the limit that applied
             self.built = self.built.with_(max_time=seconds)
         if state is State.IDLE:
@@ -381,8 +384,7 @@ class SessionHost(QObject):
         self._remember_file(level, path)
         controller = self.controller(level)
         if controller is not None and text is not None and effective is not None:
-            controller.slot.replace(text, str(effective))
-            controller.name = effective.name
+            self._ask(ApplyRules(controller, text, str(effective)))
         elif self.state() in (None, State.IDLE, State.FINISHED):
             self.reset()
         else:
@@ -428,12 +430,9 @@ class SessionHost(QObject):
                 problems.append(Diagnostic(source, 0, 0, 0, "error",
                                            f"no {level} level is running to apply this to"))
             return problems
-        diagnostics = controller.slot.replace(text, source)
+        diagnostics = self._ask(ApplyRules(controller, text, source, level)) or []
         if not any(d.is_error for d in diagnostics):
             self.choices.applied[level] = (text, source)
-            controller.name = Path(source).name
-            if self._session is not None:
-                self._session.note_program(level, text, source)
         return diagnostics
 
     @property
@@ -459,9 +458,8 @@ class SessionHost(QObject):
             self.error.emit(f"goal refused: {refused}")
             return refused
         self._set_experiment(goal=goal)
-        session = self._session
-        if session is not None and session.goal_level is not None:
-            session.goal_level.goal = goal
+        if self._session is not None:
+            self._ask(SetGoal(goal))
         self.goal_changed.emit()
         self.message.emit(_goal_text(goal))
         return None
@@ -484,13 +482,22 @@ class SessionHost(QObject):
                 problems.append(f"{self.options_path}: cannot save: {exc.strerror or exc}")
         session = self._session
         if session is not None:
-            problems += session.apply_options(options)
+            problems += self._ask(SetOptions(options)) or []
             later = [t for t in ("robot", "link", "loop", "sensors", "map")
                      if getattr(old, t) != getattr(options, t)]
             if later:
                 self.message.emit(f"{', '.join(later)} settings take effect at the next reset")
         self.options_changed.emit()
         return problems
+
+    def _ask(self, command: Command) -> Any:
+        """Have the session's loop serve `command` between two ticks (at once while no
+        loop runs); None, and the window says why, when the loop does not come round."""
+        try:
+            return self._runner.ask(command)
+        except NotServed as exc:
+            self.error.emit(str(exc))
+            return None
 
     def _set_experiment(self, **changes: object) -> None:
         self.choices.experiment = dataclasses.replace(self.choices.experiment, **changes)

@@ -1,9 +1,11 @@
 """A run: the link, the clock, the level stack and the log, driven tick by tick.
 
 The session owns its state machine (idle, running, paused, stopping, finished) and has no
-Qt in it: the command line drives it on the main thread, the window on a worker thread.
-Each tick reads the sensors and the encoders, updates odometry, lets the arbiter choose a
-command, and sends it. Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
+Qt in it. Each tick reads the sensors and the encoders, updates odometry, lets the arbiter
+choose a command, and sends it. The loop around the ticks (loop.py) is the same for the
+command line, on the main thread, and the window, on a worker thread; other threads send
+it commands (commands.py). Beside the tick: the twin's truth (truth.py), the end-of-run
+report (report.py), what a window draws (snapshots.py), the watchdog (watchdog.py). Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
 request, Ctrl-C, an exception in a user's controller, a lost link (where it still allows).
 """
 
@@ -16,25 +18,28 @@ import time
 from pathlib import Path
 from collections.abc import Callable, Sequence
 from enum import Enum
-from typing import Any
+from typing import Any, TypeVar
 
-from exmor.behaviours.abilities import (CorrectsPose, Finishes, Pictured, SteersGoal, every,
-                                        first, renamable_slots)
+from exmor.behaviours.abilities import CorrectsPose, Finishes, Pictured, SteersGoal, every, first
 from exmor.behaviours.arbitration import Arbiter, TickResult
 from exmor.behaviours.command import STOP, MotionCommand, wheel_speeds
-from exmor.behaviours.levels import ForwardLevel, GoalLevel, Level
+from exmor.behaviours.levels import GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
-from exmor.behaviours.percept import Goal, Percept, Pose
+from exmor.behaviours.percept import Goal, Percept
 from exmor.calibration import CalibrationProfile
 from exmor.khepera.errors import KheperaError, RobotReset
+from exmor.session.commands import (Command, SaveLog, SaveMap, SetGoal, SetMaxTime,
+                                     SetOptions)
 from exmor.session.link import Link
+from exmor.session.loop import RunLoop
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
 from exmor.session.report import end_of_run
 from exmor.session.runlog import LogWriteFailed, RunLog
+from exmor.session.snapshots import SnapshotBoard
 from exmor.session.stalls import StallRecorder
 from exmor.session.truth import GroundTruth
-from exmor.session.watchdog import Watchdog
+from exmor.session.watchdog import SessionWatch, Watchdog
 
 log = logging.getLogger(__name__)
 
@@ -52,6 +57,7 @@ class SessionError(RuntimeError):
 
 
 TickListener = Callable[[TickRecord], None]
+C = TypeVar("C", bound=Command)
 
 
 class Session:
@@ -97,10 +103,10 @@ class Session:
         self.ticks = 0
         self.last: TickRecord | None = None
         self.result: RunResult | None = None
-        self._command: MotionCommand = STOP
+        self.command: MotionCommand = STOP  # the last command sent
         self._ambient: tuple[int, ...] = (0,) * 8
-        self._stop_request: str | None = None
-        self._stop_outcome = Outcome.STOPPED
+        self.stop_request: str | None = None
+        self.stop_outcome = Outcome.STOPPED
         self.writing_results = False  # the run has ended and its files are being written:
         # a second signal must not cut them (exmor.session.run_command.SignalStop)
         self.link_failed = False
@@ -112,6 +118,8 @@ class Session:
         self.started_wall = 0.0  # perf_counter at the start
         self._logged_picture: object = None  # the exploration picture last logged
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
+        self.loop = RunLoop(self)  # the one loop; it serves commands between ticks
+        self.board: SnapshotBoard | None = None  # what a window draws (loop.publish())
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
@@ -129,13 +137,15 @@ class Session:
         """The level that draws its progress (the exploration), or None."""
         return self.pictured
 
+    # -- live edits: commands, served between two ticks from whichever thread -------
+
+    def set_goal(self, goal: Goal) -> None:
+        """The goal level (if any) takes `goal` over from the next tick."""
+        self.send(SetGoal(goal)).wait()
+
     def set_max_time(self, seconds: float | None) -> None:
-        """Change the time limit, also while the run goes (None: until stopped): every
-        tick checks the limit as it is then, so a limit already passed ends the run at the
-        next tick. The run log's settings record the limit that applied."""
-        self.max_time = seconds
-        if self.runlog is not None:
-            self.runlog.settings["max_time"] = seconds
+        """Change the time limit, also while the run goes (commands.SetMaxTime)."""
+        self.send(SetMaxTime(seconds)).wait()
 
     def note_program(self, level: str, text: str, source: str) -> None:
         """A level's program was swapped for `text` between two ticks (the window's Apply):
@@ -148,26 +158,16 @@ class Session:
             {"after": since, "level": level, "file": source, "text": text})
 
     def apply_options(self, options: Options) -> list[str]:
-        """Use new options between two ticks where that is safe: named values (the
-        programs are re-bound to them), goal tolerances, the forward speed and the motor
-        limits. The robot's geometry, the link, the loop, the sensors and the map stay as
-        the session was built. Returns the problems, e.g. a program that needs a name the
-        new values lack (that program keeps its old values)."""
-        problems: list[str] = []
-        for slot in renamable_slots(self.levels):
-            problems += [d.render() for d in slot.set_names(options.names)]
-        for level in self.levels:
-            if isinstance(level, GoalLevel):
-                level.distance_tolerance = options.goal.distance_tolerance
-                level.heading_tolerance = options.goal.heading_tolerance
-                if level.escape is not None:
-                    level.escape.enabled = options.goal.escape
-            elif isinstance(level, ForwardLevel):
-                level.speed = options.forward_speed_mm_s()
-        # the loop reads the motor limits from here every tick
-        self.options = self.options.replace(motor=options.motor, names=options.names,
-                                            goal=options.goal)
-        return problems
+        """Use new options where that is safe live; the problems (commands.SetOptions)."""
+        return self.send(SetOptions(options)).wait()
+
+    def save_log(self, path: str | Path) -> Path:
+        """Copy the run log so far between two ticks (commands.SaveLog)."""
+        return self.send(SaveLog(Path(path))).wait()
+
+    def save_map(self, path: str | Path) -> None:
+        """Write the map between two ticks (commands.SaveMap)."""
+        self.send(SaveMap(Path(path))).wait()
 
     @property
     def goal(self) -> Goal | None:
@@ -184,16 +184,15 @@ class Session:
                 self.robot.set_position(0, 0)
         except KheperaError as exc:  # no robot answers: the run ends before it began
             self.link_failed = True
-            self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
+            self.mark_start()
             self.state = State.RUNNING
-            self._end(Outcome.ERROR, f"link failure: {exc}")
+            self.end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         self.odometry.reset((0, 0))
-        self.started_at = self.clock.now()
-        self.started_wall = time.perf_counter()
+        self.mark_start()
         self.last_command_wall = time.monotonic()
         if hasattr(self.clock, "rate"):  # a purely simulated clock cannot stall a robot
-            self._watchdog = Watchdog(self, self.options.loop.watchdog)
+            self._watchdog = Watchdog(SessionWatch(self), self.options.loop.watchdog)
         self.truth.begin()
         self.stalls.start = self.truth.start
         self.state = State.RUNNING
@@ -213,8 +212,8 @@ class Session:
                      outcome: Outcome = Outcome.STOPPED) -> None:
         """End the run at the next tick boundary (safe from any thread); asked before the
         run starts, the run ends without a tick. `outcome` is INTERRUPTED for a signal."""
-        self._stop_request = reason
-        self._stop_outcome = outcome
+        self.stop_request = reason
+        self.stop_outcome = outcome
         if self.state in (State.RUNNING, State.PAUSED):
             self.state = State.STOPPING
 
@@ -254,13 +253,13 @@ class Session:
                 record = self._act(percept, decision, arrived)
         except KheperaError as exc:
             self.link_failed = True
-            self._end(Outcome.ERROR, f"link failure: {exc}")
+            self.end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         except LogWriteFailed as exc:  # a full disk: stop rather than drive on unrecorded
-            self._end(Outcome.ERROR, f"the run log could not be written: {exc}")
+            self.end(Outcome.ERROR, f"the run log could not be written: {exc}")
             raise SessionError(str(exc)) from exc
         except Exception as exc:  # a user's controller or level failed
-            self._end(Outcome.ERROR, f"{type(exc).__name__} in the control loop: {exc}")
+            self.end(Outcome.ERROR, f"{type(exc).__name__} in the control loop: {exc}")
             raise SessionError(f"the control loop failed: {exc}") from exc
         for listener in self.listeners:
             listener(record)
@@ -280,7 +279,7 @@ class Session:
         pose = self.odometry.update(counts)
         now = self.clock.now() - self.started_at
         return Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
-                       self._command, self.goal)
+                       self.command, self.goal)
 
     def _decide(self, percept: Percept) -> tuple[TickResult, bool]:
         arrived = self._goal_ends_run and self.goal_level.arrived(percept)
@@ -293,7 +292,7 @@ class Session:
                               self.options.motor.speed_limit)
         self.robot.set_speed(*wheels)
         self.last_command_wall = time.monotonic()
-        self._command = decision.command
+        self.command = decision.command
         self._correct_pose()
         true_pose = self.truth.observe()
         now = percept.time
@@ -309,11 +308,11 @@ class Session:
             self._log_exploration(now)
         finished = next((lv for lv in self._finishers if lv.finished is not None), None)
         if arrived:
-            self._end(Outcome.GOAL_REACHED, "the goal was reached")
+            self.end(Outcome.GOAL_REACHED, "the goal was reached")
         elif finished is not None:
-            self._end(Outcome(finished.finish_outcome), finished.finished)
+            self.end(Outcome(finished.finish_outcome), finished.finished)
         elif self.max_time is not None and now >= self.max_time:
-            self._end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
+            self.end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
         return record
 
     def _correct_pose(self) -> None:
@@ -350,48 +349,29 @@ class Session:
     # -- whole runs -----------------------------------------------------------------
 
     def run(self, max_ticks: int | None = None) -> RunResult:
-        """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C).
+        """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C), on
+        this thread, serving commands between ticks (exmor.session.loop.RunLoop.run)."""
+        return self.loop.run(max_ticks)
 
-        A stop asked before the start ends the run without a tick (D,0,0 is still sent).
-        Ctrl-C (KeyboardInterrupt) at any moment, even while the start waits on the robot,
-        ends it as `interrupted`."""
-        try:
-            if self.state is State.IDLE:
-                if self._stop_request is not None:
-                    self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
-                    self._end(self._stop_outcome, self._stop_request)
-                    return self.result
-                try:
-                    self.start()
-                except SessionError:
-                    return self.result  # the link failed at once; the result says how
-                if self._stop_request is not None:  # asked while the start waited
-                    self.state = State.STOPPING
-            period = self.options.loop.period
-            next_tick = self.clock.now()
-            while self.state in (State.RUNNING, State.PAUSED):
-                if self.state is State.PAUSED:
-                    self.clock.sleep(0.05)
-                    continue
-                try:
-                    self._step(from_loop=True)
-                except SessionError:
-                    break
-                if max_ticks is not None and self.ticks >= max_ticks:
-                    self._end(Outcome.STOPPED, f"stopped after {max_ticks} ticks")
-                if period > 0:
-                    next_tick += period
-                    self.clock.sleep_until(next_tick)
-        except KeyboardInterrupt:
-            if not self.started_at:
-                self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
-            self._end(Outcome.INTERRUPTED, "Ctrl-C (SIGINT) stopped the run")
-        finally:
-            if self.state is State.STOPPING:
-                self._end(self._stop_outcome, self._stop_request or "stopped")
-            elif self.state is not State.FINISHED:
-                self._end(Outcome.STOPPED, "stopped")
-        return self.result
+    def send(self, command: C) -> C:
+        """Have `command` served between two ticks (at once when no loop runs)."""
+        self.loop.send(command)
+        return command
+
+    def tick_in_loop(self) -> TickRecord | None:
+        """One tick of the loop: none (None) when a pause or stop came in meanwhile."""
+        return self._step(from_loop=True)
+
+    def stop(self, reason: str = "stopped by the user") -> None:
+        """End the run and stop the motors now, from any thread: not queued behind the
+        tick in progress (that tick then sends nothing); the loop ends at its boundary."""
+        if self.state in (State.RUNNING, State.PAUSED):
+            self.request_stop(reason)  # no further tick starts after the current one
+        self.halt()  # also when idle or ended: a stop is never harmful
+
+    def mark_start(self) -> None:
+        """The run's clocks start now (a run that ends before its first tick)."""
+        self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
 
     def halt(self) -> bool:
         """D,0,0 at once (after the exchange in progress) if the link allows; never raises.
@@ -399,12 +379,12 @@ class Session:
 
         The window's stop button calls it beside `request_stop()`, so that the motors stop
         even before the loop reaches its next tick boundary."""
-        problem = self._send_stop()
+        problem = self.send_stop()
         if problem is not None:
             log.warning("could not stop the motors: %s", problem)
         return problem is None
 
-    def _send_stop(self) -> str | None:
+    def send_stop(self) -> str | None:
         """D,0,0; None when the robot confirmed it, else why not (not logged). A second
         Ctrl-C while the reply is awaited gives up waiting, as the user asked."""
         problem = None
@@ -418,10 +398,11 @@ class Session:
             problem = str(exc)
         except KeyboardInterrupt:
             problem = "Ctrl-C while waiting for the robot to confirm 'D,0,0' (it was sent)"
-        self._command = STOP
+        self.command = STOP
         return problem
 
-    def _end(self, outcome: Outcome, message: str) -> None:
+    def end(self, outcome: Outcome, message: str) -> None:
+        """The run ends: the motors stop, the result and the log are written (once)."""
         if self.state is State.FINISHED:
             return
         if self._watchdog is not None:
@@ -433,54 +414,10 @@ class Session:
         if self.runlog is not None:
             self.runlog.finish(self.result)
 
-    # -- the watchdog (its own thread) ------------------------------------------------
-
-    def watchdog_due(self, now: float, limit: float) -> bool:
-        """Whether the loop stalled: running, the wheels moving, and no command for `limit`
-        seconds of wall time. A clock without a wall-time pace (the twin as fast as
-        possible, or purely simulated) has no stall to fear: the twin does not move while
-        the loop is stuck."""
-        if getattr(self.clock, "rate", None) is None:
-            return False
-        moving = self._command.v != 0 or self._command.phi != 0
-        return self.state is State.RUNNING and moving and now - self.last_command_wall > limit
-
-    def watchdog_trip(self, stalled_for: float) -> None:
-        """Stop the motors now and end the run: the control loop stalled. One message,
-        true either way: whether the robot confirmed the stop or not."""
-        stalled = (f"the control loop sent no command for {stalled_for:g} s (a controller "
-                   "or level hung?)")
-        self.request_stop(f"the watchdog stopped the robot: {stalled}")
-        problem = self._send_stop()
-        if problem is None:
-            log.warning("watchdog: %s; the motors were stopped", stalled)
-        else:
-            self._stop_request = (f"the watchdog tried to stop the robot: {stalled}; but "
-                                  f"could not stop the motors: {problem}")
-            log.warning("watchdog: %s; could not stop the motors: %s", stalled, problem)
-
-    def save_log(self, path: str | Path) -> Path:
-        """Copy the run log so far (CSV and JSON sidecar) between two ticks; ValueError
-        when this run keeps no log, OSError when the copy cannot be written."""
-        if self.runlog is None:
-            raise ValueError("this run keeps no log")
-        with self._lock:
-            return self.runlog.save_copy(path)
-
-    def save_map(self, path) -> None:
-        """Write the map (.png, .pgm + .yaml, .npz) between two ticks; ValueError for other
-        names, OSError when the file cannot be written."""
-        from exmor.maps.export import save_map
-
-        if self.map_sink is None:
-            raise ValueError("this run builds no map")
-        with self._lock, self.map_sink.lock:  # the map is updated outside the session's lock
-            save_map(path, self.map_sink.grid_map, self.map_sink.path_xy)
-
     def close(self) -> None:
         """End the run if it still goes, then stop the motors and close the link."""
         if self.state is not State.FINISHED:
-            self._end(Outcome.STOPPED, "the session was closed")
+            self.end(Outcome.STOPPED, "the session was closed")
         self.writing_results = False  # a second Ctrl-C may cut the last wait for the robot
         try:
             self.link.close()

@@ -10,9 +10,15 @@ stalled loop sends afterwards is not sent: the run is already stopping.
 
 from __future__ import annotations
 
+import logging
 import threading
 import time
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
+
+if TYPE_CHECKING:
+    from exmor.session.session import Session
+
+log = logging.getLogger(__name__)
 
 
 class Watched(Protocol):
@@ -49,3 +55,40 @@ class Watchdog:
         self._closed.set()
         if self._thread is not threading.current_thread():
             self._thread.join(timeout=1.0)
+
+
+class SessionWatch:
+    """What the watchdog watches of a session, and how it stops one (from its thread)."""
+
+    def __init__(self, session: Session) -> None:
+        self.session = session
+
+    def watchdog_due(self, now: float, limit: float) -> bool:
+        """Whether the loop stalled: running, the wheels moving, and no command for `limit`
+        seconds of wall time. A clock without a wall-time pace (the twin as fast as
+        possible, or purely simulated) has no stall to fear: the twin does not move while
+        the loop is stuck."""
+        from exmor.session.session import State
+
+        session = self.session
+        if getattr(session.clock, "rate", None) is None:
+            return False
+        command = session.command
+        moving = command.v != 0 or command.phi != 0
+        return session.state is State.RUNNING and moving \
+            and now - session.last_command_wall > limit
+
+    def watchdog_trip(self, stalled_for: float) -> None:
+        """Stop the motors now and end the run: the control loop stalled. One message,
+        true either way: whether the robot confirmed the stop or not."""
+        session = self.session
+        stalled = (f"the control loop sent no command for {stalled_for:g} s (a controller "
+                   "or level hung?)")
+        session.request_stop(f"the watchdog stopped the robot: {stalled}")
+        problem = session.send_stop()
+        if problem is None:
+            log.warning("watchdog: %s; the motors were stopped", stalled)
+        else:
+            session.stop_request = (f"the watchdog tried to stop the robot: {stalled}; but "
+                                    f"could not stop the motors: {problem}")
+            log.warning("watchdog: %s; could not stop the motors: %s", stalled, problem)
