@@ -15,6 +15,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
+from exmor.session.loop_commands import SaveLog, SaveMap
 from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
 from exmor.language import declared_level, read_controller_text
@@ -159,7 +160,7 @@ class FileMenu:
         if not name:
             return
         try:
-            saved = session.save_log(name)
+            saved = self.window.host.runner.ask(SaveLog(Path(name)))  # between two ticks
         except (OSError, ValueError) as exc:
             QMessageBox.warning(self.window, "Save run log", f"Cannot write {name}: {exc}")
             return
@@ -177,7 +178,7 @@ class FileMenu:
         if not name:
             return
         try:
-            session.save_map(name)
+            self.window.host.runner.ask(SaveMap(Path(name)))
         except (OSError, ValueError) as exc:
             QMessageBox.warning(self.window, "Save map", f"Cannot write {name}: {exc}")
 

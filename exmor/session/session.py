@@ -1,9 +1,11 @@
 """A run: the link, the clock, the level stack and the log, driven tick by tick.
 
 The session owns its state machine (idle, running, paused, stopping, finished) and has no
-Qt in it: the command line drives it on the main thread, the window on a worker thread.
-Each tick reads the sensors and the encoders, updates odometry, lets the arbiter choose a
-command, and sends it. Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
+Qt in it. Each tick reads the sensors and the encoders, updates odometry, lets the arbiter
+choose a command, and sends it. The loop around the ticks (loop.py) is the same for the
+command line, on the main thread, and the window, on a worker thread; other threads send
+it commands (commands.py). Beside the tick: the twin's truth (truth.py), the end-of-run
+report (report.py), what a window draws (snapshots.py), the watchdog (watchdog.py). Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
 request, Ctrl-C, an exception in a user's controller, a lost link (where it still allows).
 """
 
@@ -11,28 +13,33 @@ from __future__ import annotations
 
 import dataclasses
 import logging
-import math
 import threading
 import time
 from pathlib import Path
 from collections.abc import Callable, Sequence
 from enum import Enum
-from typing import Any
+from typing import Any, TypeVar
 
+from exmor.behaviours.abilities import CorrectsPose, Finishes, Pictured, SteersGoal, every, first
 from exmor.behaviours.arbitration import Arbiter, TickResult
 from exmor.behaviours.command import STOP, MotionCommand, wheel_speeds
-from exmor.behaviours.levels import ForwardLevel, GoalLevel, Level
+from exmor.behaviours.levels import GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
-from exmor.behaviours.percept import Goal, Percept, Pose, goal_geometry
+from exmor.behaviours.percept import Goal, Percept
 from exmor.calibration import CalibrationProfile
 from exmor.khepera.errors import KheperaError, RobotReset
-from exmor.path import ThinnedPath
+from exmor.session.loop_commands import (Command, SaveLog, SaveMap, SetGoal, SetMaxTime,
+                                     SetOptions)
 from exmor.session.link import Link
+from exmor.session.loop import RunLoop
 from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
-from exmor.session.runlog import LogWriteFailed, RunLog, write_problem
+from exmor.session.report import end_of_run
+from exmor.session.runlog import LogWriteFailed, RunLog
+from exmor.session.snapshots import SnapshotBoard
 from exmor.session.stalls import StallRecorder
-from exmor.session.watchdog import Watchdog
+from exmor.session.truth import GroundTruth
+from exmor.session.watchdog import SessionWatch, Watchdog
 
 log = logging.getLogger(__name__)
 
@@ -50,9 +57,7 @@ class SessionError(RuntimeError):
 
 
 TickListener = Callable[[TickRecord], None]
-
-PATH_STEP_MM = 2.0
-"""The true path keeps a point each time the robot has moved this far (bounded memory)."""
+C = TypeVar("C", bound=Command)
 
 
 class Session:
@@ -83,58 +88,64 @@ class Session:
         self.controllers = controllers or {}
         self.map_sink = map_sink  # the map being built, when mapping is on
         self.map_settings = map_settings  # exmor.session.mapping.MapSettings
-        self.true_path = ThinnedPath(PATH_STEP_MM)  # twin only, start frame, bounded
-        self.goal_level = next((lv for lv in self.levels if isinstance(lv, GoalLevel)), None)
+        self.truth = GroundTruth(link.twin)  # twin only: the true pose, path and contacts
+        self.goal_level: GoalLevel | None = first(self.levels, GoalLevel)
         # A level that steers the goal level (exploration) makes its arrivals waypoints;
-        # a level with a `finished` message ends the run (exploration, wall following).
-        self._goal_ends_run = self.goal_level is not None and not any(
-            getattr(lv, "steers_goal", False) for lv in self.levels)
-        self._finishers = [lv for lv in self.levels if hasattr(lv, "finished")]
-        self.explore_level = next((lv for lv in self.levels if lv.name == "explore"), None)
+        # a level that finishes ends the run (exploration, wall following).
+        self._goal_ends_run = self.goal_level is not None and \
+            first(self.levels, SteersGoal) is None
+        self._finishers: list[Finishes] = every(self.levels, Finishes)
+        self._pose_fixers: list[CorrectsPose] = every(self.levels, CorrectsPose)
+        self.pictured: Pictured | None = first(self.levels, Pictured)  # the exploration
         self.odometry = Odometry(options.robot.wheel_base)
         self.state = State.IDLE
         self.listeners: list[TickListener] = []
         self.ticks = 0
         self.last: TickRecord | None = None
         self.result: RunResult | None = None
-        self._command: MotionCommand = STOP
+        self.command: MotionCommand = STOP  # the last command sent
         self._ambient: tuple[int, ...] = (0,) * 8
-        self._stop_request: str | None = None
-        self._stop_outcome = Outcome.STOPPED
+        self.stop_request: str | None = None
+        self.stop_outcome = Outcome.STOPPED
         self.writing_results = False  # the run has ended and its files are being written:
-        # a second signal must not cut them (exmor.session.run_command.SignalStop)
-        self._link_failed = False
+        # a second signal must not cut them (exmor.commands.run.SignalStop)
+        self.link_failed = False
         self.last_command_wall = time.monotonic()
         self._watchdog: Watchdog | None = None
         self._resets = getattr(self.robot, "resets", 0)
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
-        self._t0 = 0.0
-        self._wall0 = 0.0
-        self._start_true: tuple[float, float, float] | None = None
-        self._last_true: tuple[float, float] | None = None
-        self._path_length = 0.0
-        self._contacts = 0
-        self._twin_blocked = 0
-        self._was_blocked = False
+        self.started_at = 0.0  # the run clock's time at the start
+        self.started_wall = 0.0  # perf_counter at the start
         self._logged_picture: object = None  # the exploration picture last logged
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
+        self.loop = RunLoop(self)  # the one loop; it serves commands between ticks
+        self.board: SnapshotBoard | None = None  # what a window draws (loop.publish())
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
         """The twin's true start pose in the world (x, y mm, heading rad): the start frame's
-        origin, for drawing the arena under the map. Before the run starts it is where the
-        twin stands now (nothing has moved it); None on a real robot."""
-        if self._start_true is None and self.link.twin is not None:
-            return self.link.twin.pose
-        return self._start_true
+        origin, for drawing the arena under the map (GroundTruth.start_world_pose)."""
+        return self.truth.start_world_pose
+
+    @property
+    def true_path(self) -> Any:
+        """The twin's true path in the start frame (empty on a real robot)."""
+        return self.truth.path
+
+    @property
+    def explore_level(self) -> Any:
+        """The level that draws its progress (the exploration), or None."""
+        return self.pictured
+
+    # -- live edits: commands, served between two ticks from whichever thread -------
+
+    def set_goal(self, goal: Goal) -> None:
+        """The goal level (if any) takes `goal` over from the next tick."""
+        self.send(SetGoal(goal)).wait()
 
     def set_max_time(self, seconds: float | None) -> None:
-        """Change the time limit, also while the run goes (None: until stopped): every
-        tick checks the limit as it is then, so a limit already passed ends the run at the
-        next tick. The run log's settings record the limit that applied."""
-        self.max_time = seconds
-        if self.runlog is not None:
-            self.runlog.settings["max_time"] = seconds
+        """Change the time limit, also while the run goes (commands.SetMaxTime)."""
+        self.send(SetMaxTime(seconds)).wait()
 
     def note_program(self, level: str, text: str, source: str) -> None:
         """A level's program was swapped for `text` between two ticks (the window's Apply):
@@ -147,35 +158,16 @@ class Session:
             {"after": since, "level": level, "file": source, "text": text})
 
     def apply_options(self, options: Options) -> list[str]:
-        """Use new options between two ticks where that is safe: named values (the
-        programs are re-bound to them), goal tolerances, the forward speed and the motor
-        limits. The robot's geometry, the link, the loop, the sensors and the map stay as
-        the session was built. Returns the problems, e.g. a program that needs a name the
-        new values lack (that program keeps its old values)."""
-        problems: list[str] = []
-        slots: dict[int, Any] = {}  # one controller may serve two levels
-        for level in self.levels:
-            slot = getattr(getattr(level, "controller", None), "slot", None)
-            if slot is not None and hasattr(slot, "set_names"):
-                slots[id(slot)] = slot
-        escape = getattr(self.goal_level, "escape", None)
-        slot = getattr(getattr(escape, "follower", None), "slot", None)
-        if slot is not None and hasattr(slot, "set_names"):
-            slots[id(slot)] = slot
-        for slot in slots.values():
-            problems += [d.render() for d in slot.set_names(options.names)]
-        for level in self.levels:
-            if isinstance(level, GoalLevel):
-                level.distance_tolerance = options.goal.distance_tolerance
-                level.heading_tolerance = options.goal.heading_tolerance
-                if level.escape is not None:
-                    level.escape.enabled = options.goal.escape
-            elif isinstance(level, ForwardLevel):
-                level.speed = options.forward_speed_mm_s()
-        # the loop reads the motor limits from here every tick
-        self.options = self.options.replace(motor=options.motor, names=options.names,
-                                            goal=options.goal)
-        return problems
+        """Use new options where that is safe live; the problems (commands.SetOptions)."""
+        return self.send(SetOptions(options)).wait()
+
+    def save_log(self, path: str | Path) -> Path:
+        """Copy the run log so far between two ticks (commands.SaveLog)."""
+        return self.send(SaveLog(Path(path))).wait()
+
+    def save_map(self, path: str | Path) -> None:
+        """Write the map between two ticks (commands.SaveMap)."""
+        self.send(SaveMap(Path(path))).wait()
 
     @property
     def goal(self) -> Goal | None:
@@ -191,23 +183,18 @@ class Session:
             with self._lock:
                 self.robot.set_position(0, 0)
         except KheperaError as exc:  # no robot answers: the run ends before it began
-            self._link_failed = True
-            self._t0, self._wall0 = self.clock.now(), time.perf_counter()
+            self.link_failed = True
+            self.mark_start()
             self.state = State.RUNNING
-            self._end(Outcome.ERROR, f"link failure: {exc}")
+            self.end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         self.odometry.reset((0, 0))
-        self._t0 = self.clock.now()
-        self._wall0 = time.perf_counter()
+        self.mark_start()
         self.last_command_wall = time.monotonic()
         if hasattr(self.clock, "rate"):  # a purely simulated clock cannot stall a robot
-            self._watchdog = Watchdog(self, self.options.loop.watchdog)
-        twin = self.link.twin
-        if twin is not None:
-            self._start_true = twin.pose
-            self._last_true = twin.pose[:2]
-            self._twin_blocked = twin.collisions
-            self.stalls.start = self._start_true
+            self._watchdog = Watchdog(SessionWatch(self), self.options.loop.watchdog)
+        self.truth.begin()
+        self.stalls.start = self.truth.start
         self.state = State.RUNNING
 
     def pause(self) -> None:
@@ -225,14 +212,14 @@ class Session:
                      outcome: Outcome = Outcome.STOPPED) -> None:
         """End the run at the next tick boundary (safe from any thread); asked before the
         run starts, the run ends without a tick. `outcome` is INTERRUPTED for a signal."""
-        self._stop_request = reason
-        self._stop_outcome = outcome
+        self.stop_request = reason
+        self.stop_outcome = outcome
         if self.state in (State.RUNNING, State.PAUSED):
             self.state = State.STOPPING
 
     @property
     def elapsed(self) -> float:
-        return self.clock.now() - self._t0 if self.state is not State.IDLE else 0.0
+        return self.clock.now() - self.started_at if self.state is not State.IDLE else 0.0
 
     # -- one tick -------------------------------------------------------------------
 
@@ -265,14 +252,14 @@ class Session:
                     return None  # stopped or paused meanwhile: their D,0,0 stands
                 record = self._act(percept, decision, arrived)
         except KheperaError as exc:
-            self._link_failed = True
-            self._end(Outcome.ERROR, f"link failure: {exc}")
+            self.link_failed = True
+            self.end(Outcome.ERROR, f"link failure: {exc}")
             raise SessionError(str(exc)) from exc
         except LogWriteFailed as exc:  # a full disk: stop rather than drive on unrecorded
-            self._end(Outcome.ERROR, f"the run log could not be written: {exc}")
+            self.end(Outcome.ERROR, f"the run log could not be written: {exc}")
             raise SessionError(str(exc)) from exc
         except Exception as exc:  # a user's controller or level failed
-            self._end(Outcome.ERROR, f"{type(exc).__name__} in the control loop: {exc}")
+            self.end(Outcome.ERROR, f"{type(exc).__name__} in the control loop: {exc}")
             raise SessionError(f"the control loop failed: {exc}") from exc
         for listener in self.listeners:
             listener(record)
@@ -290,9 +277,9 @@ class Session:
             self._resets = resets
             raise RobotReset()
         pose = self.odometry.update(counts)
-        now = self.clock.now() - self._t0
+        now = self.clock.now() - self.started_at
         return Percept(now, raw, self._ambient, self.profile.distances(raw), pose,
-                       self._command, self.goal)
+                       self.command, self.goal)
 
     def _decide(self, percept: Percept) -> tuple[TickResult, bool]:
         arrived = self._goal_ends_run and self.goal_level.arrived(percept)
@@ -305,9 +292,9 @@ class Session:
                               self.options.motor.speed_limit)
         self.robot.set_speed(*wheels)
         self.last_command_wall = time.monotonic()
-        self._command = decision.command
+        self.command = decision.command
         self._correct_pose()
-        true_pose = self._observe_twin()
+        true_pose = self.truth.observe()
         now = percept.time
         record = TickRecord(self.ticks, now, percept.raw, percept.distances, self._ambient,
                             percept.pose, true_pose, decision.command, wheels, decision.level,
@@ -321,21 +308,20 @@ class Session:
             self._log_exploration(now)
         finished = next((lv for lv in self._finishers if lv.finished is not None), None)
         if arrived:
-            self._end(Outcome.GOAL_REACHED, "the goal was reached")
+            self.end(Outcome.GOAL_REACHED, "the goal was reached")
         elif finished is not None:
-            self._end(Outcome(finished.finish_outcome), finished.finished)
+            self.end(Outcome(finished.finish_outcome), finished.finished)
         elif self.max_time is not None and now >= self.max_time:
-            self._end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
+            self.end(Outcome.TIME_LIMIT, f"the time limit of {self.max_time:g} s was reached")
         return record
 
     def _correct_pose(self) -> None:
         """The exploration found its odometry ran on while the robot pushed: back to where
         it was (docs/explore.md, *Pushing, the odometry is taken back*)."""
-        level = self.explore_level
-        fix = None if level is None else level.pose_correction
-        if fix is not None:
-            self.odometry.correct(fix)
-            level.pose_correction = None
+        for level in self._pose_fixers:
+            if level.pose_correction is not None:
+                self.odometry.correct(level.pose_correction)
+                level.pose_correction = None
 
     def _watch_stalls(self, record: TickRecord) -> TickRecord:
         """Feed the stall detector; while a stall lasts the record says so in words."""
@@ -352,7 +338,7 @@ class Session:
 
     def _log_exploration(self, now: float) -> None:
         """The exploration's picture into the sector log, when it changed this tick."""
-        level = self.explore_level
+        level = self.pictured
         if level is None:
             return
         key = level.picture_key()
@@ -360,69 +346,32 @@ class Session:
             self._logged_picture = key
             self.runlog.write_exploration(now, level.picture())
 
-    def _observe_twin(self) -> Pose | None:
-        """The twin's true pose in the start frame; also counts path length and contacts."""
-        twin = self.link.twin
-        if twin is None or self._start_true is None:
-            return None
-        x, y, heading = twin.pose
-        lx, ly = self._last_true
-        self._path_length += math.hypot(x - lx, y - ly)
-        self._last_true = (x, y)
-        blocked = twin.collisions
-        if blocked > self._twin_blocked and not self._was_blocked:
-            self._contacts += 1
-        self._was_blocked = blocked > self._twin_blocked
-        self._twin_blocked = blocked
-        pose = to_start_frame((x, y, heading), self._start_true)
-        self.true_path.add(pose.x, pose.y)
-        return pose
-
     # -- whole runs -----------------------------------------------------------------
 
     def run(self, max_ticks: int | None = None) -> RunResult:
-        """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C).
+        """Tick until the run ends (goal, time limit, stop request, failure, Ctrl-C), on
+        this thread, serving commands between ticks (exmor.session.loop.RunLoop.run)."""
+        return self.loop.run(max_ticks)
 
-        A stop asked before the start ends the run without a tick (D,0,0 is still sent).
-        Ctrl-C (KeyboardInterrupt) at any moment, even while the start waits on the robot,
-        ends it as `interrupted`."""
-        try:
-            if self.state is State.IDLE:
-                if self._stop_request is not None:
-                    self._t0, self._wall0 = self.clock.now(), time.perf_counter()
-                    self._end(self._stop_outcome, self._stop_request)
-                    return self.result
-                try:
-                    self.start()
-                except SessionError:
-                    return self.result  # the link failed at once; the result says how
-                if self._stop_request is not None:  # asked while the start waited
-                    self.state = State.STOPPING
-            period = self.options.loop.period
-            next_tick = self.clock.now()
-            while self.state in (State.RUNNING, State.PAUSED):
-                if self.state is State.PAUSED:
-                    self.clock.sleep(0.05)
-                    continue
-                try:
-                    self._step(from_loop=True)
-                except SessionError:
-                    break
-                if max_ticks is not None and self.ticks >= max_ticks:
-                    self._end(Outcome.STOPPED, f"stopped after {max_ticks} ticks")
-                if period > 0:
-                    next_tick += period
-                    self.clock.sleep_until(next_tick)
-        except KeyboardInterrupt:
-            if not self._t0:
-                self._t0, self._wall0 = self.clock.now(), time.perf_counter()
-            self._end(Outcome.INTERRUPTED, "Ctrl-C (SIGINT) stopped the run")
-        finally:
-            if self.state is State.STOPPING:
-                self._end(self._stop_outcome, self._stop_request or "stopped")
-            elif self.state is not State.FINISHED:
-                self._end(Outcome.STOPPED, "stopped")
-        return self.result
+    def send(self, command: C) -> C:
+        """Have `command` served between two ticks (at once when no loop runs)."""
+        self.loop.send(command)
+        return command
+
+    def tick_in_loop(self) -> TickRecord | None:
+        """One tick of the loop: none (None) when a pause or stop came in meanwhile."""
+        return self._step(from_loop=True)
+
+    def stop(self, reason: str = "stopped by the user") -> None:
+        """End the run and stop the motors now, from any thread: not queued behind the
+        tick in progress (that tick then sends nothing); the loop ends at its boundary."""
+        if self.state in (State.RUNNING, State.PAUSED):
+            self.request_stop(reason)  # no further tick starts after the current one
+        self.halt()  # also when idle or ended: a stop is never harmful
+
+    def mark_start(self) -> None:
+        """The run's clocks start now (a run that ends before its first tick)."""
+        self.started_at, self.started_wall = self.clock.now(), time.perf_counter()
 
     def halt(self) -> bool:
         """D,0,0 at once (after the exchange in progress) if the link allows; never raises.
@@ -430,12 +379,12 @@ class Session:
 
         The window's stop button calls it beside `request_stop()`, so that the motors stop
         even before the loop reaches its next tick boundary."""
-        problem = self._send_stop()
+        problem = self.send_stop()
         if problem is not None:
             log.warning("could not stop the motors: %s", problem)
         return problem is None
 
-    def _send_stop(self) -> str | None:
+    def send_stop(self) -> str | None:
         """D,0,0; None when the robot confirmed it, else why not (not logged). A second
         Ctrl-C while the reply is awaited gives up waiting, as the user asked."""
         problem = None
@@ -449,10 +398,11 @@ class Session:
             problem = str(exc)
         except KeyboardInterrupt:
             problem = "Ctrl-C while waiting for the robot to confirm 'D,0,0' (it was sent)"
-        self._command = STOP
+        self.command = STOP
         return problem
 
-    def _end(self, outcome: Outcome, message: str) -> None:
+    def end(self, outcome: Outcome, message: str) -> None:
+        """The run ends: the motors stop, the result and the log are written (once)."""
         if self.state is State.FINISHED:
             return
         if self._watchdog is not None:
@@ -460,151 +410,14 @@ class Session:
         self.halt()
         self.writing_results = True
         self.state = State.FINISHED
-        self.result = self._result(outcome, message)
-        now = self.last.time if self.last is not None else 0.0
-        self.result.extra["stalls"] = self.stalls.finish(now)
-        link_counts = getattr(self.robot, "link_counts", None)  # the driver's tallies
-        if link_counts is not None:
-            self.result.extra["link"] = link_counts()
-        escape = getattr(self.goal_level, "escape", None)
-        if escape is not None:
-            escape.end(now, None, "the run ended")
-            self.result.extra["escapes"] = [e.to_json() for e in escape.episodes]
-        if self.map_sink is not None:
-            self._finish_map()
-        self._finish_levels()
+        self.result = end_of_run(self, outcome, message)
         if self.runlog is not None:
             self.runlog.finish(self.result)
-
-    # -- the watchdog (its own thread) ------------------------------------------------
-
-    def watchdog_due(self, now: float, limit: float) -> bool:
-        """Whether the loop stalled: running, the wheels moving, and no command for `limit`
-        seconds of wall time. A clock without a wall-time pace (the twin as fast as
-        possible, or purely simulated) has no stall to fear: the twin does not move while
-        the loop is stuck."""
-        if getattr(self.clock, "rate", None) is None:
-            return False
-        moving = self._command.v != 0 or self._command.phi != 0
-        return self.state is State.RUNNING and moving and now - self.last_command_wall > limit
-
-    def watchdog_trip(self, stalled_for: float) -> None:
-        """Stop the motors now and end the run: the control loop stalled. One message,
-        true either way: whether the robot confirmed the stop or not."""
-        stalled = (f"the control loop sent no command for {stalled_for:g} s (a controller "
-                   "or level hung?)")
-        self.request_stop(f"the watchdog stopped the robot: {stalled}")
-        problem = self._send_stop()
-        if problem is None:
-            log.warning("watchdog: %s; the motors were stopped", stalled)
-        else:
-            self._stop_request = (f"the watchdog tried to stop the robot: {stalled}; but "
-                                  f"could not stop the motors: {problem}")
-            log.warning("watchdog: %s; could not stop the motors: %s", stalled, problem)
-
-    def _finish_levels(self) -> None:
-        """The reports of the levels that make one (the exploration's, with its coverage
-        of the reachable free area and the map's scores on the twin)."""
-        for level in self._finishers:
-            key = getattr(level, "report_key", None)
-            if key is None or not hasattr(level, "report"):
-                continue
-            try:
-                report = level.report()
-                if level is self.explore_level:
-                    report.update(self._exploration_extras())
-            except Exception:  # a report must never lose the run's result
-                log.exception("the %s level's report failed", level.name)
-                continue
-            self.result.extra[key] = report
-
-    def _exploration_extras(self) -> dict:
-        from exmor.session.mapping import exploration_coverage
-
-        extras: dict = {"coverage": None, "obstacles": None, "map_scores": None}
-        if self.explore_level.finish_time is None:  # ended from outside: time limit, stop
-            extras["time"] = round(self.result.sim_time, 2)
-        map_report = self.result.extra.get("map")
-        if map_report:
-            extras["map_scores"] = map_report.get("scores")
-        if self.map_sink is not None and self.link.world is not None \
-                and self._start_true is not None:
-            extras.update(exploration_coverage(self.map_sink, self.link.world,
-                                               self._start_true))
-        return extras
-
-    def save_log(self, path: str | Path) -> Path:
-        """Copy the run log so far (CSV and JSON sidecar) between two ticks; ValueError
-        when this run keeps no log, OSError when the copy cannot be written."""
-        if self.runlog is None:
-            raise ValueError("this run keeps no log")
-        with self._lock:
-            return self.runlog.save_copy(path)
-
-    def save_map(self, path) -> None:
-        """Write the map (.png, .pgm + .yaml, .npz) between two ticks; ValueError for other
-        names, OSError when the file cannot be written."""
-        from exmor.maps.export import save_map
-
-        if self.map_sink is None:
-            raise ValueError("this run builds no map")
-        with self._lock, self.map_sink.lock:  # the map is updated outside the session's lock
-            save_map(path, self.map_sink.grid_map, self.map_sink.path_xy)
-
-    def _finish_map(self) -> None:
-        """Score the map against the twin's truth, and save it when asked."""
-        from exmor.maps.export import save_map
-        from exmor.session.mapping import map_report
-
-        out = self.map_settings.out
-        try:
-            self.result.extra["map"] = map_report(
-                self.map_settings, self.map_sink, world=self.link.world,
-                start_world_pose=self._start_true, true_path=self.true_path)
-            if out is not None:
-                save_map(out, self.map_sink.grid_map, self.map_sink.path_xy)
-                self.result.extra["map"]["file"] = str(out)
-        except OSError as exc:
-            failure = f"{exc.filename or out}: the map could not be saved: {write_problem(exc)}"
-            log.warning("%s", failure)
-            self.result.extra.setdefault("map", {})["error"] = failure
-            self.result.extra.setdefault("write_failures", []).append(failure)
-        except ValueError as exc:
-            log.warning("the map could not be scored or saved: %s", exc)
-            self.result.extra.setdefault("map", {})["error"] = str(exc)
-
-    def _result(self, outcome: Outcome, message: str) -> RunResult:
-        true_pose = self.last.true_pose if self.last is not None else None
-        pose = self.odometry.pose
-        goal_error = None
-        if self.goal is not None and true_pose is not None:
-            geometry = goal_geometry(true_pose, self.goal)
-            heading_error = None
-            if self.goal.heading is not None:
-                heading_error = round(_wrap_deg(math.degrees(true_pose.heading)
-                                                - self.goal.heading), 2)
-            goal_error = {"distance": round(geometry.rho, 2), "heading": heading_error}
-        twin = self.link.twin is not None
-        return RunResult(
-            outcome=outcome,
-            sim_time=self.clock.now() - self._t0,
-            wall_time=time.perf_counter() - self._wall0,
-            ticks=self.ticks,
-            pose=pose,
-            true_pose=true_pose,
-            path_length=self._path_length if twin else None,
-            collisions=self._contacts if twin else None,
-            goal=self.goal,
-            goal_error=goal_error,
-            controllers=self.controllers,
-            message=message,
-            link_failed=self._link_failed,
-        )
 
     def close(self) -> None:
         """End the run if it still goes, then stop the motors and close the link."""
         if self.state is not State.FINISHED:
-            self._end(Outcome.STOPPED, "the session was closed")
+            self.end(Outcome.STOPPED, "the session was closed")
         self.writing_results = False  # a second Ctrl-C may cut the last wait for the robot
         try:
             self.link.close()
@@ -618,17 +431,3 @@ class Session:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-
-
-def _wrap_deg(angle: float) -> float:
-    return -((-angle + 180.0) % 360.0 - 180.0)
-
-
-def to_start_frame(world_pose: tuple[float, float, float],
-                   start: tuple[float, float, float]) -> Pose:
-    """A world pose (x, y, heading rad) seen from the start pose: x ahead, y left."""
-    x0, y0, h0 = start
-    dx, dy = world_pose[0] - x0, world_pose[1] - y0
-    c, s = math.cos(h0), math.sin(h0)
-    heading = math.remainder(world_pose[2] - h0, 2 * math.pi)
-    return Pose(c * dx + s * dy, -s * dx + c * dy, heading)
