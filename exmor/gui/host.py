@@ -385,6 +385,8 @@ class SessionHost(QObject):
         self.choices.applied.pop(level, None)
         self._remember_file(level, path)
         controller = self.controller(level)
+        if controller is not None and not RULES.runs(controller):
+            controller = None  # another language runs there: the rule file waits for a reset
         if controller is not None and text is not None and effective is not None:
             self._ask(ApplyRules(controller, text, str(effective)))
         elif self.state() in (None, State.IDLE, State.FINISHED):

@@ -9,6 +9,7 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QTextCursor
 
 from exmor.rules import load_rules
+from exmor.session.session import State
 from tests.conftest import ROOT
 from tests.gui.conftest import RULES, WAIT_MS, run_until
 
@@ -172,6 +173,27 @@ def test_a_fuzzy_controller_runs_and_its_text_is_checked_and_applied(qtbot, wind
     editor.edit.setPlainText(fcl.read_text())
     assert not any(d.is_error for d in editor.check())
     assert host.apply_rules("avoid", fcl.read_text(), str(fcl)) == []
+
+
+def test_a_rule_file_chosen_while_a_fuzzy_controller_runs_takes_over_at_the_reset(
+        qtbot, window, host):
+    # it used to be handed to the running fuzzy controller, fail to compile there as FCL,
+    # and be dropped without a word
+    fcl = ROOT / "examples" / "fuzzy" / "avoid.fcl"
+    assert host.set_rules_file("avoid", fcl) == []
+    run_until(qtbot, host, 3)
+    messages = []
+    host.message.connect(messages.append)
+    rules = ROOT / "examples" / "rules" / "avoid.rules"
+    assert host.set_rules_file("avoid", rules) == []
+    assert messages == ["the new controller takes over at the next reset"]
+    assert type(host.controller("avoid")).__name__ == "FuzzyController"
+    host.stop()
+    qtbot.waitUntil(lambda: host.state() is State.FINISHED, timeout=WAIT_MS)
+    host.reset()
+    controller = host.controller("avoid")
+    assert type(controller).__name__ == "DecisionTreeController"
+    assert controller.name == rules.name
 
 
 def test_the_highlighter_colours_the_parts_of_a_rule(qtbot, window):
