@@ -3,7 +3,9 @@
 The paper's architecture is Brooks' subsumption with obstacle avoidance as the reflex
 beneath everything: when the avoid level speaks it overrides every level above it (safety
 first); otherwise the highest level that proposes acts, because each upper level uses the
-ones below it (the goal level wants to go somewhere; forward is its fallback). Every level
+ones below it (the goal level wants to go somewhere; forward is its fallback). The one
+exception is the goal level's last approach (behaviours.last_approach): a few centimetres
+from a goal whose way is clear, a wall beyond the goal does not stop it. Every level
 runs every tick with the same percept, passive ones too, so the map sees every reading.
 """
 
@@ -70,13 +72,17 @@ class Arbiter:
         return TickResult(chosen.command, acting.name, chosen.fired, chosen.visited, proposals)
 
     def _acting_level(self, proposals: dict[str, Proposal | None]) -> Level | None:
-        if self._levels and self._levels[0].name == AVOID \
-                and proposals[AVOID] is not None and not self._levels[0].passive:
-            return self._levels[0]
+        upper = None
         for level in reversed(self._levels):
             if not level.passive and proposals[level.name] is not None:
-                return level
-        return None
+                upper = level
+                break
+        if self._levels and self._levels[0].name == AVOID \
+                and proposals[AVOID] is not None and not self._levels[0].passive:
+            over = upper is not None and upper is not self._levels[0] \
+                and proposals[upper.name].over_avoid  # type: ignore[union-attr]
+            return upper if over else self._levels[0]
+        return upper
 
     def __repr__(self) -> str:
         return f"<Arbiter {' > '.join(reversed(self.names)) or '(no levels)'}>"

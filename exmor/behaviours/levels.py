@@ -17,6 +17,7 @@ from typing import Protocol, runtime_checkable
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import ControlOutput, Controller
 from exmor.behaviours.escape import OutlineEscape
+from exmor.behaviours.last_approach import passes_avoid
 from exmor.behaviours.percept import Goal, Percept, goal_geometry
 
 LEVEL_ORDER: tuple[str, ...] = ("avoid", "forward", "map", "goal", "explore")
@@ -33,6 +34,7 @@ class Proposal:
     command: MotionCommand
     fired: str | None = None
     visited: tuple[str, ...] = ()
+    over_avoid: bool = False  # the goal level's last approach (behaviours.last_approach)
 
     @staticmethod
     def of(output: ControlOutput | None) -> Proposal | None:
@@ -169,4 +171,10 @@ class GoalLevel:
             escaping = self.escape.propose(percept, geometry.rho, geometry.alpha)
             if escaping is not None:
                 return Proposal.of(escaping)
-        return Proposal.of(self.controller.decide(percept.inputs()))
+        proposal = Proposal.of(self.controller.decide(percept.inputs()))
+        if proposal is not None and self.escape is not None and self.escape.enabled:
+            geometry = percept.geometry
+            assert geometry is not None
+            if passes_avoid(percept.distances, geometry.rho, geometry.alpha):
+                proposal = dataclasses.replace(proposal, over_avoid=True)
+        return proposal

@@ -185,16 +185,15 @@ def odometry_error(session) -> float:
     return math.hypot(belief.x - true.x, belief.y - true.y)
 
 
-def test_pushing_at_a_vertex_beside_the_robot_takes_the_odometry_back():
-    # room 9141 with noise: the follower pushes at a vertex no cone sees while the odometry
-    # runs 880 mm straight on; it used to stay that far off (coverage 0.76)
+def test_a_vertex_beside_the_robot_costs_neither_the_odometry_nor_the_map():
+    # room 9141 with noise: the follower met a vertex no cone sees; when the twin's body
+    # stopped dead there it pushed while the odometry ran 880 mm straight on (coverage
+    # 0.76; then the pushing watch took the odometry back). Now the body scrapes round it.
     result, session = explore("vertex_beside_the_robot", ideal=False, seed=9141)
     report = result.extra["exploration"]
     assert result.outcome is Outcome.EXPLORED, result.message
-    pushed = [r for r in report["recoveries"] if "straight on" in r["why"]]
-    assert pushed and pushed[0]["odometry_back_mm"] > 500
     assert report["coverage"] >= 0.9, report
-    assert odometry_error(session) < 300
+    assert odometry_error(session) < 100
 
 
 def test_the_goal_and_avoid_levels_taking_turns_at_a_black_corner_is_noticed_within_seconds():

@@ -1,5 +1,7 @@
 """Stalls end to end on the twin: recorded in the result and the run log, and the goal
-level's escape (issue 13: the robot pushing the triangle's vertex for a whole minute)."""
+level's escape (issue 13: the robot pushing the triangle's vertex for a whole minute; since
+the twin's body slides along what it touches it scrapes round the vertex after a while, but
+the goal and avoid rules still take turns there first)."""
 
 from __future__ import annotations
 
@@ -23,6 +25,8 @@ WORLDS = ROOT / "examples" / "worlds"
 SEVERAL = WORLDS / "several_obstacles.toml"
 VERTEX_GOAL = Goal(330.0, -420.0)  # behind the triangle, as the issue reports it
 SMOOTH = ROOT / "examples" / "rules" / "goal_smooth.rules"
+LABYRINTH = WORLDS / "labyrinth.toml"
+WALLED_GOAL = Goal(114.6, -305.5)  # behind the labyrinth's first wall, 57 mm from another
 
 
 def options(escape: bool) -> Options:
@@ -44,11 +48,10 @@ def run(goal: Goal, *, escape: bool, world: Path = SEVERAL, seed: int = 0,
 def test_without_the_escape_the_vertex_dither_is_recorded_in_the_result_and_the_log(tmp_path):
     log = tmp_path / "run.csv"
     result = run(VERTEX_GOAL, escape=False, log=log)
-    assert result.outcome.value == "time_limit" and result.collisions > 50
     stalls = result.to_json()["stalls"]
     assert len(stalls) == 1
     stall = stalls[0]
-    assert stall["kind"] == "dither" and stall["start"] < 5 and stall["duration"] > 50
+    assert stall["kind"] == "dither" and stall["start"] < 5 and stall["duration"] > 10
     assert stall["where"] == "the triangle (obstacle[2])"
     assert {(x["level"], x["rule"]) for x in stall["levels"]} == {("avoid", "2"), ("goal", "2")}
     assert stall["text"].startswith("stuck at the triangle (obstacle[2]) for ")
@@ -64,7 +67,9 @@ def test_without_the_escape_the_vertex_dither_is_recorded_in_the_result_and_the_
     assert not rows[0]["stall"]
     # and a replay reads it back
     replay = Recording.load(log)
-    assert replay.records[-1].stall == rows[-1]["stall"]
+    first = rows.index(stuck[0])
+    assert replay.records[first].stall == stuck[0]["stall"]
+    assert replay.records[0].stall is None
 
 
 def test_with_the_escape_the_vertex_goal_is_reached_without_contact():
@@ -74,6 +79,15 @@ def test_with_the_escape_the_vertex_goal_is_reached_without_contact():
     escapes = result.extra["escapes"]
     assert escapes and escapes[0]["outcome"] == "left the outline"
     assert escapes[0]["rho_end"] < escapes[0]["rho_start"]
+
+
+def test_a_goal_57_mm_from_a_wall_is_reached_by_the_last_approach():
+    """Behind the labyrinth's first wall and beside another: the escape brings the robot
+    round, the last approach past the avoid rules, which see the wall beyond the goal."""
+    result = run(WALLED_GOAL, escape=True, world=LABYRINTH, rules=default_rules("goal.rules"),
+                 max_time=120.0)
+    assert result.outcome.value == "goal_reached", result.message
+    assert result.collisions == 0
 
 
 def test_the_escape_stays_off_while_exploring():
@@ -86,7 +100,7 @@ def test_the_escape_stays_off_while_exploring():
 
 
 def test_switching_the_escape_off_live_takes_effect_at_once():
-    session = build_session(Experiment(level="goal", world=SEVERAL, goal=VERTEX_GOAL,
+    session = build_session(Experiment(level="goal", world=LABYRINTH, goal=WALLED_GOAL,
                                        max_time=60.0))
     try:
         assert session.goal_level.escape.enabled
@@ -119,8 +133,7 @@ def test_exmor_run_no_escape_reports_the_stall_in_words():
     out, err = io.StringIO(), io.StringIO()
     assert run_command(args, out, err) == 0
     text = out.getvalue()
-    assert "time_limit" in text
-    assert "stall at 2.2 s: stuck at the triangle (obstacle[2]) for 58 s: goal rule 2 and " \
+    assert "stall at 2.2 s: stuck at the triangle (obstacle[2]) for 12 s: goal rule 2 and " \
            "avoid rule 2 alternate" in text
 
 

@@ -42,6 +42,9 @@ _REFINE_SAMPLES = 32
 CONTACT_TOLERANCE_MM = 0.01
 """A blocked body stops within this distance of the contact point."""
 
+_NORMAL_STEP_MM = 0.05
+"""Half the step over which the clearance's slope gives a contact's surface normal."""
+
 _BOUNDARY_TOLERANCE_TICKS = 1e-9
 _NOISE_BATCH_TICKS = 256
 
@@ -324,12 +327,13 @@ class DifferentialDrive:
         direction = self._heading + half
         return self._x + chord * np.cos(direction), self._y + chord * np.sin(direction)
 
-    def _move_checked(self, distance: float, turn: float, path: float) -> None:
-        """Move along the arc in checked pieces; on contact stop where it is still free.
+    def _free_fraction(self, points, path: float) -> tuple[float, float | None]:
+        """How far along a move (as a fraction) the body stays free, and its clearance there.
 
-        The first call tries the ends of all pieces and 32 points inside the first one
-        (where a body already touching a wall meets it); each further call narrows the
-        blocked interval 32-fold, until it is below CONTACT_TOLERANCE_MM.
+        `points(fractions)` gives the centre's positions along the move. The first try
+        looks at the ends of all pieces and 32 points inside the first one (where a body
+        already touching a wall meets it); each further try narrows the blocked interval
+        32-fold, until it is below CONTACT_TOLERANCE_MM.
         """
         radius = self.body.radius
         pieces = max(1, math.ceil(path / MAX_SUBSTEP_MM))
@@ -337,27 +341,75 @@ class DifferentialDrive:
         fractions = np.concatenate([steps / pieces, np.arange(2, pieces + 1) / pieces])
         lo, free_clearance = 0.0, None
         while True:
-            xs, ys = self._arc_points(distance, turn, fractions)
+            xs, ys = points(fractions)
             clear = self._clearance(xs, ys, path)
             blocked = clear < radius
             if not blocked.any():
-                lo, free_clearance = float(fractions[-1]), float(clear[-1])
-                break
+                return float(fractions[-1]), float(clear[-1])
             first = int(np.argmax(blocked))
             if first > 0:
                 lo, free_clearance = float(fractions[first - 1]), float(clear[first - 1])
             hi = float(fractions[first])
             if (hi - lo) * path <= CONTACT_TOLERANCE_MM:
-                break
+                return lo, free_clearance
             fractions = lo + (hi - lo) * steps
+
+    def _move_checked(self, distance: float, turn: float, path: float) -> None:
+        """Move along the arc in checked pieces; on contact, slide along the surface.
+
+        The body is round and smooth: what is left of the move after the contact keeps its
+        part along the surface (the wheels slip sideways) and loses the part into it. Head
+        on, nothing is left and the body stops; at a shallow angle, or against a vertex it
+        meets off centre, it scrapes along or round it as a real Khepera does.
+        """
+        lo, free_clearance = self._free_fraction(
+            lambda f: self._arc_points(distance, turn, f), path)
         contact = lo < 1.0
         if lo > 0.0:
             xs, ys = self._arc_points(distance, turn, np.array([lo]))
             self._x, self._y = float(xs[0]), float(ys[0])
+        if contact:
+            free_clearance = self._slide((1.0 - lo) * distance, self._heading + turn * (1.0 + lo) / 2.0,
+                                         free_clearance)
         self._heading += turn  # the body is round: turning on the spot is always free
         # Without a fresh clearance, 0 is a safe margin: the next move gets checked.
-        self._margin = 0.0 if free_clearance is None else free_clearance - radius
+        self._margin = 0.0 if free_clearance is None else free_clearance - self.body.radius
         self.in_contact = contact
         if contact and self._last_blocked_tick != self._tick:
             self._last_blocked_tick = self._tick
             self.collisions += 1
+
+    def _slide(self, left: float, direction: float, free_clearance: float | None
+               ) -> float | None:
+        """Move the part of a blocked move of `left` mm along `direction` that runs along
+        the surface in contact; return the clearance where the body then is."""
+        normal = self._surface_normal()
+        if normal is None:
+            return free_clearance
+        dx, dy = left * math.cos(direction), left * math.sin(direction)
+        into = dx * normal[0] + dy * normal[1]
+        if into >= 0.0:
+            return free_clearance
+        tx, ty = dx - into * normal[0], dy - into * normal[1]
+        length = math.hypot(tx, ty)
+        if length <= CONTACT_TOLERANCE_MM:
+            return free_clearance
+        x0, y0 = self._x, self._y
+        lo, clearance = self._free_fraction(lambda f: (x0 + tx * f, y0 + ty * f), length)
+        if lo <= 0.0:
+            return free_clearance
+        self._x, self._y = x0 + tx * lo, y0 + ty * lo
+        return clearance
+
+    def _surface_normal(self) -> tuple[float, float] | None:
+        """Unit vector from the surface the body touches towards its centre (the gradient
+        of the centre's clearance), or None where the clearance has no clear slope."""
+        e = _NORMAL_STEP_MM
+        xs = np.array([self._x + e, self._x - e, self._x, self._x])
+        ys = np.array([self._y, self._y, self._y + e, self._y - e])
+        d = self._view.around(self._x, self._y).outline_distance(xs, ys)
+        gx, gy = float(d[0] - d[1]), float(d[2] - d[3])
+        norm = math.hypot(gx, gy)
+        if norm < 1e-3 * e:
+            return None
+        return gx / norm, gy / norm
