@@ -15,7 +15,8 @@ import argparse
 import timeit
 from pathlib import Path
 
-from exmor.rules import DEFAULT_NAMES, compile_rules, format_program
+from exmor.language import DEFAULT_NAMES
+from exmor.rules import compile_rules, format_program
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURE_8A = (ROOT / "examples" / "rules" / "fig8a_move_while_turning.rules").read_text()

@@ -12,13 +12,13 @@ import pytest
 
 from exmor.behaviours.percept import Goal
 from exmor.body import KHEPERA_I
-from exmor.session.compare_command import DEFAULT_GOALS, compare_command
+from exmor.commands.compare import DEFAULT_GOALS, compare_command
 from exmor.session.experiment import (Experiment, GoalRefused, build_session, goal_problem,
                                       twin_goal_problem)
 from exmor.session.link import builtin_world
 from exmor.session.mapping import start_frame_to_world
 from exmor.session.records import Outcome
-from exmor.session.run_command import EXIT_BAD_INPUT, run_command
+from exmor.commands.run import EXIT_BAD_INPUT, run_command
 from tests.conftest import ROOT, WORLDS, twin_on_pty
 
 RULES = ROOT / "examples" / "rules"
@@ -86,7 +86,7 @@ def test_a_goal_outside_the_arena_is_refused_with_where_it_would_be():
 
 
 def test_a_goal_on_an_obstacle_or_against_a_wall_is_refused_naming_it():
-    from exmor.khepera.twin.world import load_world
+    from exmor.khepera.twin.world_file import load_world
 
     world = load_world(WORLDS / "one_obstacle.toml")
     box = world.obstacles[0]
