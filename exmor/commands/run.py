@@ -61,8 +61,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "
                    "the heading at the goal in degrees counter-clockwise")
     p.add_argument("--no-escape", action="store_true",
-                   help="the goal level never follows an obstacle's outline when it is stuck "
-                   "(sets the options' goal.escape = false for this run)")
+                   help="the goal level never follows an obstacle's outline when it is stuck, "
+                   "nor passes the avoid level near a goal beside a wall (sets the "
+                   "options' goal.escape = false for this run)")
     p.add_argument("--max-time", type=finite_number,
                    help=f"seconds (simulated on the twin; default {DEFAULT_MAX_TIME:g}; the "
                    "explore level: none, it gives up after the options' explore.time_limit)")

@@ -150,8 +150,8 @@ class GoalOptions(Section):
         Setting("heading_tolerance", "float", "degrees",
                 "and facing its heading within this angle", 0, 180, above_low=True),
         Setting("escape", "bool", "",
-                "stuck at an obstacle, follow its outline until the goal is open again "
-                "(not while exploring)"))
+                "stuck at an obstacle, follow its outline until the goal is open again, "
+                "and near a goal beside a wall pass the avoid level (not while exploring)"))
 
 
 @dataclass(frozen=True)
