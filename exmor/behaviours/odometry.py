@@ -2,7 +2,7 @@
 
 Between two readings of the counters the wheels are taken to have turned at constant
 speeds, so the robot moved on a circular arc (a straight line and a turn on the spot are
-its limits). Integrating that arc exactly, instead of a straight step, makes the belief
+its limits; `exmor.geometry.arc_step`). Integrating that arc exactly, instead of a straight step, makes the belief
 independent of how often the counters are read; what remains is the real error of
 odometry (wheel slip, bumps), which the paper names as the main limit of its maps.
 """
@@ -13,7 +13,9 @@ import math
 import operator
 
 from exmor import units
-from exmor.behaviours.percept import Pose, wrap_radians
+from exmor.geometry import Pose, arc_step
+
+__all__ = ["COUNTER_BITS", "Odometry", "arc_step", "counter_step"]
 
 COUNTER_BITS = 32
 """The Khepera's position counters are signed 32-bit integers; they wrap around."""
@@ -21,33 +23,12 @@ COUNTER_BITS = 32
 _COUNTER_MODULUS = 1 << COUNTER_BITS
 _COUNTER_HALF = 1 << (COUNTER_BITS - 1)
 
-_SERIES_BELOW = 1e-4
-"""Below this half-angle (rad) sin(x)/x is taken from its series (exact to double)."""
-
 
 def counter_step(previous: int, current: int) -> int:
     """Pulses counted from `previous` to `current`, across a 32-bit wrap-around if the
     counter passed one (the shorter way round: no wheel turns 2**31 pulses between reads)."""
     step = (current - previous) % _COUNTER_MODULUS
     return step - _COUNTER_MODULUS if step >= _COUNTER_HALF else step
-
-
-def arc_step(pose: Pose, left_mm: float, right_mm: float, wheel_base: float) -> Pose:
-    """The pose after the wheels travelled `left_mm` and `right_mm` at constant speeds."""
-    turn = (right_mm - left_mm) / wheel_base  # rad, counter-clockwise
-    half = turn / 2.0
-    chord = (left_mm + right_mm) / 2.0 * _sinc(half)
-    direction = pose.heading + half
-    return Pose(pose.x + chord * math.cos(direction),
-                pose.y + chord * math.sin(direction),
-                wrap_radians(pose.heading + turn))
-
-
-def _sinc(x: float) -> float:
-    if abs(x) < _SERIES_BELOW:
-        x2 = x * x
-        return 1.0 - x2 / 6.0 + x2 * x2 / 120.0
-    return math.sin(x) / x
 
 
 class Odometry:

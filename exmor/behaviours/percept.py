@@ -15,15 +15,10 @@ from functools import cached_property
 
 from exmor.behaviours.command import MotionCommand
 from exmor.body import SENSOR_COUNT
+from exmor.geometry import Pose, wrap_degrees, wrap_radians
 
-
-@dataclass(frozen=True)
-class Pose:
-    """The odometry's belief, in the start frame."""
-
-    x: float = 0.0  # mm ahead of the start
-    y: float = 0.0  # mm to the left of the start
-    heading: float = 0.0  # rad, counter-clockwise from the start heading
+__all__ = ["Goal", "GoalGeometry", "Percept", "Pose", "goal_geometry", "wrap_degrees",
+           "wrap_radians"]
 
 
 @dataclass(frozen=True)
@@ -71,18 +66,6 @@ class GoalGeometry:
     rho: float  # mm to the goal
     alpha: float  # deg, bearing of the goal from the heading, positive when it is to the right
     beta: float | None  # deg still to turn right to face the goal heading; None without one
-
-
-def wrap_degrees(angle: float) -> float:
-    """The same angle in (-180, 180]."""
-    wrapped = math.remainder(angle, 360.0)  # exact, in [-180, 180]
-    return 180.0 if wrapped == -180.0 else wrapped
-
-
-def wrap_radians(angle: float) -> float:
-    """The same angle in (-pi, pi]."""
-    wrapped = math.remainder(angle, math.tau)
-    return math.pi if wrapped == -math.pi else wrapped
 
 
 def goal_geometry(pose: Pose, goal: Goal) -> GoalGeometry:

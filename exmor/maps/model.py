@@ -16,6 +16,7 @@ from typing import NamedTuple, Protocol, Sequence
 import numpy as np
 
 from exmor.body import KHEPERA_I, SENSOR_COUNT, Body
+from exmor.geometry import from_frame
 
 
 @dataclass(frozen=True)
@@ -109,16 +110,13 @@ def readings_from_percept(percept: PerceptLike, body: Body = KHEPERA_I,
     """The chosen sensors' readings, placed by composing the odometry pose with each
     sensor's mount pose on the body."""
     pose = percept.pose
-    cos_h, sin_h = math.cos(pose.heading), math.sin(pose.heading)
+    frame = (pose.x, pose.y, pose.heading)
     readings = []
     for index in sensors:
         mount = body.sensors[index]
-        readings.append(Reading(
-            pose.x + mount.x * cos_h - mount.y * sin_h,
-            pose.y + mount.x * sin_h + mount.y * cos_h,
-            pose.heading + mount.direction,
-            float(percept.distances[index]),
-        ))
+        readings.append(Reading(*from_frame(mount.x, mount.y, frame),
+                                pose.heading + mount.direction,
+                                float(percept.distances[index])))
     return readings
 
 

@@ -11,9 +11,8 @@ import math
 from dataclasses import dataclass
 from html import escape
 
-from exmor.geometry import Circle
+from exmor.geometry import Circle, from_frame
 from exmor.khepera.twin.world import World
-from exmor.session.mapping import start_frame_to_world
 
 REACHED_COLOUR = "#1b8a3a"
 FAILED_COLOUR = "#c62828"
@@ -47,7 +46,7 @@ def arena_svg(world: World, trials: list[DrawnTrial],
     start = (sx, sy, math.radians(sheading))
 
     def place(x: float, y: float) -> tuple[float, float]:
-        wx, wy = start_frame_to_world(x, y, start)
+        wx, wy = from_frame(x, y, start)
         return wx, h - wy  # y down in SVG
 
     height_px = max(1, round(width_px * h / w))

@@ -17,10 +17,11 @@ from exmor.behaviours.arbitration import build_stack
 from exmor.behaviours.explore.level import ExploreSettings
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
+from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
 from exmor.languages import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
-from exmor.session.mapping import MapSettings, start_frame_to_world
+from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, resolve_profile
 from exmor.session.runlog import RunLog, carried_settings
 from exmor.session.session import Session
@@ -52,7 +53,7 @@ def goal_problem(world: World, start_world_pose: tuple[float, float, float], goa
 
     The goal is in the start frame; `start_world_pose` (x, y mm, heading rad) places that
     frame in the world. Only the twin knows a world: on a robot nothing is checked."""
-    x, y = start_frame_to_world(goal.x, goal.y, start_world_pose)
+    x, y = from_frame(goal.x, goal.y, start_world_pose)
     there = f"({x:.0f}, {y:.0f}) mm in the world"
     if not (0.0 <= x <= world.width and 0.0 <= y <= world.height):
         return (f"goal {goal_text(goal)} lies outside the arena {world.name!r}: it is at "

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from exmor.body import KHEPERA_I
+from exmor.geometry import Scene, from_frame, into_frame
 from exmor.maps import METHODS, MapSink, SensorModel, make_map
 from exmor.maps.scoring import observable_mask, score_map, truth_image
 from exmor.session.options import MapOptions
@@ -61,14 +62,6 @@ class MapSettings:
                 "sensors": list(self.sensors)}
 
 
-def start_frame_to_world(xs, ys, start_world_pose: tuple[float, float, float]):
-    """Start-frame points (x ahead of the start, y to its left; numbers or arrays) in the
-    world, given the start pose in the world (x, y mm, heading rad)."""
-    x0, y0, h0 = start_world_pose
-    c, s = math.cos(h0), math.sin(h0)
-    return x0 + c * xs - s * ys, y0 + s * xs + c * ys
-
-
 def map_report(settings: MapSettings, sink: MapSink, *, world=None,
                start_world_pose: tuple[float, float, float] | None = None,
                true_path: list[tuple[float, float]] | None = None) -> dict[str, Any]:
@@ -81,7 +74,7 @@ def map_report(settings: MapSettings, sink: MapSink, *, world=None,
     image = grid.probability_image()
 
     def occupied(xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
-        return world.occupied(*start_frame_to_world(xs, ys, start_world_pose))
+        return world.occupied(*from_frame(xs, ys, start_world_pose))
 
     truth = truth_image(image, occupied)
     reach = KHEPERA_I.sensor_radius + settings.model.max_range
@@ -110,8 +103,6 @@ def exploration_coverage(sink: MapSink, world, start_world_pose: tuple[float, fl
     """
     from scipy import ndimage
 
-    from exmor.geometry import Scene
-
     grid = sink.grid_map
     image = grid.probability_image()
     known = np.asarray(grid.known_mask(), dtype=bool)
@@ -119,10 +110,8 @@ def exploration_coverage(sink: MapSink, world, start_world_pose: tuple[float, fl
     cell = image.cell
     nx, ny = max(1, int(math.ceil(world.width / cell))), max(1, int(math.ceil(world.height / cell)))
     wx, wy = np.meshgrid((np.arange(nx) + 0.5) * cell, (np.arange(ny) + 0.5) * cell)
-    x0, y0, h0 = start_world_pose
-    c, s = math.cos(h0), math.sin(h0)
-    mx = c * (wx - x0) + s * (wy - y0)  # world -> start (map) frame
-    my = -s * (wx - x0) + c * (wy - y0)
+    x0, y0, _ = start_world_pose
+    mx, my = into_frame(wx, wy, start_world_pose)  # world -> start (map) frame
     col = np.floor((mx - image.x0) / cell).astype(int)
     row = np.floor((my - image.y0) / cell).astype(int)
     inside = (col >= 0) & (row >= 0) & (col < known.shape[1]) & (row < known.shape[0])

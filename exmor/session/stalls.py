@@ -8,11 +8,11 @@ the odometry position ("x 46, y -166 mm (odometry)").
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 from exmor.behaviours.percept import Goal, Pose
 from exmor.behaviours.stall import Sample, Stall, StallDetector, StallSettings
+from exmor.geometry import from_frame
 from exmor.session.records import TickRecord
 
 SHAPE_WORDS = {"box": "box", "circle": "circle", "wall": "wall"}
@@ -71,8 +71,6 @@ class StallRecorder:
         true = record.true_pose
         if self.world is None or self.start is None or true is None:
             return odometry_words(record.pose)
-        x0, y0, h0 = self.start
-        c, s = math.cos(h0), math.sin(h0)
-        wx, wy = x0 + c * true.x - s * true.y, y0 + s * true.x + c * true.y
+        wx, wy = from_frame(true.x, true.y, self.start)
         _, index = self.world.geometry.clearance(wx, wy)
         return obstacle_words(self.world, int(index[0]))

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from exmor.behaviours.percept import Pose
+from exmor.geometry import Pose, pose_into_frame
 from exmor.khepera.twin.robot import SimRobot
 from exmor.path import ThinnedPath
 
@@ -64,7 +64,7 @@ class GroundTruth:
             self.contacts += 1
         self._was_blocked = blocked > self._blocked
         self._blocked = blocked
-        pose = to_start_frame((x, y, heading), self.start)
+        pose = pose_into_frame((x, y, heading), self.start)
         self.path.add(pose.x, pose.y)
         return pose
 
@@ -88,12 +88,3 @@ class GroundTruth:
     def _world(self) -> Any:
         return self.twin.world if self.twin is not None else None
 
-
-def to_start_frame(world_pose: tuple[float, float, float],
-                   start: tuple[float, float, float]) -> Pose:
-    """A world pose (x, y, heading rad) seen from the start pose: x ahead, y left."""
-    x0, y0, h0 = start
-    dx, dy = world_pose[0] - x0, world_pose[1] - y0
-    c, s = math.cos(h0), math.sin(h0)
-    heading = math.remainder(world_pose[2] - h0, 2 * math.pi)
-    return Pose(c * dx + s * dy, -s * dx + c * dy, heading)

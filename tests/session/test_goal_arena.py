@@ -12,11 +12,11 @@ import pytest
 
 from exmor.behaviours.percept import Goal
 from exmor.body import KHEPERA_I
+from exmor.geometry import from_frame
 from exmor.commands.compare import DEFAULT_GOALS, compare_command
 from exmor.session.experiment import (Experiment, GoalRefused, build_session, goal_problem,
                                       twin_goal_problem)
 from exmor.session.link import builtin_world
-from exmor.session.mapping import start_frame_to_world
 from exmor.session.records import Outcome
 from exmor.commands.run import EXIT_BAD_INPUT, run_command
 from tests.conftest import ROOT, WORLDS, twin_on_pty
@@ -43,7 +43,7 @@ def test_every_default_goal_lies_on_a_straight_line_clear_of_the_walls(text):
     world = builtin_world("goal")
     goal = Goal.parse(text)
     fractions = np.linspace(0.0, 1.0, 2001)
-    xs, ys = start_frame_to_world(goal.x * fractions, goal.y * fractions, start_pose(world))
+    xs, ys = from_frame(goal.x * fractions, goal.y * fractions, start_pose(world))
     clearance, _ = world.geometry.clearance(xs, ys)
     assert clearance.min() - KHEPERA_I.radius > WALL_MARGIN_MM, (text, clearance.min())
     assert 400 <= math.hypot(goal.x, goal.y) <= 500  # far enough for the turn to matter
@@ -71,9 +71,9 @@ def test_a_default_goal_is_reached_without_touching_anything():
     assert result.collisions == 0
 
 
-def test_start_frame_to_world_turns_with_the_start_heading():
+def test_from_frame_turns_with_the_start_heading():
     # facing +y: ahead is +y, left is -x
-    x, y = start_frame_to_world(100.0, 50.0, (700.0, 700.0, math.pi / 2))
+    x, y = from_frame(100.0, 50.0, (700.0, 700.0, math.pi / 2))
     assert (x, y) == (pytest.approx(650.0), pytest.approx(800.0))
 
 

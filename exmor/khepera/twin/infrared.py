@@ -17,7 +17,7 @@ from functools import lru_cache
 import numpy as np
 
 from exmor.body import SENSOR_COUNT, Body
-from exmor.geometry import LocalView, Scene, box_polygon
+from exmor.geometry import LocalView, Scene, box_polygon, from_frame, rotate
 from exmor.khepera.twin.world import World
 
 TABLE_1: dict[str, tuple[int, ...]] = {
@@ -184,11 +184,8 @@ class InfraredModel:
         """Noise-free proximity values (floats, not yet clipped) at a pose (x, y, rad)."""
         x, y, heading = pose
         scene = self._view.around(x, y)
-        c, s = math.cos(heading), math.sin(heading)
-        ox = x + c * self._mx - s * self._my
-        oy = y + s * self._mx + c * self._my
-        dx = c * self._ux - s * self._uy
-        dy = s * self._ux + c * self._uy
+        ox, oy = from_frame(self._mx, self._my, pose)
+        dx, dy = rotate(self._ux, self._uy, heading)
         hits = scene.cast_rays_xy(ox, oy, dx, dy)
         # A ray that hit nothing (index NO_HIT = -1) has infinite distance, so its curve
         # value is 0 whatever reflectance index -1 happens to pick.

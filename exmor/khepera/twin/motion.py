@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from exmor.body import Body
-from exmor.geometry import LocalView, Scene
+from exmor.geometry import LocalView, Scene, arc_end
 from exmor.units import ACCEL_UNIT_MM_S2, MAX_SPEED_UNITS, MM_PER_PULSE, SPEED_UNIT_MM_S
 
 TICK_S = 0.01
@@ -142,10 +142,6 @@ def _braking_speed(distance: float, a: float) -> float:
         return 0.0
     n = max(1, math.ceil((math.sqrt(1.0 + 8.0 * distance / a) - 1.0) / 2.0 - 1e-12))
     return distance / n + a * (n - 1) / 2.0
-
-
-def _sinc(x: np.ndarray) -> np.ndarray:
-    return np.where(np.abs(x) < 1e-6, 1.0 - x * x / 6.0, np.sin(x) / np.where(x == 0, 1.0, x))
 
 
 class DifferentialDrive:
@@ -298,12 +294,8 @@ class DifferentialDrive:
                 self._move_body(duration / pieces)
             return
         if path <= self._margin:
-            half = turn / 2.0
-            sinc = 1.0 - half * half / 6.0 if abs(half) < 1e-6 else math.sin(half) / half
-            chord = v * duration * sinc
-            self._x += chord * math.cos(self._heading + half)
-            self._y += chord * math.sin(self._heading + half)
-            self._heading += turn
+            self._x, self._y, self._heading = arc_end(self._x, self._y, self._heading,
+                                                      v * duration, turn)
             self._margin -= path
             self.in_contact = False
             return
@@ -322,10 +314,9 @@ class DifferentialDrive:
     def _arc_points(self, distance: float, turn: float, fractions: np.ndarray
                     ) -> tuple[np.ndarray, np.ndarray]:
         """Positions after `fractions` of an arc of signed length `distance` turning `turn`."""
-        half = turn * fractions / 2.0
-        chord = distance * fractions * _sinc(half)
-        direction = self._heading + half
-        return self._x + chord * np.cos(direction), self._y + chord * np.sin(direction)
+        xs, ys, _ = arc_end(self._x, self._y, self._heading, distance * fractions,
+                            turn * fractions)
+        return xs, ys
 
     def _free_fraction(self, points, path: float) -> tuple[float, float | None]:
         """How far along a move (as a fraction) the body stays free, and its clearance there.

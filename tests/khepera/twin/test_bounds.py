@@ -13,8 +13,9 @@ import time
 import numpy as np
 import pytest
 
-from exmor.geometry import (Circle, Polygon, Scene, _segments_touch, box_polygon,
-                            polygon_is_simple)
+from exmor.geometry import Scene
+from exmor.geometry.shapes import (Circle, Polygon, _segments_touch, box_polygon,
+                                   polygon_is_simple)
 from exmor.khepera.twin.world import (MAX_CORNERS, MAX_OBSTACLES, MAX_POLYGON_POINTS,
                                       MAX_WORLD_BYTES)
 from exmor.khepera.twin.world_file import WorldError, load_world

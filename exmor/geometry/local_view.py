@@ -1,0 +1,32 @@
+"""The part of a scene near a moving body, kept small so its many queries stay cheap."""
+
+from __future__ import annotations
+
+from exmor.geometry.scene import Scene
+
+
+class LocalView:
+    """The part of a scene around a moving point, rebuilt only after it moved `slack`.
+
+    A robot asks the same questions about the same few nearby shapes thousands of times;
+    answering them against those shapes alone keeps the arrays small. The scene that
+    `around(x, y)` returns answers exactly, for a point p at distance e from (x, y), every
+    question about distances below `trusted` - e, where `trusted` = reach - slack.
+    """
+
+    def __init__(self, scene: Scene, reach: float, slack: float) -> None:
+        if not 0 < slack < reach:
+            raise ValueError("need 0 < slack < reach")
+        self.scene = scene
+        self.reach = float(reach)
+        self.slack = float(slack)
+        self.trusted = self.reach - self.slack
+        self._centre: tuple[float, float] | None = None
+        self._local: Scene = scene
+
+    def around(self, x: float, y: float) -> Scene:
+        c = self._centre
+        if c is None or (x - c[0]) ** 2 + (y - c[1]) ** 2 > self.slack**2:
+            self._local = self.scene.near(x, y, self.reach)
+            self._centre = (x, y)
+        return self._local
