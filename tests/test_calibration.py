@@ -267,9 +267,8 @@ def ideal_profiles() -> dict[str, CalibrationProfile]:
 
 def test_facing_pose_puts_the_sensor_square_to_the_wall_at_the_distance():
     for sensor in range(8):
-        x, y, heading = facing_pose(sensor, 12.0, wall_y=500.0, x=300.0)
+        x, y, h = facing_pose(sensor, 12.0, wall_y=500.0, x=300.0)
         pose = KHEPERA_I.sensors[sensor]
-        h = math.radians(heading)
         mount = (x + math.cos(h) * pose.x - math.sin(h) * pose.y,
                  y + math.sin(h) * pose.x + math.cos(h) * pose.y)
         assert mount == pytest.approx((300.0, 488.0))
@@ -290,7 +289,7 @@ def _reading_facing_right_wall(robot: SimRobot, sensor: int, distance: float) ->
     h = -pose.direction
     x = 400 - distance - (math.cos(h) * pose.x - math.sin(h) * pose.y)
     y = 300 - (math.sin(h) * pose.x + math.cos(h) * pose.y)
-    robot.place(x, y, math.degrees(h))
+    robot.place(x, y, h)
     return robot.proximity()[sensor]
 
 

@@ -18,7 +18,7 @@ from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import ControlOutput, Controller
 from exmor.behaviours.escape import OutlineEscape
 from exmor.behaviours.last_approach import passes_avoid
-from exmor.behaviours.percept import Goal, Percept, goal_geometry
+from exmor.behaviours.percept import Goal, Percept
 
 LEVEL_ORDER: tuple[str, ...] = ("avoid", "forward", "map", "goal", "explore")
 """The built-in levels from bottom to top; choosing one runs it with all below it."""
@@ -155,16 +155,16 @@ class GoalLevel:
     def arrived(self, percept: Percept) -> bool:
         """Within the distance tolerance of the goal and, if the goal has a heading,
         within the heading tolerance of it."""
-        geometry = goal_geometry(percept.pose, self.goal)
+        geometry = percept.with_goal(self.goal).geometry
+        assert geometry is not None
         if geometry.rho > self.distance_tolerance:
             return False
         return geometry.beta is None or abs(geometry.beta) <= self.heading_tolerance
 
     def propose(self, percept: Percept) -> Proposal | None:
+        percept = percept.with_goal(self.goal)  # the rules read rho, alpha, beta of this goal
         if self.arrived(percept):
             return Proposal(STOP, fired=ARRIVED)
-        if percept.goal != self.goal:  # the rules read rho, alpha, beta of this level's goal
-            percept = dataclasses.replace(percept, goal=self.goal)
         if self.escape is not None:
             geometry = percept.geometry
             assert geometry is not None

@@ -8,10 +8,13 @@ place that turns the first into the second.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
 from functools import cached_property
+from types import MappingProxyType
+from typing import Mapping
 
 from exmor.behaviours.command import MotionCommand
 from exmor.body import SENSOR_COUNT
@@ -27,14 +30,23 @@ class Goal:
 
     x: float  # mm ahead of the start
     y: float  # mm to the left of the start
-    heading: float | None = None  # deg counter-clockwise from the start heading; None: any
+    # Degrees counter-clockwise from the start heading (None: any), as the user gave them:
+    # echoed unchanged in the result, the log and the window; the rules' beta is in degrees.
+    heading_deg: float | None = None
 
     def __post_init__(self) -> None:
-        for name in ("x", "y") + (("heading",) if self.heading is not None else ()):
-            value = getattr(self, name)
+        named = [("x", self.x), ("y", self.y)]
+        if self.heading_deg is not None:
+            named.append(("heading", self.heading_deg))
+        for name, value in named:
             if isinstance(value, bool) or not isinstance(value, numbers.Real) \
                     or not math.isfinite(value):
                 raise ValueError(f"the goal's {name} must be a finite number, got {value!r}")
+
+    @property
+    def heading(self) -> float | None:
+        """The heading at the goal in the program's unit (rad), None for any heading."""
+        return None if self.heading_deg is None else math.radians(self.heading_deg)
 
     @staticmethod
     def parse(text: str) -> Goal:
@@ -79,8 +91,8 @@ def goal_geometry(pose: Pose, goal: Goal) -> GoalGeometry:
         bearing_ccw = math.atan2(dy, dx) - pose.heading
         alpha = wrap_degrees(-math.degrees(bearing_ccw))
     beta = None
-    if goal.heading is not None:
-        beta = wrap_degrees(-(goal.heading - math.degrees(pose.heading)))
+    if goal.heading_deg is not None:
+        beta = wrap_degrees(-(goal.heading_deg - math.degrees(pose.heading)))
     return GoalGeometry(rho, alpha, beta)
 
 
@@ -106,13 +118,24 @@ class Percept:
 
     @cached_property
     def geometry(self) -> GoalGeometry | None:
-        """rho, alpha, beta of the goal; None without a goal."""
+        """rho, alpha, beta of the goal; None without a goal. Computed once per percept
+        (the goal level, the session's arrival test and the rules all read it)."""
         return None if self.goal is None else goal_geometry(self.pose, self.goal)
 
-    def inputs(self) -> dict[str, float]:
+    def with_goal(self, goal: Goal | None) -> Percept:
+        """This percept seen towards `goal`: itself when that is already its goal (so its
+        geometry and inputs, once computed, are shared), else a copy."""
+        return self if goal == self.goal else dataclasses.replace(self, goal=goal)
+
+    def inputs(self) -> Mapping[str, float]:
         """The rule variables: ir0..ir7 (mm, inf = nothing seen), amb0..amb7, raw0..raw7,
         v, phi, and, with a goal, rho, alpha and beta (beta is 0.0 for a goal without a
-        heading: any heading is right, so no turn is needed)."""
+        heading: any heading is right, so no turn is needed). Built once per percept and
+        shared, read-only, by every level that asks."""
+        return self._inputs
+
+    @cached_property
+    def _inputs(self) -> Mapping[str, float]:
         values: dict[str, float] = {}
         for i in range(SENSOR_COUNT):
             values[f"ir{i}"] = float(self.distances[i])
@@ -127,4 +150,4 @@ class Percept:
             values["rho"] = geometry.rho
             values["alpha"] = geometry.alpha
             values["beta"] = 0.0 if geometry.beta is None else geometry.beta
-        return values
+        return MappingProxyType(values)

@@ -37,7 +37,7 @@ WALL_FACE_Y = 695.0
 MEASURING_X = 500.0
 """Where along the wall each sensor's axis meets it: 400 mm from either end."""
 
-FAR_AWAY = (500.0, 300.0, 90.0)
+FAR_AWAY = (500.0, 300.0, math.pi / 2)
 """A pose from which no sensor sees anything: the noise floor is read here."""
 
 
@@ -68,7 +68,7 @@ def twin_driver(light: str, *, seed: int = 0, noise: bool = True) -> tuple[Khepe
 def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
                 wall_y: float = WALL_FACE_Y, x: float = MEASURING_X
                 ) -> tuple[float, float, float]:
-    """Robot pose (x, y, heading in degrees) putting `sensor` square to the wall y = wall_y.
+    """Robot pose (x, y mm, heading rad) putting `sensor` square to the wall y = wall_y.
 
     The sensor then points straight up (+y) from (x, wall_y - distance).
     """
@@ -77,7 +77,7 @@ def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
     c, s = math.cos(heading), math.sin(heading)
     centre_x = x - (c * pose.x - s * pose.y)
     centre_y = wall_y - distance - (s * pose.x + c * pose.y)
-    return centre_x, centre_y, math.degrees(heading)
+    return centre_x, centre_y, heading
 
 
 def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, *,

@@ -51,7 +51,7 @@ class GoalPanel(QWidget):
             return
         self.x.setText(f"{goal.x:g}")
         self.y.setText(f"{goal.y:g}")
-        self.heading.setText("" if goal.heading is None else f"{goal.heading:g}")
+        self.heading.setText("" if goal.heading_deg is None else f"{goal.heading_deg:g}")
         self.problem.clear()
 
     def submit(self) -> Goal | None:

@@ -512,5 +512,5 @@ def _limit_text(seconds: float | None) -> str:
 def _goal_text(goal: Goal) -> str:
     ahead = f"{goal.x:.0f} mm ahead" if goal.x >= 0 else f"{-goal.x:.0f} mm behind"
     side = f"{goal.y:.0f} mm left" if goal.y >= 0 else f"{-goal.y:.0f} mm right"
-    heading = "any heading" if goal.heading is None else f"heading {goal.heading:.0f}° ccw"
+    heading = "any heading" if goal.heading_deg is None else f"heading {goal.heading_deg:.0f}° ccw"
     return f"goal: {ahead}, {side}, {heading}"

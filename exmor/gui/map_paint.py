@@ -158,7 +158,7 @@ def draw_goal(painter: QPainter, goal: Goal, tolerance: float, *, active: bool,
     painter.drawLine(QPointF(goal.x - arm, goal.y), QPointF(goal.x + arm, goal.y))
     painter.drawLine(QPointF(goal.x, goal.y - arm), QPointF(goal.x, goal.y + arm))
     if goal.heading is not None:
-        draw_arrow(painter, goal.x, goal.y, math.radians(goal.heading), max(40.0, 3 * r),
+        draw_arrow(painter, goal.x, goal.y, goal.heading, max(40.0, 3 * r),
                    colour)
 
 

@@ -11,7 +11,6 @@ from the recorded readings.
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 
 from PySide6.QtCore import Qt, QTimer
@@ -98,8 +97,7 @@ class ReplayWindow(QMainWindow):
         world = recording.world
         start = None
         if world is not None:
-            x, y, heading = world.start
-            start = (x, y, math.radians(heading))
+            start = world.start_pose
         robot = options.robot
         self.map_view.set_scene(world, start, Body(radius=robot.body_radius,
                                                    wheel_base=robot.wheel_base))

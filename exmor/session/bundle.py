@@ -48,7 +48,7 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
                                  "ideal": exp.ideal, "port": exp.port,
                                  "plugin_levels": list(exp.plugin_levels),
                                  "goal": None if exp.goal is None else
-                                 [exp.goal.x, exp.goal.y, exp.goal.heading],
+                                 [exp.goal.x, exp.goal.y, exp.goal.heading_deg],
                                  "max_time": exp.max_time,
                                  "map": exp.map.describe() if exp.map else None,
                                  "world": None, "controllers": {}}
@@ -161,7 +161,8 @@ def _summary(exp: Experiment, result: RunResult, bundle_name: str) -> str:
              f"time {result.sim_time:.2f} s, {result.ticks} ticks"]
     if exp.goal is not None:
         lines.append(f"goal {exp.goal.x:g}, {exp.goal.y:g}"
-                     + (f", heading {exp.goal.heading:g}" if exp.goal.heading is not None else ""))
+                     + (f", heading {exp.goal.heading_deg:g}" if exp.goal.heading_deg is not None
+                        else ""))
     for key in ("exploration", "map"):
         if key in result.extra:
             lines.append(f"{key}: see result.json")

@@ -42,8 +42,8 @@ def arena_svg(world: World, trials: list[DrawnTrial],
     w, h = world.width, world.height
     mm_per_px = w / width_px
     stroke = _fmt(1.6 * mm_per_px)
-    sx, sy, sheading = world.start
-    start = (sx, sy, math.radians(sheading))
+    start = world.start_pose
+    sx, sy, _ = start
 
     def place(x: float, y: float) -> tuple[float, float]:
         wx, wy = from_frame(x, y, start)

@@ -42,8 +42,8 @@ class GoalRefused(ExperimentError):
 def goal_text(goal: Goal) -> str:
     """The goal as it is typed: "X,Y" or "X,Y,HEADING"."""
     parts = [f"{goal.x:g}", f"{goal.y:g}"]
-    if goal.heading is not None:
-        parts.append(f"{goal.heading:g}")
+    if goal.heading_deg is not None:
+        parts.append(f"{goal.heading_deg:g}")
     return ",".join(parts)
 
 
@@ -133,7 +133,7 @@ class Experiment:
             "forward_controller": str(files["forward"]) if "forward" in files else None,
             "goal_controller": str(files["goal"]) if "goal" in files else None,
             "plugin_levels": list(self.plugin_levels),
-            "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
+            "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading_deg],
             "max_time": self.max_time,
             "options": str(self.options_path) if self.options_path else None,
             "map": self.map.describe() if self.map else None,

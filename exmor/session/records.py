@@ -71,7 +71,7 @@ class RunResult:
     def to_json(self) -> dict[str, Any]:
         goal = None
         if self.goal is not None:
-            goal = {"x": self.goal.x, "y": self.goal.y, "heading": self.goal.heading}
+            goal = {"x": self.goal.x, "y": self.goal.y, "heading": self.goal.heading_deg}
         data: dict[str, Any] = {
             "outcome": self.outcome.value,
             "message": self.message,

@@ -51,8 +51,9 @@ def _result(session: Session, outcome: Outcome, message: str) -> RunResult:
     if goal is not None and true_pose is not None:
         geometry = goal_geometry(true_pose, goal)
         heading_error = None
-        if goal.heading is not None:
-            heading_error = round(_wrap_deg(math.degrees(true_pose.heading) - goal.heading), 2)
+        if goal.heading_deg is not None:
+            heading_error = round(_wrap_deg(math.degrees(true_pose.heading) - goal.heading_deg),
+                                  2)
         goal_error = {"distance": round(geometry.rho, 2), "heading": heading_error}
     truth = session.truth
     twin = truth.twin is not None

@@ -216,7 +216,7 @@ class RunLog:
         if goal is None:
             row += ["", "", ""]
         else:
-            row += [_num(goal.x), _num(goal.y), _num(goal.heading)]
+            row += [_num(goal.x), _num(goal.y), _num(goal.heading_deg)]
         self._add_row(row)
         self.rows += 1
         if self.rows % self.FLUSH_EVERY == 0:

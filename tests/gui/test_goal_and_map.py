@@ -29,7 +29,7 @@ def test_a_click_on_the_map_sets_the_goal(qtbot, window, host):
     qtbot.mouseClick(view, Qt.MouseButton.LeftButton, pos=at(view, 200, 100))
     goal = host.goal
     assert goal.x == pytest.approx(200, abs=2) and goal.y == pytest.approx(100, abs=2)
-    assert goal.heading is None
+    assert goal.heading_deg is None
     assert host.session.goal_level.goal == goal
     assert float(window.goal_panel.x.text()) == pytest.approx(goal.x)
     assert window.goal_panel.heading.text() == ""
@@ -44,7 +44,7 @@ def test_dragging_from_the_goal_sets_its_heading(qtbot, window, host):
     qtbot.mouseRelease(view, Qt.MouseButton.LeftButton, pos=at(view, 150, 0))
     goal = host.goal
     assert goal.x == pytest.approx(150, abs=2) and goal.y == pytest.approx(-100, abs=2)
-    assert goal.heading == pytest.approx(90, abs=3)
+    assert goal.heading_deg == pytest.approx(90, abs=3)
 
 
 def test_a_goal_set_while_running_is_taken_over_at_once(qtbot, window, host):

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import io
+import math
 
 import pytest
 
@@ -63,7 +64,7 @@ def test_guided_calibration_on_a_robot_port(tmp_path, monkeypatch):
             asked = prompts.getvalue().split("Press Enter when it is there (q and Enter to stop): ")
             text = asked[-2].strip()  # the instruction just printed
             if "nothing within 20 cm" in text:
-                robot.place(500, 300, 90)
+                robot.place(500, 300, math.pi / 2)
             else:
                 sensor = int(text.split()[1])
                 distance = float(text.split(",")[-1].split()[0])

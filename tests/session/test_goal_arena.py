@@ -25,11 +25,6 @@ RULES = ROOT / "examples" / "rules"
 WALL_MARGIN_MM = 100.0
 
 
-def start_pose(world) -> tuple[float, float, float]:
-    x, y, heading = world.start
-    return x, y, math.radians(heading)
-
-
 def test_the_open_arena_starts_the_robot_far_from_every_wall():
     world = builtin_world("goal")
     x, y, _ = world.start
@@ -43,7 +38,7 @@ def test_every_default_goal_lies_on_a_straight_line_clear_of_the_walls(text):
     world = builtin_world("goal")
     goal = Goal.parse(text)
     fractions = np.linspace(0.0, 1.0, 2001)
-    xs, ys = from_frame(goal.x * fractions, goal.y * fractions, start_pose(world))
+    xs, ys = from_frame(goal.x * fractions, goal.y * fractions, world.start_pose)
     clearance, _ = world.geometry.clearance(xs, ys)
     assert clearance.min() - KHEPERA_I.radius > WALL_MARGIN_MM, (text, clearance.min())
     assert 400 <= math.hypot(goal.x, goal.y) <= 500  # far enough for the turn to matter
@@ -79,7 +74,7 @@ def test_from_frame_turns_with_the_start_heading():
 
 def test_a_goal_outside_the_arena_is_refused_with_where_it_would_be():
     world = builtin_world("goal")
-    problem = goal_problem(world, start_pose(world), Goal(2000, 0), KHEPERA_I.radius)
+    problem = goal_problem(world, world.start_pose, Goal(2000, 0), KHEPERA_I.radius)
     assert problem is not None
     assert "goal 2000,0 lies outside the arena 'open arena'" in problem
     assert "(700, 2700) mm" in problem
@@ -91,7 +86,7 @@ def test_a_goal_on_an_obstacle_or_against_a_wall_is_refused_naming_it():
     world = load_world(WORLDS / "one_obstacle.toml")
     box = world.obstacles[0]
     cx, cy = (box.bounds()[0] + box.bounds()[2]) / 2, (box.bounds()[1] + box.bounds()[3]) / 2
-    x0, y0, h0 = start_pose(world)
+    x0, y0, h0 = world.start_pose
     # the obstacle's centre, in the start frame
     dx, dy = cx - x0, cy - y0
     goal = Goal(math.cos(h0) * dx + math.sin(h0) * dy, -math.sin(h0) * dx + math.cos(h0) * dy)
@@ -101,7 +96,7 @@ def test_a_goal_on_an_obstacle_or_against_a_wall_is_refused_naming_it():
     assert goal_problem(world, (x0, y0, h0), Goal(0, 0), KHEPERA_I.radius) is None  # start
     # 10 mm from the wall: inside the arena, but the body would overlap the wall
     arena = builtin_world("goal")
-    problem = goal_problem(arena, start_pose(arena), Goal(0, -(700 - 10)), KHEPERA_I.radius)
+    problem = goal_problem(arena, arena.start_pose, Goal(0, -(700 - 10)), KHEPERA_I.radius)
     assert problem is not None and "would overlap the arena wall" in problem
 
 

@@ -7,7 +7,6 @@ randomness comes from one seeded generator; nothing is drawn when noise is switc
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
@@ -44,11 +43,11 @@ class SimRobot:
         self._sensor_rng = sensor_rng
         self.ir_noise = bool(ir_noise)
         self.ambient_noise = float(ambient_noise)
-        x, y, heading_deg = world.start
+        x, y, heading = world.start_pose
         overlap = world.body_overlap(x, y, body.radius)
         if overlap is not None:
             raise ValueError(f"world {world.name!r}: the start ({x:g}, {y:g}) overlaps {overlap}")
-        self._drive = DifferentialDrive(body, world.geometry, (x, y, math.radians(heading_deg)),
+        self._drive = DifferentialDrive(body, world.geometry, (x, y, heading),
                                         rng=motion_rng, wheel_noise=wheel_noise)
         self._infrared = InfraredModel(body, world, ir_settings)
         self.speed_pid = DEFAULT_SPEED_PID
@@ -148,13 +147,14 @@ class SimRobot:
         """TRUE pose: x mm, y mm, heading rad counter-clockwise from +x, in (-pi, pi]."""
         return self._drive.pose
 
-    def place(self, x: float, y: float, heading_deg: float) -> None:
-        """Teleport (for calibration runs); ValueError if the body would overlap."""
+    def place(self, x: float, y: float, heading: float) -> None:
+        """Teleport (for calibration runs; heading rad); ValueError if the body would
+        overlap."""
         overlap = self.world.body_overlap(x, y, self.body.radius)
         if overlap is not None:
             raise ValueError(f"cannot place the robot at ({x:g}, {y:g}): it would overlap "
                              f"{overlap}")
-        self._drive.place(x, y, math.radians(heading_deg))
+        self._drive.place(x, y, heading)
 
     @property
     def collisions(self) -> int:

@@ -6,6 +6,7 @@ The format is described in docs/twin.md; `World.to_toml` writes it and
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Any, Iterator, Mapping
@@ -144,6 +145,13 @@ class World:
             raise ValueError(f"light must be one of {LIGHT_CONDITIONS}, got {self.light!r}")
         object.__setattr__(self, "obstacles", tuple(self.obstacles))
         object.__setattr__(self, "start", tuple(float(v) for v in self.start))
+
+    @property
+    def start_pose(self) -> tuple[float, float, float]:
+        """The start as the program computes with it: x mm, y mm, heading rad (`start` keeps
+        the world file's degrees, to be written back as they were given)."""
+        x, y, heading = self.start
+        return x, y, math.radians(heading)
 
     @cached_property
     def geometry(self) -> Scene:

@@ -28,7 +28,7 @@ def face_bottom_wall(r: SimRobot, sensor: int, distance: float, tilt_deg: float 
     mount_x, mount_y = 500.0, distance
     x = mount_x - (c * s.x - si * s.y)
     y = mount_y - (si * s.x + c * s.y)
-    r.place(x, y, math.degrees(heading))
+    r.place(x, y, heading)
 
 
 @pytest.mark.parametrize("light", ["darkness", "daylight"])
@@ -102,7 +102,7 @@ def test_black_surface_reads_lower_than_white_at_the_same_distance():
         heading = -s.direction
         x = 520 - (math.cos(heading) * s.x - math.sin(heading) * s.y)
         y = 500 - (math.sin(heading) * s.x + math.cos(heading) * s.y)
-        r.place(x, y, math.degrees(heading))
+        r.place(x, y, heading)
         readings[surface] = r.proximity()[2]
     assert readings["white"] == TABLE_1["darkness"][2]
     assert 0 < readings["black"] < readings["white"]

@@ -117,7 +117,7 @@ def test_pid_gains_are_stored():
 
 def test_place_teleports_and_refuses_overlaps():
     r = SimRobot(ROOM)
-    r.place(300, 400, 180)
+    r.place(300, 400, math.pi)
     assert r.pose == pytest.approx((300, 400, math.pi))
     with pytest.raises(ValueError, match=r"obstacle\[1\] \(circle\)"):
         r.place(450, 320, 0)
