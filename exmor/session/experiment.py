@@ -17,10 +17,11 @@ from exmor.behaviours.arbitration import build_stack
 from exmor.behaviours.explore.level import ExploreSettings
 from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
+from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
 from exmor.languages import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
-from exmor.session.mapping import MapSettings, start_frame_to_world
+from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, resolve_profile
 from exmor.session.runlog import RunLog, carried_settings
 from exmor.session.session import Session
@@ -41,8 +42,8 @@ class GoalRefused(ExperimentError):
 def goal_text(goal: Goal) -> str:
     """The goal as it is typed: "X,Y" or "X,Y,HEADING"."""
     parts = [f"{goal.x:g}", f"{goal.y:g}"]
-    if goal.heading is not None:
-        parts.append(f"{goal.heading:g}")
+    if goal.heading_deg is not None:
+        parts.append(f"{goal.heading_deg:g}")
     return ",".join(parts)
 
 
@@ -52,7 +53,7 @@ def goal_problem(world: World, start_world_pose: tuple[float, float, float], goa
 
     The goal is in the start frame; `start_world_pose` (x, y mm, heading rad) places that
     frame in the world. Only the twin knows a world: on a robot nothing is checked."""
-    x, y = start_frame_to_world(goal.x, goal.y, start_world_pose)
+    x, y = from_frame(goal.x, goal.y, start_world_pose)
     there = f"({x:.0f}, {y:.0f}) mm in the world"
     if not (0.0 <= x <= world.width and 0.0 <= y <= world.height):
         return (f"goal {goal_text(goal)} lies outside the arena {world.name!r}: it is at "
@@ -132,7 +133,7 @@ class Experiment:
             "forward_controller": str(files["forward"]) if "forward" in files else None,
             "goal_controller": str(files["goal"]) if "goal" in files else None,
             "plugin_levels": list(self.plugin_levels),
-            "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading],
+            "goal": None if self.goal is None else [self.goal.x, self.goal.y, self.goal.heading_deg],
             "max_time": self.max_time,
             "options": str(self.options_path) if self.options_path else None,
             "map": self.map.describe() if self.map else None,
