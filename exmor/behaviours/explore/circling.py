@@ -1,0 +1,114 @@
+"""Steps 8-13 of the exploration: an unknown obstacle seen ahead is approached, followed once
+round and its sectors marked (`Circling`, a part of `ExploreLevel`)."""
+
+from __future__ import annotations
+
+import math
+
+from exmor.behaviours.command import STOP, MotionCommand
+from exmor.behaviours.explore.labels import labelled
+from exmor.behaviours.explore.loop import OBSTACLE, encloses
+from exmor.behaviours.explore.picture import Phase
+from exmor.behaviours.explore.sectors import SectorState
+from exmor.behaviours.levels import Proposal
+from exmor.behaviours.percept import Percept
+from exmor.maps.model import readings_from_percept
+
+APPROACH_S = 5.0
+"""Seconds to get near an obstacle before circling it from wherever the robot is."""
+
+OUTER_WALL_TURN_DEG = 225.0
+"""A circle that has turned this far clockwise is following the outer wall, not an
+obstacle: going round an obstacle with it on the left turns counter-clockwise, and getting
+the obstacle onto the left turns only about a quarter turn the other way. The circle is cut
+short there (a revisit) rather than going a lap and a half round the room."""
+
+FRONT_SENSORS = (1, 2, 3, 4)
+"""The sensors that spot an unknown obstacle on the way (45° and 10° left and right)."""
+
+
+class Circling:
+    """The circle phase of `ExploreLevel`; its state is the level's (set in its
+    `__init__`)."""
+
+    def _start_circle(self, percept: Percept, seen: tuple[float, float]) -> Proposal:
+        """Step 8: an unknown obstacle seen at `seen`; get near it and go round it."""
+        self.phase = Phase.CIRCLE
+        self._circle_point = seen
+        self._approach_since = percept.time
+        self.follower.tracker = None
+        return self._circle(percept)
+
+    def _circle(self, percept: Percept) -> Proposal:
+        grid = self.grid
+        assert grid is not None
+        if self.follower.tracker is None:  # first up to the obstacle, then round it
+            d = percept.distances  # near ahead, or already alongside on the left
+            near = min(d[0], d[1], d[2], d[3], d[4]) < self.settings.approach
+            if not near and percept.time - self._approach_since < APPROACH_S:
+                return Proposal(MotionCommand(self.forward_speed, 0.0),
+                                fired="circle: approach the obstacle")
+            self.follower.begin(percept)
+        proposal = self.follower.propose(percept)
+        tracker = self.follower.tracker
+        assert tracker is not None
+        cut_short = not tracker.done and \
+            tracker.turning <= -math.radians(OUTER_WALL_TURN_DEG)
+        if not tracker.done and not cut_short:
+            return labelled(proposal, "circle")
+        loop = grid.sectors_on_path(tracker.ring())
+        summary = dict(tracker.summary(), sectors=len(set(loop)), cut_short=cut_short)
+        self.loops.append(summary)
+        self.phase = Phase.NAVIGATE
+        self._target = None
+        px, py = self._circle_point
+        round_it = tracker.closed and encloses(tracker.points, px, py)
+        summary["encloses"] = round_it
+        if tracker.kind == OBSTACLE and not round_it and not tracker.abandoned:
+            # it curved about without going round what it saw (or lost it): nothing to
+            # mark, but a sector that keeps showing an obstacle nobody can go round is one
+            where = grid.sector_of(px, py)
+            if where is not None:
+                self._failed[where] = self._failed.get(where, 0) + 1
+                if self._failed[where] >= 2:
+                    grid.set_state(where, SectorState.OBSTACLE)
+            return Proposal(STOP, fired="explore: obstacle lost")
+        seen_before = set(loop) & self._circled
+        revisit = tracker.kind != OBSTACLE or tracker.overshot or (
+            bool(loop) and len(seen_before) >= self.settings.revisit_share * len(set(loop)))
+        if revisit:
+            self.revisits += 1
+        summary["revisit"] = bool(revisit)
+        if tracker.kind == OBSTACLE and not tracker.abandoned:
+            summary["unreachable"] = len(grid.enclose_obstacle(loop)["unreachable"])
+        else:  # the outer wall again, or a loop that never closed: its sectors are walls,
+            grid.mark(loop, SectorState.OBSTACLE)  # and so is what it set out to circle
+            where = grid.sector_of(px, py)
+            if where is not None:
+                grid.set_state(where, SectorState.OBSTACLE)
+        if tracker.kind == OBSTACLE:
+            self._circled |= set(loop)
+        return Proposal(STOP, fired="explore: obstacle done")
+
+    def _unknown_obstacle_ahead(self, percept: Percept) -> tuple[float, float] | None:
+        """Where a front sensor sees something near that no known obstacle or wall
+        explains (None when there is no such thing)."""
+        grid = self.grid
+        assert grid is not None
+        margin = grid.size / 2
+        for reading in readings_from_percept(percept, self.body, FRONT_SENSORS):
+            d = reading.distance
+            if not d <= self.settings.detect:
+                continue
+            px = reading.x + d * math.cos(reading.direction)
+            py = reading.y + d * math.sin(reading.direction)
+            near = [grid.sector_of(px + dx, py + dy)
+                    for dx, dy in ((0, 0), (margin, 0), (-margin, 0), (0, margin), (0, -margin))]
+            if near[0] is None:
+                continue  # beyond the array: the outer wall
+            if not any(q is not None and grid.state(q) in (SectorState.OBSTACLE,
+                                                           SectorState.UNREACHABLE)
+                       for q in near):
+                return (px, py)
+        return None
+

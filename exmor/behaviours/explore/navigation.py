@@ -1,0 +1,191 @@
+"""Step 7 of the exploration: navigate sector by sector to the nearest unmarked one, through
+the goal level, marking each sector entered "free" (`Navigation`, a part of `ExploreLevel`).
+
+A target that cannot be reached in time, or towards which the robot makes no progress, is
+given up (marked unreachable) and gets one more try when nothing else is left.
+"""
+
+from __future__ import annotations
+
+import math
+
+from exmor.behaviours.command import STOP
+from exmor.behaviours.explore.labels import labelled
+from exmor.behaviours.explore.sectors import SectorState
+from exmor.behaviours.levels import ARRIVED, Proposal
+from exmor.behaviours.percept import Goal, Percept
+from exmor.maps.model import readings_from_percept
+
+STALL_PROGRESS_MM = 30.0
+"""Getting this much nearer the next waypoint counts as progress. A robot wedged against
+something its sensors cannot see (a sharp vertex between two IR cones) while the goal level
+and the avoid level take turns makes none, though its wheels turn and its odometry runs on:
+after `stall_timeout` seconds of that its target is given up, as after `target_timeout`."""
+
+DITHER_S = 5.0
+DITHER_SWITCHES = 8
+"""Navigating, getting no `STALL_PROGRESS_MM` nearer the waypoint for `DITHER_S` seconds
+while the goal level and the avoid level that overrides it took turns this many times in
+those seconds is being stuck: the goal level turns it towards the waypoint behind something,
+the avoid level curves it away, and at a vertex between two IR cones (which the twin's body,
+held by its wheels, does not slide round) the wheels slip and the odometry runs on, some
+20 mm/s; after `stall_timeout` (20 s) the frame was off by 300 mm and the rest of the
+exploration was drawn in it (room 9105 with noise)."""
+
+DITHER_WHY = (f"the goal and avoid levels took turns {DITHER_SWITCHES} times in {DITHER_S:g} s, "
+              f"no nearer the waypoint")
+
+
+class Navigation:
+    """The navigate phase of `ExploreLevel`; its state is the level's (set in its
+    `__init__`)."""
+
+    def _navigate(self, percept: Percept) -> Proposal:
+        grid = self.grid
+        assert grid is not None
+        pose = percept.pose
+        here = self._sector_here(pose.x, pose.y)
+        if grid.state(here) is SectorState.UNMARKED:
+            grid.set_state(here, SectorState.FREE)  # step 7: visited
+        seen = self._unknown_obstacle_ahead(percept)
+        if seen is not None:
+            return self._start_circle(percept, seen)
+        if self._target is None or grid.state(self._target) is not SectorState.UNMARKED:
+            if not self._plan(here, percept.time) and not self._retry(here, percept.time):
+                grid.mark_unreachable_from(here)  # what no path reaches: every sector marked
+                return self._finish(percept, True, "every sector is marked")
+        if percept.time - self._target_since > self.settings.target_timeout:
+            return self._give_up_target(percept, "explore: target given up")
+        while len(self._waypoints) > 1 and self._waypoints[0] == here:
+            self._waypoints.pop(0)  # entering a waypoint's sector is enough on the way
+        cx, cy = grid.centre(self._waypoints[0])
+        if self._stalled(self._waypoints[0], math.hypot(pose.x - cx, pose.y - cy),
+                         percept.time):
+            self.stalled += 1
+            return self._give_up_target(percept, "explore: no progress, target given up")
+        if math.hypot(pose.x - cx, pose.y - cy) <= grid.size / 4:
+            self._waypoints.pop(0)  # near the target's centre: its sensors have seen it
+            if not self._waypoints:
+                self._target = None
+            return Proposal(STOP, fired="explore: sector reached")
+        if self._dithering(percept, self._waypoints[0], math.hypot(pose.x - cx, pose.y - cy)):
+            self.watch.why = DITHER_WHY
+            return self._recover(percept)
+        self.goal_level.goal = Goal(cx, cy)
+        proposal = self.goal_level.propose(percept)
+        if proposal is None or proposal.fired == ARRIVED:
+            return Proposal(STOP, fired="explore: sector reached")
+        self._proposed = proposal.command
+        return labelled(proposal, "goal")
+
+    def _dithering(self, percept: Percept, waypoint: tuple[int, int], distance: float) -> bool:
+        """Whether the robot has got no `STALL_PROGRESS_MM` nearer `waypoint` for `DITHER_S`
+        seconds while the goal level and the avoid level overriding it took turns
+        `DITHER_SWITCHES` times in those seconds."""
+        overridden = self._proposed is not None and percept.command != self._proposed
+        self._proposed = None
+        now = percept.time
+        state = self._dither
+        if state is None or state[0] != waypoint or distance < state[2] - STALL_PROGRESS_MM:
+            self._dither = (waypoint, now, distance, [], overridden)
+            return False
+        _, since, closest, switches, before = state
+        if overridden != before:
+            switches.append(now)
+        while switches and switches[0] < now - DITHER_S:
+            switches.pop(0)
+        self._dither = (waypoint, since, closest, switches, overridden)
+        return now - since >= DITHER_S and len(switches) >= DITHER_SWITCHES
+
+    def _give_up_target(self, percept: Percept, why: str) -> Proposal:
+        """The target sector cannot be reached: unreachable, and the next one is planned.
+        It gets one more try later (`_retry`) unless a sensor sees something in it or
+        beside it (a wall between the robot and the target)."""
+        assert self.grid is not None and self._target is not None
+        self.grid.set_state(self._target, SectorState.UNREACHABLE)
+        i, j = self._target
+        around = [(i, j), (i + 1, j), (i, j + 1), (i - 1, j), (i, j - 1)]
+        tries = 2 if self._seen_in(percept, *around) else 1
+        self._tried[self._target] = self._tried.get(self._target, 0) + tries
+        self.given_up += 1
+        self._target = None
+        return Proposal(STOP, fired=why)
+
+    def _stalled(self, waypoint: tuple[int, int], distance: float, now: float) -> bool:
+        """Whether the robot has got no nearer `waypoint` for `stall_timeout` seconds."""
+        towards, closest, since = self._progress
+        if waypoint != towards or distance < closest - STALL_PROGRESS_MM:
+            self._progress = (waypoint, distance, now)
+            return False
+        return now - since > self.settings.stall_timeout
+
+    def _plan(self, here: tuple[int, int], now: float) -> bool:
+        grid = self.grid
+        assert grid is not None
+        path = grid.path_to_nearest_unmarked(self._way_in(here))
+        if path is None:  # cut off by wall sectors: across them, where the robot has been
+            path = grid.path_through_walls(here)
+        if path is None:
+            return False
+        self._target = path[-1]
+        self._waypoints = path[1:] or [path[0]]
+        self._target_since = now
+        self._progress = (None, math.inf, now)
+        self._dither = None
+        return True
+
+    def _retry(self, here: tuple[int, int], now: float) -> bool:
+        """Nothing left to plan for: the targets given up once get one more try, from
+        wherever the robot is now (a target given up from one side, as the robot stuck at a
+        vertex on the way, can often be reached from another). True when one was planned."""
+        grid = self.grid
+        assert grid is not None
+        again = [s for s, n in self._tried.items()
+                 if n == 1 and grid.state(s) is SectorState.UNREACHABLE]
+        if not again:
+            return False
+        for sector in again:
+            grid.set_state(sector, SectorState.UNMARKED)
+            self._tried[sector] = 2  # given up again, it stays unreachable
+        return self._plan(here, now)
+
+    def _seen_in(self, percept: Percept, *sectors: tuple[int, int]) -> bool:
+        """Whether a sensor sees something within `detect` mm inside one of `sectors`."""
+        grid = self.grid
+        assert grid is not None
+        for reading in readings_from_percept(percept, self.body):
+            d = reading.distance
+            if d <= self.settings.detect and grid.sector_of(
+                    reading.x + d * math.cos(reading.direction),
+                    reading.y + d * math.sin(reading.direction)) in sectors:
+                return True
+        return False
+
+    def _way_in(self, here: tuple[int, int]) -> tuple[int, int]:
+        """Where a path may start: the robot's sector, unless it lies among wall sectors
+        with no passable neighbour (as after following the outer wall, in a corner); then
+        the nearest passable sector, which the goal level drives to straight."""
+        grid = self.grid
+        assert grid is not None
+        i, j = here
+        around = [(i, j), (i + 1, j), (i, j + 1), (i - 1, j), (i, j - 1)]
+        if any(grid.contains(s) and grid.passable(s) for s in around):
+            return here
+        hx, hy = grid.centre(here)
+        passable = [(a, b) for a in range(grid.columns) for b in range(grid.rows)
+                    if grid.passable((a, b))]
+        if not passable:
+            return here
+        return min(passable, key=lambda s: math.dist(grid.centre(s), (hx, hy)))
+
+    def _sector_here(self, x: float, y: float) -> tuple[int, int]:
+        """The robot's sector; the nearest one when odometry has it outside the array."""
+        grid = self.grid
+        assert grid is not None
+        found = grid.sector_of(x, y)
+        if found is not None:
+            return found
+        i = min(max(int((x - grid.x0) // grid.size), 0), grid.columns - 1)
+        j = min(max(int((y - grid.y0) // grid.size), 0), grid.rows - 1)
+        return (i, j)
+

@@ -1,0 +1,175 @@
+"""Steps 1-6 of the exploration: seek a wall, follow the outer wall once round, build the
+sector array over it (`OuterWall`, a part of `ExploreLevel`).
+
+An obstacle met first and gone round is remembered (`_early_loops`) and turned away from;
+the outer wall is the first loop its way round (clockwise) that is long enough, or the
+longest after `MAX_EARLY_LOOPS` loops.
+"""
+
+from __future__ import annotations
+
+import math
+
+from exmor.behaviours.command import STOP, MotionCommand
+from exmor.behaviours.explore.following import WALL_SEEN_MM
+from exmor.behaviours.explore.labels import labelled
+from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses
+from exmor.behaviours.explore.picture import Phase
+from exmor.behaviours.explore.sectors import SectorGrid, SectorState
+from exmor.behaviours.levels import Proposal
+from exmor.behaviours.percept import Percept
+
+ESCAPE_TURN_S = 4.0
+"""Turning away from an obstacle met first (until the robot faces away from the middle of
+its loop) lasts at most this long: between two walls something is always near, and turning
+until nothing is would turn on the spot for ever."""
+
+ALIGN_TURN_S = 4.0
+"""Before following a wall, the robot turns right until its front is clear and the wall is
+not on its right only (at most this long: two thirds of a turn), so the wall is on its
+left when following starts: met head on or on the right, the left-hand follower (or the
+avoid level) would turn it left, the wall would end up on its right and the follower curve
+about in free space looking for a wall on its left. Turning right takes a wall on the right
+past the front sensors to the left, in sight all the way."""
+
+WALL_CONTACT_SHARE = 0.5
+"""A loop along a wall (the outer wall, or an obstacle met first) has it in sight for most
+of its length; one that had it for less than this share curved about in free space and
+closed on itself by chance: it went round nothing, is no obstacle met first and no outer
+wall, and does not count towards `MAX_EARLY_LOOPS`."""
+
+MIN_OUTER_LOOP_MM = 600.0
+"""A loop the outer wall's way round (clockwise) shorter than this went round a pocket
+between walls, not a room a Khepera explores (its path along the walls would enclose less
+than about 250 x 50 mm): it is no outer wall, and seeking goes on."""
+
+MAX_EARLY_LOOPS = 4
+"""Loops gone round the obstacle's way before any went round the outer wall's: at this
+many, the longest is taken for the outer wall. With odometry drift and walls jutting out of
+it, a lap of the outer wall can add up to a counter-clockwise turn; going round it again
+and again would never end."""
+
+SEEK_LIMIT_S = 45.0
+"""Seeking straight ahead longer than this finds no wall in any room of a few metres: the
+robot is pushing against something it cannot see, and the odometry runs on."""
+
+
+class OuterWall:
+    """The seek and outer-wall phases of `ExploreLevel`; their state is the level's (set in
+    its `__init__`)."""
+
+    def _seek(self, percept: Percept) -> Proposal:
+        d = percept.distances
+        if self._escaping:  # an obstacle was met first: turn away from it, then go straight
+            off = math.remainder(self._escape_heading - percept.pose.heading, math.tau)
+            if abs(off) > math.radians(15) and percept.time - self._escape_since < ESCAPE_TURN_S:
+                return Proposal(MotionCommand(0.0, -60.0 if off > 0 else 60.0),
+                                fired="explore: turn away")
+            self._escaping = False
+            self._seek_since = percept.time
+        if percept.time - self._seek_since > SEEK_LIMIT_S:
+            self.watch.why = f"sought a wall straight ahead for {SEEK_LIMIT_S:g} s"
+            return self._recover(percept)
+        ahead = min(d[2], d[3])
+        if ahead < self.settings.seek or (not self._early_loops and
+                                          min(d[0], d[1]) < self.settings.seek):
+            if self._early_obstacle_ahead(percept, ahead):
+                self._escape(percept)  # the obstacle already gone round: not again
+                return Proposal(MotionCommand(0.0, 60.0), fired="explore: known obstacle")
+            self.phase = Phase.OUTER
+            self.follower.max_length = 20_000.0
+            self.follower.tracker = None
+            self._align_since = percept.time
+            return self._outer(percept)
+        return Proposal(MotionCommand(self.forward_speed, 0.0), fired="explore: seek a wall")
+
+    def _outer(self, percept: Percept) -> Proposal:
+        if self._align_since is not None:  # first the wall onto the left
+            if not wall_on_left(percept.distances, self.settings.seek) \
+                    and percept.time - self._align_since < ALIGN_TURN_S:
+                return Proposal(MotionCommand(0.0, 60.0), fired="explore: wall on the left")
+            self._align_since = None
+        proposal = self.follower.propose(percept)
+        tracker = self.follower.tracker
+        assert tracker is not None
+        if not tracker.done:
+            return labelled(proposal, "outer wall")
+        if tracker.abandoned:
+            return self._finish(percept, False, f"the loop along the outer wall did not close "
+                                f"within {tracker.max_length / 1000:g} m")
+        if tracker.lost or tracker.contact_length < WALL_CONTACT_SHARE * tracker.length or (
+                tracker.kind != OBSTACLE and tracker.length < MIN_OUTER_LOOP_MM):
+            # it curved off into free space: no loop round anything, seek on
+            self.loops.append(tracker.summary())
+            self.phase = Phase.SEEK
+            return Proposal(STOP, fired="explore: wall lost")
+        if tracker.kind == OBSTACLE and len(self._early_trackers) + 1 < MAX_EARLY_LOOPS:
+            # an inner obstacle was the first wall met
+            self._early_loops.append(tracker.ring())
+            self._early_trackers.append(tracker)
+            self.loops.append(tracker.summary())
+            self._escape(percept, tracker.points)
+            self.phase = Phase.SEEK
+            return Proposal(STOP, fired="explore: that was an obstacle")
+        if tracker.kind == OBSTACLE:  # loop after loop, and none the outer wall's way round
+            loops = [*self._early_trackers, tracker]
+            if tracker is not max(loops, key=lambda t: t.length):
+                self.loops.append(tracker.summary())  # the earlier ones are listed already
+            tracker = max(loops, key=lambda t: t.length)
+            self.recoveries.append({
+                "time": round(percept.time, 1), "phase": Phase.SEEK.value,
+                "why": f"went round {len(loops)} obstacles and found no outer wall",
+                "plan": "the longest loop is taken for the outer wall"})
+            self._early_loops = [t.ring() for t in loops if t is not tracker]
+        self._build_grid(tracker)
+        self.phase = Phase.NAVIGATE
+        return Proposal(STOP, fired="explore: outer wall done")
+
+    def _build_grid(self, tracker: LoopTracker) -> None:
+        """Steps 3-6, and the obstacles met before the outer wall."""
+        points = tracker.ring()
+        grid = SectorGrid.covering(points, self.settings.sector)
+        loop = grid.sectors_on_path(points)
+        grid.mark(loop, SectorState.OBSTACLE)
+        grid.mark_outside_unreachable()
+        for early in self._early_loops:
+            grid.enclose_obstacle(grid.sectors_on_path(early))
+        self.grid = grid
+        self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
+        if tracker.overshot:
+            self.revisits += 1
+        # a loop round an obstacle is never longer than twice the outer wall's
+        self.follower.max_length = 2 * tracker.length + 500.0
+
+    def _escape(self, percept: Percept, loop: list[tuple[float, float]] | None = None) -> None:
+        """Turn away from the obstacle gone round (`loop`; else the one ahead), then seek."""
+        pose = percept.pose
+        self._escaping = True
+        self._escape_since = percept.time
+        if loop:
+            cx = sum(p[0] for p in loop) / len(loop)
+            cy = sum(p[1] for p in loop) / len(loop)
+            self._escape_heading = math.atan2(pose.y - cy, pose.x - cx)
+        else:
+            self._escape_heading = pose.heading + math.pi
+
+    def _early_obstacle_ahead(self, percept: Percept, ahead: float) -> bool:
+        """Whether the wall ahead is an obstacle already gone round (inside its loop)."""
+        if not self._early_loops or not math.isfinite(ahead):
+            return False
+        pose = percept.pose
+        reach = self.body.radius + ahead
+        px = pose.x + reach * math.cos(pose.heading)
+        py = pose.y + reach * math.sin(pose.heading)
+        return any(encloses(loop, px, py) for loop in self._early_loops)
+
+
+def wall_on_left(distances: tuple[float, ...], front_clear: float) -> bool:
+    """Whether a left-hand follower can start here: nothing within `front_clear` mm of the
+    front pair, and a wall in sight on the left (90° or 45°) unless none is on the right
+    either (then the follower finds one on the left by itself)."""
+    d = distances
+    if min(d[2], d[3]) < front_clear:
+        return False
+    return min(d[0], d[1]) <= WALL_SEEN_MM or min(d[4], d[5]) > WALL_SEEN_MM
+

@@ -1,0 +1,148 @@
+"""What the exploration does when its `ProgressWatch` sees no progress: a plan of each
+phase's own, and the recovery's moves (`Recovery`, a part of `ExploreLevel`; docs/explore.md).
+"""
+
+from __future__ import annotations
+
+import math
+
+from exmor.behaviours.command import STOP, MotionCommand
+from exmor.behaviours.explore.navigation import DITHER_WHY
+from exmor.behaviours.explore.picture import Phase
+from exmor.behaviours.explore.sectors import SectorState
+from exmor.behaviours.levels import Proposal
+from exmor.behaviours.percept import Percept, Pose
+
+STRAIGHT_LIMIT_MM = 1500.0
+"""Following the outer wall, driving straight (within 20°) farther than this is taken for
+pushing: longer than any wall of a Khepera arena (the generated rooms reach 1000 mm)."""
+
+MAX_RECOVERIES = 3
+"""A phase that had to recover this often gives up with its reason (the outer wall: the
+exploration ends; a circle or a target: that obstacle or sector only)."""
+
+RECOVERY_BACK_S = 1.0
+RECOVERY_TURN = (1.5, MotionCommand(0.0, 60.0))
+RECOVERY_DRIVE_S = 2.0
+"""The recovery's move: first back a little (away from whatever it touches: the twin's
+body, like a real one held by its wheels, does not slide along a vertex it touches, and
+turning on the spot or driving on leaves it touching), then a quarter turn to the right
+(away from the followed wall on the left), then straight on for a while, so the next plan
+starts somewhere else."""
+
+
+class Recovery:
+    """The recovery plans of `ExploreLevel`; their state is the level's (set in its
+    `__init__`)."""
+
+    def _recover(self, percept: Percept) -> Proposal:
+        """The watch says this phase makes no progress: a plan of the phase's own."""
+        phase, why, pushed_from = self.phase, self.watch.why, self.watch.pushed_from
+        dither = why == DITHER_WHY
+        self.watch.reset()
+        self._dither = None
+        before = sum(1 for r in self.recoveries if r["phase"] == phase.value)
+        event: dict[str, object] = {"time": round(percept.time, 1), "phase": phase.value,
+                                    "why": why}
+        self.recoveries.append(event)
+        pose = percept.pose
+        if pushed_from is not None:  # it has been there all the while: odometry back
+            self.pose_correction = Pose(pushed_from[0], pushed_from[1], pose.heading)
+            event["odometry_back_mm"] = round(math.dist(pushed_from, (pose.x, pose.y)))
+            pose = self.pose_correction
+        if phase is Phase.SEEK:  # wedged, or turning between walls: take the wall that is here
+            event["plan"] = "follow the wall here"
+            self._escaping = False
+            self.phase = Phase.OUTER
+            self.follower.max_length = 20_000.0
+            self.follower.tracker = None
+            self._align_since = percept.time
+            return Proposal(STOP, fired="explore: stuck seeking, follow the wall here")
+        if phase is Phase.OUTER:
+            if before + 1 >= MAX_RECOVERIES:
+                event["plan"] = "give up"
+                return self._finish(percept, False, f"the outer wall could not be followed: "
+                                    f"stuck {before + 1} times (last: {why})")
+            event["plan"] = "turn away, drive on, follow the wall afresh"
+            self.follower.tracker = None  # the loop starts again where the moves end
+            return self._start_moves(percept, "stuck following the wall")
+        grid = self.grid
+        assert grid is not None
+        if phase is Phase.CIRCLE:  # cannot get round: what was followed is one obstacle
+            event["plan"] = "mark the obstacle as far as it was followed, navigate on"
+            tracker = self.follower.tracker
+            points = [] if tracker is None else _until(tracker.points, pushed_from)
+            loop = grid.sectors_on_path(points)
+            if tracker is not None:
+                self.loops.append(dict(tracker.summary(), sectors=len(set(loop)), stuck=True))
+            reach = self.body.radius + grid.size / 2
+            blocked = [grid.sector_of(*self._circle_point),
+                       grid.sector_of(pose.x + reach * math.cos(pose.heading),
+                                      pose.y + reach * math.sin(pose.heading))]
+            grid.mark([*loop, *(b for b in blocked if b is not None)], SectorState.OBSTACLE)
+            self._circled |= set(loop)
+            self.phase = Phase.NAVIGATE
+            self._target = None
+            return self._start_moves(percept, "stuck circling")
+        if dither and self._target is not None and self._target not in self._dithered:
+            # sliding along a wall towards a target behind it, or wedged at a vertex: back
+            # off and try on; the second time the target is given up
+            self._dithered.add(self._target)
+            event["plan"] = "back off, try on"
+            return self._start_moves(percept, "stuck navigating", back_only=True)
+        # navigating: the waypoint it cannot get to is a gap too narrow to pass only where
+        # a sensor shows something; else the avoid level kept it off a wall nearby
+        event["plan"] = "the target is given up"
+        blocked = self._waypoints[0] if self._waypoints else None
+        if blocked is not None and blocked != self._target and grid.passable(blocked) \
+                and self._seen_in(percept, blocked):
+            grid.set_state(blocked, SectorState.OBSTACLE)
+            event["plan"] = "the blocked waypoint, where something is seen, becomes " \
+                            "obstacle, the target is given up"
+        self._start_moves(percept, "stuck navigating", back_only=dither)
+        if self._target is None:
+            return Proposal(STOP, fired="explore: no progress")
+        self.stalled += 1
+        return self._give_up_target(percept, "explore: no progress, target given up")
+
+    def _straight_limit(self) -> float | None:
+        """How far a wall follower may drive straight: farther than the room's longest
+        wall (known once the outer wall's loop built the grid; else `STRAIGHT_LIMIT_MM`)
+        is pushing into a vertex no sensor sees while the odometry runs on."""
+        if self.phase not in (Phase.OUTER, Phase.CIRCLE):
+            return None
+        if self.grid is None:
+            return STRAIGHT_LIMIT_MM
+        return self.grid.size * (max(self.grid.columns, self.grid.rows) + 2)
+
+    def _start_moves(self, percept: Percept, why: str, back_only: bool = False) -> Proposal:
+        """The recovery's moves (only backing off, when the next plan turns the robot
+        anyway: navigating on to the next target)."""
+        turn_s, turn = RECOVERY_TURN
+        back = percept.time + RECOVERY_BACK_S
+        self._moves = [(back, MotionCommand(-self.forward_speed, 0.0), f"{why}, back off")]
+        if not back_only:
+            self._moves += [(back + turn_s, turn, f"{why}, turn away"),
+                            (back + turn_s + RECOVERY_DRIVE_S,
+                             MotionCommand(self.forward_speed, 0.0), f"{why}, drive on")]
+        return self._recovery_move(percept)
+
+    def _recovery_move(self, percept: Percept) -> Proposal:
+        while self._moves and percept.time >= self._moves[0][0]:
+            self._moves.pop(0)
+        if not self._moves:
+            self.watch.reset()
+            return Proposal(STOP, fired="explore: recovered")
+        _, command, label = self._moves[0]
+        return Proposal(command, fired=f"explore: {label}")
+
+
+def _until(points: list[tuple[float, float]],
+           end: tuple[float, float] | None) -> list[tuple[float, float]]:
+    """`points` up to the one nearest `end` (all of them when `end` is None): a path without
+    what the odometry ran on while the robot pushed."""
+    if end is None or not points:
+        return points
+    last = min(range(len(points)), key=lambda k: math.dist(points[k], end))
+    return points[:last + 1]
+
