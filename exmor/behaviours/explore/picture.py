@@ -8,7 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from exmor.behaviours.explore.sectors import SectorPicture
+from exmor.behaviours.explore.sector_picture import SectorPicture
 
 
 class Phase(str, Enum):

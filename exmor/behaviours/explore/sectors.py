@@ -18,7 +18,8 @@ exploration level; this module only keeps the marks):
                                                             reaches: mark_unreachable_from
 
 "Temporary" is a mark beside the state, as in the paper, and lives only within step 9-13.
-No robot, Qt or I/O here: stdlib and numpy only.
+No robot, Qt or I/O here: stdlib and numpy only. The states and the frozen picture are in
+`sector_picture`, the cells a segment passes in `cell_walk`.
 """
 
 from __future__ import annotations
@@ -27,88 +28,20 @@ import heapq
 import math
 from collections import deque
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass
-from enum import Enum
 
 import numpy as np
 
-Sector = tuple[int, int]
+from exmor.behaviours.explore.cell_walk import clip, walk
+from exmor.behaviours.explore.sector_picture import (LETTERS, Sector, SectorPicture, SectorState,
+                                                    count_states)
+
+__all__ = ["LETTERS", "Box", "Sector", "SectorGrid", "SectorPicture", "SectorState"]
+
 Box = tuple[int, int, int, int]  # i_min, j_min, i_max, j_max, inclusive
-
-
-class SectorState(str, Enum):
-    """What the exploration knows of a sector."""
-
-    UNMARKED = "unmarked"
-    FREE = "free"
-    OBSTACLE = "obstacle"
-    UNREACHABLE = "unreachable"
-
 
 _STATES = tuple(SectorState)
 _CODE = {state: code for code, state in enumerate(_STATES)}
-LETTERS = {"u": SectorState.UNMARKED, "f": SectorState.FREE, "o": SectorState.OBSTACLE,
-           "x": SectorState.UNREACHABLE}
-"""One letter per state in files (a run's sector log)."""
-_LETTER = {state: letter for letter, state in LETTERS.items()}
 _NEIGHBOURS = ((1, 0), (0, 1), (-1, 0), (0, -1))  # +x, +y, -x, -y: the search order
-
-
-def _counts(states: Iterable[SectorState], temporary: int) -> dict[str, int]:
-    result = {state.value: 0 for state in _STATES}
-    for state in states:
-        result[state.value] += 1
-    return result | {"temporary": temporary}
-
-
-@dataclass(frozen=True)
-class SectorPicture:
-    """An immutable copy of a grid, so displays and reports never see it change under them."""
-
-    x0: float
-    y0: float
-    size: float
-    columns: int
-    rows: int
-    states: tuple[tuple[SectorState, ...], ...]  # states[j][i]: row j, column i
-    temporary: frozenset[Sector]
-
-    def to_json(self) -> dict[str, object]:
-        """A plain form for files: each row a string with a letter per sector (`LETTERS`)."""
-        return {"x0": self.x0, "y0": self.y0, "size": self.size,
-                "rows": ["".join(_LETTER[state] for state in row) for row in self.states],
-                "temporary": sorted([i, j] for i, j in self.temporary)}
-
-    @classmethod
-    def from_json(cls, data: dict[str, object]) -> SectorPicture:
-        """The picture `to_json` wrote; ValueError (saying what was expected) otherwise."""
-        if not isinstance(data, dict):
-            raise ValueError("expected an object with x0, y0, size, rows and temporary")
-        try:
-            x0, y0, size = (float(data[k]) for k in ("x0", "y0", "size"))  # type: ignore[arg-type]
-            rows, temporary = data["rows"], data["temporary"]
-        except (KeyError, TypeError, ValueError) as exc:
-            raise ValueError(f"expected numbers x0, y0, size and lists rows, temporary ({exc})")
-        if not (math.isfinite(x0) and math.isfinite(y0) and math.isfinite(size) and size > 0):
-            raise ValueError(f"expected finite x0, y0 and a size above 0, got {x0}, {y0}, {size}")
-        if not isinstance(rows, list) or not rows or not all(isinstance(r, str) for r in rows) \
-                or len({len(r) for r in rows}) != 1 or not rows[0]:
-            raise ValueError("expected `rows`: strings of one length, a letter per sector")
-        try:
-            states = tuple(tuple(LETTERS[c] for c in row) for row in rows)
-        except KeyError as exc:
-            raise ValueError(f"unknown sector letter {exc}; expected one of "
-                             f"{', '.join(sorted(LETTERS))}") from None
-        if not isinstance(temporary, list) or not all(
-                isinstance(t, list) and len(t) == 2 and all(isinstance(v, int) for v in t)
-                for t in temporary):
-            raise ValueError("expected `temporary`: a list of [column, row] pairs")
-        return cls(x0, y0, size, len(rows[0]), len(rows), states,
-                   frozenset((i, j) for i, j in temporary))
-
-    def counts(self) -> dict[str, int]:
-        """Sectors per state and the temporary ones, as SectorGrid.counts."""
-        return _counts((s for row in self.states for s in row), len(self.temporary))
 
 
 class SectorGrid:
@@ -259,8 +192,8 @@ class SectorGrid:
             if previous is None:
                 add((math.floor(point[0]), math.floor(point[1])))
             else:
-                clipped = _clip(previous, point, self._columns, self._rows)
-                for cell in _walk(*clipped) if clipped is not None else ():
+                clipped = clip(previous, point, self._columns, self._rows)
+                for cell in walk(*clipped) if clipped is not None else ():
                     add(cell)
             previous = point
         return path
@@ -393,7 +326,7 @@ class SectorGrid:
 
     def counts(self) -> dict[str, int]:
         """Sectors per state, and how many carry the temporary mark (for progress reports)."""
-        return _counts((_STATES[c] for c in self._codes.ravel().tolist()), len(self._temporary))
+        return count_states((_STATES[c] for c in self._codes.ravel().tolist()), len(self._temporary))
 
     @property
     def complete(self) -> bool:
@@ -405,49 +338,3 @@ class SectorGrid:
         states = tuple(tuple(_STATES[c] for c in row) for row in self._codes.tolist())
         return SectorPicture(self._x0, self._y0, self._size, self._columns, self._rows,
                              states, frozenset(self._temporary))
-
-
-def _clip(a: tuple[float, float], b: tuple[float, float], columns: int,
-          rows: int) -> tuple[tuple[float, float], tuple[float, float]] | None:
-    """Liang-Barsky: the part of segment a-b (in sector units) inside [0, columns] x [0, rows],
-    or None; keeps the walk short when a point lies far off the grid."""
-    t0, t1 = 0.0, 1.0
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    for p, q in ((-dx, a[0]), (dx, columns - a[0]), (-dy, a[1]), (dy, rows - a[1])):
-        if p == 0:
-            if q < 0:
-                return None
-        elif p < 0:
-            t0 = max(t0, q / p)
-        else:
-            t1 = min(t1, q / p)
-    if t0 > t1:
-        return None
-    # unclipped ends stay exact: a + 1*(b - a) may miss b by an ulp, across a sector edge
-    return (a if t0 == 0 else (a[0] + t0 * dx, a[1] + t0 * dy),
-            b if t1 == 1 else (a[0] + t1 * dx, a[1] + t1 * dy))
-
-
-def _walk(a: tuple[float, float], b: tuple[float, float]) -> list[Sector]:
-    """The cells (sector units, unbounded) from a's to b's, one 4-neighbour step at a time
-    (Amanatides-Woo). The step count is fixed by the end cells, so rounding can never make
-    the walk miss b's cell; on a tie (an exact corner) x steps first."""
-    (i, j), (i1, j1) = (math.floor(a[0]), math.floor(a[1])), (math.floor(b[0]), math.floor(b[1]))
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    si, sj = (1 if i1 > i else -1), (1 if j1 > j else -1)
-
-    def first_edge(start: float, cell: int, step: int, delta: float) -> float:
-        edge = cell + 1 if step > 0 else cell
-        return (edge - start) / delta if delta else math.inf
-
-    tx, ty = first_edge(a[0], i, si, dx), first_edge(a[1], j, sj, dy)
-    ddx, ddy = (abs(1 / dx) if dx else math.inf), (abs(1 / dy) if dy else math.inf)
-    left_i, left_j = abs(i1 - i), abs(j1 - j)
-    cells = [(i, j)]
-    while left_i or left_j:
-        if left_i and (not left_j or tx <= ty):
-            i, tx, left_i = i + si, tx + ddx, left_i - 1
-        else:
-            j, ty, left_j = j + sj, ty + ddy, left_j - 1
-        cells.append((i, j))
-    return cells
