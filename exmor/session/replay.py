@@ -1,312 +1,44 @@
 """A recorded run read back: its records, paths and map at any tick (`exmor replay`).
 
 The run log (`runlog.py`) is the only thing a past run leaves, so replaying reads it
-strictly: a damaged field is reported as FILE:LINE:COL, as the rule files report errors,
-rather than shown as a wrong picture. The map is not stored in the log; it is rebuilt by
-feeding a fresh map the recorded percepts, the way the map level fed it during the run.
+strictly (`replay_files.py`): a damaged field is reported as FILE:LINE:COL, as the rule files
+report errors, rather than shown as a wrong picture. The map is not stored in the log; it is
+rebuilt by feeding a fresh map the recorded percepts, the way the map level fed it during the
+run.
 An exploring run's sectors come from its sector log (`run.sectors.jsonl`), when there is one.
 The arena, the options and the controller texts come from the sidecar, which carries
-them (`runlog.carried_settings`); an older log only names its world file, which is then
-looked for beside the log and in the folder the run was started from.
+them (`runlog.carried_settings`; `replay_settings.py`); an older log only names its world
+file, which is then looked for beside the log and in the folder the run was started from.
 """
 
 from __future__ import annotations
 
 import bisect
 import copy
-import csv
-import json
-import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-from exmor.behaviours.command import MotionCommand
-from exmor.behaviours.explore.level import ExplorePicture
-from exmor.behaviours.percept import Goal, Pose
+from exmor.behaviours.explore.picture import ExplorePicture
+from exmor.behaviours.percept import Goal
 from exmor.khepera.twin.world import World
-from exmor.khepera.twin.world_file import WorldError, load_world, parse_world
 from exmor.language.text import split_lines
 from exmor.maps import MapImage, MapSink
 from exmor.rules.parser import parse as parse_rules
 from exmor.rules.syntax import Rule
-from exmor.session.link import BUILTIN_BOX, BUILTIN_OPEN_ARENA, builtin_world
+from exmor.session.link import BUILTIN_BOX
 from exmor.session.mapping import MapSettings
-from exmor.session.options import Options, OptionsError, load_options, parse_options
+from exmor.session.options import Options
 from exmor.session.records import Outcome, TickRecord
-from exmor.session.runlog import COLUMNS, OPTIONAL_COLUMNS, SENSORS, sectors_path
+from exmor.session.replay_files import ReplayError, read_records, read_sector_log, read_sidecar
+from exmor.session.replay_settings import (looked_for, recorded_changes, recorded_goal,
+                                           recorded_options, recorded_programs, recorded_world)
+from exmor.session.runlog import sectors_path
+
+__all__ = ["BUILTIN_WORLD", "MapReplay", "Recording", "ReplayError"]
 
 BUILTIN_WORLD = BUILTIN_BOX
-GOAL_COLUMNS = ("goal_x", "goal_y", "goal_heading")
-
-
-class ReplayError(ValueError):
-    """A log that cannot be replayed: "FILE:LINE:COL: ..." for a field, "FILE: ..." else."""
-
-
-class _Row:
-    """One CSV row's fields by column name, each failure naming its line and column."""
-
-    def __init__(self, source: str, line: int, fields: list[str], where: dict[str, int]):
-        self.source, self.line, self.fields, self.where = source, line, fields, where
-
-    def fail(self, name: str, expected: str) -> ReplayError:
-        text = self.fields[self.where[name]]
-        return ReplayError(f"{self.source}:{self.line}:{self.where[name] + 1}: {name} should "
-                           f"be {expected}, got {text!r}")
-
-    def text(self, name: str) -> str:
-        return self.fields[self.where[name]].strip()
-
-    def whole(self, name: str) -> int:
-        try:
-            return int(self.text(name))
-        except ValueError:
-            raise self.fail(name, "a whole number") from None
-
-    def number(self, name: str, *, inf: bool = False) -> float:
-        try:
-            value = float(self.text(name))
-        except ValueError:
-            value = math.nan
-        if not (math.isfinite(value) or (inf and value == math.inf)):
-            raise self.fail(name, "a number of mm or inf" if inf else "a finite number")
-        return value
-
-    def pose(self, x: str, y: str, heading: str) -> Pose:
-        return Pose(self.number(x), self.number(y), math.radians(self.number(heading)))
-
-    def goal(self) -> Goal | None:
-        """The tick's goal: empty for none, else x and y (mm) and a heading (degrees) or
-        an empty heading (any)."""
-        if "goal_x" not in self.where or not (self.text("goal_x") or self.text("goal_y")):
-            return None
-        heading = self.number("goal_heading") if self.text("goal_heading") else None
-        return Goal(self.number("goal_x"), self.number("goal_y"), heading)
-
-    def record(self) -> TickRecord:
-        true_pose = None
-        if any(self.text(n) for n in ("true_x", "true_y", "true_heading")):
-            true_pose = self.pose("true_x", "true_y", "true_heading")
-        visited = self.text("visited") if "visited" in self.where else ""
-        return TickRecord(
-            self.whole("tick"), self.number("time"),
-            tuple(self.whole(f"raw{i}") for i in SENSORS),
-            tuple(self.number(f"ir{i}", inf=True) for i in SENSORS),
-            tuple(self.whole(f"amb{i}") for i in SENSORS),
-            self.pose("x", "y", "heading"), true_pose,
-            MotionCommand(self.number("v"), self.number("phi")),
-            (self.whole("left"), self.whole("right")),
-            self.text("level") or None, self.text("fired") or None,
-            tuple(visited.split("|")) if visited else (),
-            stall=(self.text("stall") or None) if "stall" in self.where else None,
-            goal=self.goal())
-
-
-def _read_records(path: Path) -> tuple[tuple[TickRecord, ...], list[str]]:
-    """The ticks, and the columns the header names."""
-    try:
-        with path.open(newline="", encoding="utf-8") as file:
-            reader = csv.reader(file)
-            header = next(reader, None)
-            if header is None:
-                raise ReplayError(f"{path}: the file is empty, not a run log")
-            missing = [name for name in COLUMNS
-                       if name not in header and name not in OPTIONAL_COLUMNS]
-            if len(missing) == len(COLUMNS) - len(OPTIONAL_COLUMNS):
-                raise ReplayError(f"{path}: no header: the first line should name the "
-                                  f"columns {','.join(COLUMNS)}")
-            goal_columns = [name for name in GOAL_COLUMNS if name in header]
-            if goal_columns:  # the three come together
-                missing += [name for name in GOAL_COLUMNS if name not in header]
-            if missing:
-                raise ReplayError(f"{path}: the header lacks the column"
-                                  f"{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
-            where = {name: header.index(name) for name in COLUMNS if name in header}
-            records = []
-            for fields in reader:
-                line = reader.line_num
-                if not fields:
-                    continue  # a blank line (e.g. at the end) holds no tick
-                if len(fields) != len(header):
-                    raise ReplayError(f"{path}:{line}:{min(len(fields), len(header)) + 1}: "
-                                      f"expected {len(header)} fields, got {len(fields)}")
-                records.append(_Row(str(path), line, fields, where).record())
-            return tuple(records), header
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ReplayError(f"{path}: cannot read the run log: "
-                          f"{getattr(exc, 'strerror', None) or exc}") from None
-
-
-def _read_sidecar(path: Path) -> dict[str, Any]:
-    """The JSON beside the log; {} when there is none (the log alone still replays)."""
-    if not path.exists():
-        return {}
-    try:
-        data = json.loads(path.read_text(encoding="utf-8"))
-    except json.JSONDecodeError as exc:
-        raise ReplayError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") \
-            from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReplayError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") \
-            from None
-    if not isinstance(data, dict) or not isinstance(data.get("settings", {}), dict) \
-            or not isinstance(data.get("result"), (dict, type(None))):
-        raise ReplayError(f"{path}: expected an object with the run's settings and result")
-    return data
-
-
-def _read_sector_log(path: Path) -> tuple[tuple[float, ExplorePicture], ...]:
-    """The exploration's pictures by time; () when the run kept no sector log."""
-    if not path.exists():
-        return ()
-    pictures: list[tuple[float, ExplorePicture]] = []
-    try:
-        with path.open(encoding="utf-8") as lines:
-            for line, text in enumerate(lines, start=1):
-                if not text.strip():
-                    continue
-                try:
-                    data = json.loads(text)
-                except json.JSONDecodeError as exc:
-                    raise ReplayError(f"{path}:{line}:{exc.colno}: not valid JSON: {exc.msg}") \
-                        from None
-                t = data.get("t") if isinstance(data, dict) else None
-                if isinstance(t, bool) or not isinstance(t, (int, float)) \
-                        or not math.isfinite(t):
-                    raise ReplayError(f"{path}:{line}:1: expected an object with a time `t` "
-                                      "(s) and a `picture`")
-                if pictures and t < pictures[-1][0]:
-                    raise ReplayError(f"{path}:{line}:1: time {t} goes back from "
-                                      f"{pictures[-1][0]}: the lines must be in time order")
-                try:
-                    pictures.append((float(t), ExplorePicture.from_json(data.get("picture"))))
-                except ValueError as exc:
-                    raise ReplayError(f"{path}:{line}:1: picture: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReplayError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") \
-            from None
-    return tuple(pictures)
-
-
-def _looked_for(log: Path, settings: dict[str, Any], name: str) -> tuple[Path | None, list[Path]]:
-    """A file the run named by `name`, if it is still on disk, and the folders it was looked
-    for in: as named when absolute, else beside the log, in the folder the run was started
-    from (`cwd`), and here."""
-    named = Path(name).expanduser()
-    if named.is_absolute():
-        return (named if named.is_file() else None), [named.parent]
-    cwd = settings.get("cwd")
-    folders = [log.parent] + ([Path(cwd)] if isinstance(cwd, str) else []) + [Path.cwd()]
-    folders = list(dict.fromkeys(folder.resolve() for folder in folders))
-    return next((f / named for f in folders if (f / named).is_file()), None), folders
-
-
-def _carried(log: Path, settings: dict[str, Any], key: str, parse: Any, error: type) -> Any:
-    """The file text the sidecar carries under `key`, read by `parse`; None when it carries
-    none. Bad content is a ReplayError at its line and column in that text."""
-    sidecar = log.with_suffix(".json")
-    text = settings.get(key)
-    if text is None:
-        return None
-    if not isinstance(text, str):
-        raise ReplayError(f"{sidecar}: settings.{key} should be a file's text, got "
-                          f"{type(text).__name__}")
-    try:
-        return parse(text, source=f"{sidecar} (settings.{key})")
-    except error as exc:
-        raise ReplayError(str(exc)) from None
-
-
-def _recorded_world(log: Path, settings: dict[str, Any]) -> tuple[World | None, str]:
-    """The run's arena and, when there is none to draw, why ("" on a robot)."""
-    sidecar = log.with_suffix(".json")
-    carried = _carried(log, settings, "world_toml", parse_world, WorldError)
-    if carried is not None:
-        return carried, ""
-    name = settings.get("world")
-    if name is None:
-        return None, ""  # a robot's run, or a log without its sidecar
-    if not isinstance(name, str):
-        raise ReplayError(f"{sidecar}: settings.world should be a world file's name, got "
-                          f"{name!r}")
-    if name in (BUILTIN_BOX, BUILTIN_OPEN_ARENA):
-        return builtin_world("goal" if name == BUILTIN_OPEN_ARENA else None), ""
-    if name.startswith("<"):
-        return None, f"the arena {name} was made for the run and this log does not keep it"
-    found, places = _looked_for(log, settings, name)
-    if found is None:
-        folders = ", ".join(str(folder) for folder in places)
-        return None, f"the world file {name} is not found (looked in {folders})"
-    try:
-        return load_world(found), ""
-    except (WorldError, OSError) as exc:
-        return None, f"the world file cannot be read: {exc}"
-
-
-def _recorded_options(log: Path, settings: dict[str, Any]) -> tuple[Options, str]:
-    """The run's options (named values, goal tolerances, the robot's body) and, when they
-    are only the defaults standing in for lost ones, why."""
-    carried = _carried(log, settings, "options_toml", parse_options, OptionsError)
-    if carried is not None:
-        return carried, ""
-    name = settings.get("options")
-    if not isinstance(name, str):
-        return Options(), ""  # the run used the defaults (or the log says nothing)
-    found, _ = _looked_for(log, settings, name)
-    if found is not None:
-        try:
-            return load_options(found), ""
-        except OptionsError as exc:
-            return Options(), (f"the options file {found} cannot be read ({exc}): the "
-                               "default named values are shown")
-    return Options(), f"the options file {name} is gone: the default named values are shown"
-
-
-def _recorded_programs(log: Path, settings: dict[str, Any]) -> dict[str, tuple[str, str]]:
-    """Per level, the controller file's name and text as the run read them."""
-    programs = settings.get("programs") or {}
-    if not isinstance(programs, dict) or not all(
-            isinstance(p, dict) and isinstance(p.get("file"), str)
-            and isinstance(p.get("text"), str) for p in programs.values()):
-        raise ReplayError(f"{log.with_suffix('.json')}: settings.programs should map each "
-                          "level to its controller's {\"file\": name, \"text\": text}")
-    return {level: (p["file"], p["text"]) for level, p in programs.items()}
-
-
-def _recorded_changes(log: Path, settings: dict[str, Any],
-                      ) -> tuple[tuple[float, str, str, str], ...]:
-    """The programs applied while the run went: (after time, level, file, text)."""
-    changes = settings.get("program_changes") or []
-    good = isinstance(changes, list) and all(
-        isinstance(c, dict) and isinstance(c.get("after"), (int, float))
-        and not isinstance(c.get("after"), bool) and all(
-            isinstance(c.get(key), str) for key in ("level", "file", "text")) for c in changes)
-    if not good:
-        raise ReplayError(f"{log.with_suffix('.json')}: settings.program_changes should be a "
-                          "list of {\"after\": seconds, \"level\", \"file\", \"text\"}")
-    return tuple((float(c["after"]), c["level"], c["file"], c["text"]) for c in changes)
-
-
-def _recorded_goal(log: Path, settings: dict[str, Any],
-                   result: dict[str, Any] | None) -> Goal | None:
-    """The goal the run was made with; for a window's run whose goal was clicked after the
-    session was made, the one its result names."""
-    goal, key = settings.get("goal"), "settings.goal"
-    ended = (result or {}).get("goal")
-    if goal is None and isinstance(ended, dict):
-        goal, key = [ended.get("x"), ended.get("y"), ended.get("heading")], "result.goal"
-    if goal is None:
-        return None
-    numbers = isinstance(goal, list) and len(goal) in (2, 3) and all(
-        (isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v))
-        or (i == 2 and v is None) for i, v in enumerate(goal))
-    if not numbers:
-        raise ReplayError(f"{log.with_suffix('.json')}: {key} should be [x, y] or "
-                          f"[x, y, heading] (mm, mm, degrees or null), got {goal!r}")
-    return Goal(float(goal[0]), float(goal[1]),
-                None if len(goal) < 3 or goal[2] is None else float(goal[2]))
 
 
 @dataclass(frozen=True)
@@ -332,16 +64,16 @@ class Recording:
         path = Path(path)
         if not path.is_file():
             raise ReplayError(f"{path}: no such run log")
-        meta = _read_sidecar(path.with_suffix(".json"))
+        meta = read_sidecar(path.with_suffix(".json"))
         settings = meta.get("settings") or {}
-        world, world_problem = _recorded_world(path, settings)
-        options, options_problem = _recorded_options(path, settings)
-        records, columns = _read_records(path)
+        world, world_problem = recorded_world(path, settings)
+        options, options_problem = recorded_options(path, settings)
+        records, columns = read_records(path)
         return cls(path, records, settings, meta.get("result"),
-                   _read_sector_log(sectors_path(path)), world, world_problem,
-                   options, options_problem, _recorded_programs(path, settings),
-                   _recorded_goal(path, settings, meta.get("result")), "goal_x" in columns,
-                   _recorded_changes(path, settings))
+                   read_sector_log(sectors_path(path)), world, world_problem,
+                   options, options_problem, recorded_programs(path, settings),
+                   recorded_goal(path, settings, meta.get("result")), "goal_x" in columns,
+                   recorded_changes(path, settings))
 
     def goal_at(self, index: int) -> Goal | None:
         """The goal as it was at record `index`: the one logged with the tick, or, for a
@@ -418,7 +150,7 @@ class Recording:
         name = self.settings.get("world")
         if not isinstance(name, str) or name.startswith("<"):
             return None
-        return _looked_for(self.path, self.settings, name)[0]
+        return looked_for(self.path, self.settings, name)[0]
 
 
 class MapReplay:
