@@ -37,6 +37,7 @@ from exmor.session.compare_report import ReportSettings, write_report
 from exmor.session.compare_trials import Interrupted, Trial, TrialResult, run_trials
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       goal_text, twin_goal_problem)
+from exmor.session import stalls
 from exmor.session.options import OptionsError
 from exmor.commands.run import (EXIT_BAD_INPUT, EXIT_DONE, EXIT_FAILED, EXIT_INTERRUPTED,
                                 read_options)
@@ -178,7 +179,7 @@ def _compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if not getattr(args, "verbose", False):
             # Each stall is told in its trial's reason (table notes, CSV, report): in the
             # middle of the progress lines, hundreds of them would only bury it.
-            stack.enter_context(_quiet(logging.getLogger("exmor.session.session")))
+            stack.enter_context(_quiet(logging.getLogger(stalls.__name__)))
         if logs is None and report is not None:  # the report draws the paths from logs
             logs = Path(stack.enter_context(tempfile.TemporaryDirectory(prefix="exmor-")))
         trials = [Trial(check.path, g, s, log_path(logs, name, g, s) if logs else None)

@@ -5,19 +5,19 @@ Qt in it. Each tick reads the sensors and the encoders, updates odometry, lets t
 choose a command, and sends it. The loop around the ticks (loop.py) is the same for the
 command line, on the main thread, and the window, on a worker thread; other threads send
 it commands (commands.py). Beside the tick: the twin's truth (truth.py), the end-of-run
-report (report.py), what a window draws (snapshots.py), the watchdog (watchdog.py). Every way a run ends sends `D,0,0`: arrival, the time limit, a stop
-request, Ctrl-C, an exception in a user's controller, a lost link (where it still allows).
+report (report.py), what a window draws (snapshots.py), the watchdog (watchdog.py), the
+stalls (stalls.py), the exploration's sector log (sector_log.py); the states in state.py.
+Every way a run ends sends `D,0,0`: arrival, the time limit, a stop request, Ctrl-C, an
+exception in a user's controller, a lost link (where it still allows).
 """
 
 from __future__ import annotations
 
-import dataclasses
 import logging
 import threading
 import time
 from pathlib import Path
 from collections.abc import Callable, Sequence
-from enum import Enum
 from typing import Any, TypeVar
 
 from exmor.behaviours.abilities import CorrectsPose, Finishes, Pictured, SteersGoal, every, first
@@ -36,25 +36,16 @@ from exmor.session.options import Options
 from exmor.session.records import Outcome, RunResult, TickRecord
 from exmor.session.report import end_of_run
 from exmor.session.runlog import LogWriteFailed, RunLog
+from exmor.session.sector_log import SectorLog
 from exmor.session.snapshots import SnapshotBoard
 from exmor.session.stalls import StallRecorder
+from exmor.session.state import SessionError, State
 from exmor.session.truth import GroundTruth
 from exmor.session.watchdog import SessionWatch, Watchdog
 
+__all__ = ["Session", "SessionError", "State", "TickListener"]
+
 log = logging.getLogger(__name__)
-
-
-class State(str, Enum):
-    IDLE = "idle"
-    RUNNING = "running"
-    PAUSED = "paused"
-    STOPPING = "stopping"
-    FINISHED = "finished"
-
-
-class SessionError(RuntimeError):
-    """A tick could not be completed; the motors have been stopped."""
-
 
 TickListener = Callable[[TickRecord], None]
 C = TypeVar("C", bound=Command)
@@ -116,7 +107,7 @@ class Session:
         self._lock = threading.RLock()  # one exchange at a time, whichever thread asks
         self.started_at = 0.0  # the run clock's time at the start
         self.started_wall = 0.0  # perf_counter at the start
-        self._logged_picture: object = None  # the exploration picture last logged
+        self.sector_log = SectorLog()  # the exploration's pictures, when they change
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
         self.loop = RunLoop(self)  # the one loop; it serves commands between ticks
         self.board: SnapshotBoard | None = None  # what a window draws (loop.publish())
@@ -300,12 +291,15 @@ class Session:
                             percept.pose, true_pose, decision.command, wheels, decision.level,
                             decision.fired, decision.visited, goal=percept.goal,
                             percept=percept)
-        record = self._watch_stalls(record)
+        target = None  # the stall detector's progress: getting nearer the goal
+        if self._goal_ends_run and self.goal_level is not None:
+            target = self.goal_level.pursuing
+        record = self.stalls.watch(record, target)
         self.ticks += 1
         self.last = record
         if self.runlog is not None:
             self.runlog.write(record)
-            self._log_exploration(now)
+            self.sector_log.write(self.runlog, self.pictured, now)
         finished = next((lv for lv in self._finishers if lv.finished is not None), None)
         if arrived:
             self.end(Outcome.GOAL_REACHED, "the goal was reached")
@@ -322,29 +316,6 @@ class Session:
             if level.pose_correction is not None:
                 self.odometry.correct(level.pose_correction)
                 level.pose_correction = None
-
-    def _watch_stalls(self, record: TickRecord) -> TickRecord:
-        """Feed the stall detector; while a stall lasts the record says so in words."""
-        target = None
-        if self._goal_ends_run and self.goal_level is not None:
-            target = self.goal_level.pursuing  # progress = getting nearer the goal
-        started = self.stalls.observe(record, target)
-        if started is not None:
-            log.info("stall at t=%.1f s: %s", record.time, started.describe())
-        current = self.stalls.current
-        if current is None:
-            return record
-        return dataclasses.replace(record, stall=current.describe(record.time))
-
-    def _log_exploration(self, now: float) -> None:
-        """The exploration's picture into the sector log, when it changed this tick."""
-        level = self.pictured
-        if level is None:
-            return
-        key = level.picture_key()
-        if key != self._logged_picture:
-            self._logged_picture = key
-            self.runlog.write_exploration(now, level.picture())
 
     # -- whole runs -----------------------------------------------------------------
 

@@ -8,12 +8,16 @@ the odometry position ("x 46, y -166 mm (odometry)").
 
 from __future__ import annotations
 
+import dataclasses
+import logging
 import math
 from typing import Any
 
 from exmor.behaviours.percept import Goal, Pose
 from exmor.behaviours.stall import Sample, Stall, StallDetector, StallSettings
 from exmor.session.records import TickRecord
+
+log = logging.getLogger(__name__)  # `exmor compare` quiets it: its trials report stalls
 
 SHAPE_WORDS = {"box": "box", "circle": "circle", "wall": "wall"}
 POLYGON_WORDS = {3: "triangle", 4: "quadrilateral", 5: "pentagon", 6: "hexagon"}
@@ -61,6 +65,17 @@ class StallRecorder:
             stall.true_pose = record.true_pose
             stall.where = self._where(record)
         return stall
+
+    def watch(self, record: TickRecord, target: Goal | None) -> TickRecord:
+        """Feed the detector (`target`: progress is getting nearer it); while a stall lasts
+        the record says so in words, and its start is logged."""
+        started = self.observe(record, target)
+        if started is not None:
+            log.info("stall at t=%.1f s: %s", record.time, started.describe())
+        current = self.current
+        if current is None:
+            return record
+        return dataclasses.replace(record, stall=current.describe(record.time))
 
     def finish(self, now: float) -> list[dict]:
         """End a stall that still lasts; the stalls as JSON, for the result."""
