@@ -15,51 +15,37 @@ moment after each change, and whatever would drop one asks Save / Discard / Canc
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from pathlib import Path
 
 from PySide6.QtCore import Qt, QTimer, Signal
-from PySide6.QtGui import QColor, QFont, QTextCharFormat, QTextCursor, QTextFormat
-from PySide6.QtWidgets import (QComboBox, QFileDialog, QHBoxLayout, QLabel, QListWidget,
-                               QListWidgetItem, QMessageBox, QPlainTextEdit, QPushButton,
-                               QSizePolicy, QSplitter, QTextEdit, QToolButton, QVBoxLayout,
+from PySide6.QtGui import QFont
+from PySide6.QtWidgets import (QComboBox, QHBoxLayout, QLabel, QListWidget, QPlainTextEdit,
+                               QPushButton, QSizePolicy, QSplitter, QToolButton, QVBoxLayout,
                                QWidget)
 
-from exmor.atomic import write_text_atomically
-from exmor.gui.autosave import Autosave, AutosaveError, UnsavedEdit, autosave_path
-from exmor.gui.highlighter import ControllerHighlighter, utf16_offset
+from exmor.gui.autosave import Autosave, autosave_path
+from exmor.gui.highlighter import ControllerHighlighter
 from exmor.gui.host import SessionHost
-from exmor.gui.resources import examples_dir, is_shipped
-from exmor.gui.unsaved import Button, RestoredBar, ask_save
+from exmor.gui.resources import is_shipped
+from exmor.gui.rule_files import RuleFiles
+from exmor.gui.rule_keeping import EDITABLE_LEVELS, TextBuffer, UnsavedRules
+from exmor.gui.rule_marks import FIRED_COLOUR, RuleMarks
+from exmor.gui.unsaved import RestoredBar
 from exmor.language import Diagnostic, read_controller_text
-from exmor.languages import language_of, open_filters
+from exmor.languages import language_of
 from exmor.rules import Program
+
+__all__ = ["CHECK_DELAY_MS", "EDITABLE_LEVELS", "FIRED_COLOUR", "RuleEditor"]
 
 CHECK_DELAY_MS = 300
 """Typing pauses this long before the text is checked."""
 
-FIRED_COLOUR = QColor(255, 236, 150)
-EDITABLE_LEVELS = ("avoid", "goal", "forward")
 
+class RuleEditor(RuleFiles, UnsavedRules, RuleMarks, QWidget):
+    """Edits the rules of one movement level (avoid, goal, or forward with a rule file).
 
-@dataclass
-class _Buffer:
-    """A level's text while another level is shown."""
-
-    text: str
-    path: Path | None
-    saved_text: str  # what its file holds ("" for no file): the text is modified if not this
-
-
-def _disk_text(path: Path | None) -> str | None:
-    if path is None:
-        return None
-    text, _ = read_controller_text(path)
-    return text
-
-
-class RuleEditor(QWidget):
-    """Edits the rules of one movement level (avoid, goal, or forward with a rule file)."""
+    Its parts: the files (rule_files.py), the texts in no file (rule_keeping.py), the
+    problems and the fired line drawn on the text (rule_marks.py)."""
 
     applied = Signal(str)  # the level whose program was swapped
 
@@ -74,7 +60,7 @@ class RuleEditor(QWidget):
         self._program: Program | None = None  # the text's program at the last check
         self._last_fired: tuple[str | None, str | None] = (None, None)
         self._same_as_running: tuple[Program, Program, bool] | None = None
-        self._stash: dict[str, _Buffer] = {}  # the other levels' texts with changes
+        self._stash: dict[str, TextBuffer] = {}  # the other levels' texts with changes
         self.autosave = Autosave(autosave_path(host.options_path)) \
             if host.options_path is not None else None
         self._owns_autosave = False  # only a window that read or wrote it may remove it
@@ -186,7 +172,7 @@ class RuleEditor(QWidget):
         shown, else the text it runs (the text applied last, else its file). The level
         shown now keeps its changes (ask `may_discard` first to replace them)."""
         if level != self.level and self.modified:
-            self._stash[self.level] = _Buffer(self.text, self.path, self._saved_text)
+            self._stash[self.level] = TextBuffer(self.text, self.path, self._saved_text)
         same = level == self.level
         self.level = level
         index = self.level_box.findData(level)
@@ -277,65 +263,6 @@ class RuleEditor(QWidget):
             self.status.setText(f"ok, {rules} rules")
         return self.diagnostics
 
-    def _show_problems(self) -> None:
-        self.problems.clear()
-        for d in self._diagnostics:
-            where = f"{d.line}:{d.col}" if d.line > 0 else "file"
-            hint = f" ({d.hint})" if d.hint else ""
-            item = QListWidgetItem(f"{where}  {d.severity}: {d.message}{hint}")
-            item.setForeground(QColor("#c00000" if d.is_error else "#a06000"))
-            item.setData(Qt.ItemDataRole.UserRole, (d.line, d.col))
-            self.problems.addItem(item)
-
-    def _update_selections(self) -> None:
-        selections = []
-        document = self.edit.document()
-        if self._fired_line is not None:
-            block = document.findBlockByNumber(self._fired_line - 1)
-            if block.isValid():
-                sel = QTextEdit.ExtraSelection()
-                sel.format.setBackground(FIRED_COLOUR)
-                sel.format.setProperty(QTextFormat.Property.FullWidthSelection, True)
-                sel.cursor = QTextCursor(block)
-                selections.append(sel)
-        for d in self._diagnostics:
-            block = document.findBlockByNumber(d.line - 1)
-            if d.line <= 0 or not block.isValid():
-                continue
-            line = block.text()
-            start = min(max(d.col - 1, 0), max(len(line) - 1, 0))
-            end = max(min(d.end_col - 1, len(line)), start + 1)
-            cursor = QTextCursor(block)
-            cursor.setPosition(block.position() + utf16_offset(line, start))
-            cursor.setPosition(block.position() + min(utf16_offset(line, end),
-                                                      block.length() - 1),
-                               QTextCursor.MoveMode.KeepAnchor)
-            sel = QTextEdit.ExtraSelection()
-            sel.format.setUnderlineStyle(QTextCharFormat.UnderlineStyle.WaveUnderline)
-            sel.format.setUnderlineColor(QColor("#e00000" if d.is_error else "#e09000"))
-            sel.format.setBackground(QColor(255, 214, 214) if d.is_error
-                                     else QColor(255, 238, 200))
-            sel.format.setToolTip(d.render())
-            sel.cursor = cursor
-            selections.append(sel)
-        self.edit.setExtraSelections(selections)
-
-    def jump_to(self, line: int, col: int) -> None:
-        """Put the cursor at a diagnostic's place (1-based line and column)."""
-        block = self.edit.document().findBlockByNumber(max(line, 1) - 1)
-        if not block.isValid():
-            return
-        text = block.text()
-        cursor = QTextCursor(block)
-        cursor.setPosition(block.position() + utf16_offset(text, min(max(col - 1, 0),
-                                                                     len(text))))
-        self.edit.setTextCursor(cursor)
-        self.edit.setFocus()
-
-    def _jump_to_item(self, item: QListWidgetItem) -> None:
-        line, col = item.data(Qt.ItemDataRole.UserRole)
-        self.jump_to(line, col)
-
     # -- running --------------------------------------------------------------------
 
     def apply(self) -> bool:
@@ -420,246 +347,6 @@ class RuleEditor(QWidget):
             self._fired_line = None
             self._update_selections()
 
-    # -- files ----------------------------------------------------------------------
-
-    def _ask_open(self) -> None:
-        start = str(self.path.parent if self.path else examples_dir() / "rules")
-        name, _ = QFileDialog.getOpenFileName(
-            self, "Open rules", start, open_filters())
-        if name and self.may_discard(doing=f"opening {Path(name).name}"):
-            self.open_file(Path(name))
-
-    def save(self) -> bool:
-        """Save to the file shown (a file shipped with ExmoR is saved under a new name)."""
-        if self.path is None or is_shipped(self.path):
-            return self._ask_save_as()
-        return self.save_to(self.path)
-
-    def _ask_save_as(self) -> bool:
-        target = self._ask_file_name(self.level, self.path)
-        return target is not None and self.save_to(target)
-
-    def _ask_file_name(self, level: str, path: Path | None) -> Path | None:
-        """Where to save a level's text; None when the user cancels."""
-        folder = path.parent if path is not None and not is_shipped(path) else Path.home()
-        start = folder / path.name if path is not None else folder
-        pattern = language_of(path).file_filter
-        name, _ = QFileDialog.getSaveFileName(self, f"Save the {level} rules as", str(start),
-                                              pattern)
-        return Path(name) if name else None
-
-    def save_to(self, path: Path) -> bool:
-        """Write the text atomically; the editor then shows that file."""
-        opened = self._saved_text if path == self.path else None
-        if not self._write(path, self.text, opened=opened):
-            return False
-        self._saved(self.level, self.text, path)
-        self.status.setText(f"saved {path}")
-        return True
-
-    def _write(self, path: Path, text: str, *, opened: str | None = None) -> bool:
-        """Write `text` to `path`; `opened` is the file's text when the editor read it:
-        should the file hold something else now (changed by another program since), the
-        user is asked before that is overwritten."""
-        disk = _disk_text(path) if opened is not None else None
-        if disk is not None and disk not in (opened, text):
-            answer = QMessageBox.question(
-                self, "The file changed on disk",
-                f"{path} was changed by another program since the editor read it. "
-                "Overwrite those changes with the editor's text?",
-                Button.Yes | Button.No, Button.No)
-            if answer != Button.Yes:
-                self.status.setText(f"not saved: {path.name} changed on disk (Save as… "
-                                    "keeps both)")
-                return False
-        try:
-            write_text_atomically(path, text)
-        except OSError as exc:
-            QMessageBox.warning(self, "Cannot save", f"{path}: {exc.strerror or exc}")
-            return False
-        return True
-
-    def _saved(self, level: str, text: str, path: Path) -> None:
-        """`text` of `level` now is in `path`: whatever held it is no longer unsaved."""
-        if level == self.level and self.text == text:
-            self.path = path
-            self._saved_text = text
-            self._update_title()
-        kept = self._stash.get(level)
-        if kept is not None and kept.text == text:
-            del self._stash[level]  # nothing left to keep: the level shows what it runs
-        applied = self.host.choices.applied.get(level)
-        if applied is not None and applied[0] == text:
-            self.host.choices.applied[level] = (text, str(path))  # the bundle names it
-        self._mark_levels()
-        self.keep_unsaved()
-
-    def revert(self) -> None:
-        """Back to the file as it is on disk."""
-        if self.path is not None:
-            self.open_file(self.path)
-
-    # -- texts in no file -------------------------------------------------------------
-
-    def unsaved_edits(self) -> list[UnsavedEdit]:
-        """Every text that would be lost if the window closed now: the levels' texts with
-        changes, and texts applied (running) that are in no file as they are."""
-        edits = []
-        for level in EDITABLE_LEVELS:
-            applied = self.host.choices.applied.get(level)
-            edit = self._buffer_edit(level)
-            if edit is not None:
-                edits.append(edit)
-            elif applied is not None and not self._applied_is_saved(level, *applied):
-                text, source = applied
-                edits.append(UnsavedEdit(level, text, None if source.startswith("<")
-                                         else Path(source), applied=True))
-        return edits
-
-    def _buffer(self, level: str) -> _Buffer | None:
-        if level == self.level:
-            return _Buffer(self.text, self.path, self._saved_text)
-        return self._stash.get(level)
-
-    def _buffer_edit(self, level: str) -> UnsavedEdit | None:
-        """The level's text in the editor, if it has changes (shown or not)."""
-        buffer = self._buffer(level)
-        if buffer is None or buffer.text == buffer.saved_text:
-            return None
-        applied = self.host.choices.applied.get(level)
-        return UnsavedEdit(level, buffer.text, buffer.path,
-                           applied=applied is not None and applied[0] == buffer.text)
-
-    def _applied_is_saved(self, level: str, text: str, source: str) -> bool:
-        buffer = self._buffer(level)
-        if buffer is not None and buffer.saved_text == text and buffer.path is not None:
-            return True
-        candidates = {None if source.startswith("<") else Path(source),
-                      buffer.path if buffer is not None else None}
-        return any(_disk_text(path) == text for path in candidates if path is not None)
-
-    def save_edits(self, edits: list[UnsavedEdit]) -> bool:
-        """Write each text to its file (asking where for a new or shipped one); False when
-        the user cancels a name or a file cannot be written (the rest stays unsaved)."""
-        for edit in edits:
-            target = edit.path if edit.path is not None and not is_shipped(edit.path) \
-                else self._ask_file_name(edit.level, edit.path)
-            buffer = self._buffer(edit.level)
-            opened = buffer.saved_text if buffer is not None and buffer.path == target \
-                and buffer.text == edit.text else None
-            if target is None or not self._write(target, edit.text, opened=opened):
-                return False
-            self._saved(edit.level, edit.text, target)
-        return True
-
-    def may_discard(self, level: str | None = None, doing: str = "going on") -> bool:
-        """Before something replaces a level's text in the editor: Save, Discard or
-        Cancel when it has changes (False: keep them, do nothing)."""
-        level = level or self.level
-        edit = self._buffer_edit(level)
-        if edit is None:
-            return True
-        answer = ask_save(self, [edit], doing)
-        if answer == Button.Save:
-            return self.save_edits([edit])
-        if answer == Button.Discard:
-            self._drop(level)
-            return True
-        return False
-
-    def _drop(self, level: str) -> None:
-        self._stash.pop(level, None)
-        if level == self.level:
-            self._show_running(level)
-        self._mark_levels()
-        self.keep_unsaved()
-
-    def may_close(self) -> bool:
-        """The window is closing: Save, Discard or Cancel when texts would be lost. True
-        when it may close; then nothing is kept beside the options any more."""
-        edits = self.unsaved_edits()
-        if edits:
-            answer = ask_save(self, edits, "closing the window")
-            if answer == Button.Cancel or (answer == Button.Save
-                                           and not self.save_edits(edits)):
-                return False
-        self.stop_keeping(keep=False)
-        return True
-
-    def stop_keeping(self, *, keep: bool) -> None:
-        """The window closes: write the texts in no file a last time (`keep`, e.g. Ctrl-C
-        in the terminal: the next window offers them back) or remove them, and write no
-        more."""
-        self._timer.stop()
-        if keep:
-            self.keep_unsaved()
-        elif self.autosave is not None and self._owns_autosave:
-            self.autosave.remove()
-        self.autosave = None
-
-    def keep_unsaved(self) -> None:
-        """Write the texts in no file beside the options (none left: remove the file)."""
-        if self.autosave is None:
-            return
-        edits = self.unsaved_edits()
-        if not edits and not self._owns_autosave:
-            return  # an earlier window's edits, not offered yet: leave them
-        try:
-            self.autosave.write(edits)
-        except OSError as exc:
-            self.status.setText(f"cannot keep the unsaved rules in {self.autosave.path} "
-                                f"({exc.strerror or exc}): save them yourself")
-            return
-        self._owns_autosave = True
-
-    def restore_unsaved(self) -> list[UnsavedEdit]:
-        """Offer back the texts an earlier window left unsaved: each in its level's
-        editor (not applied), with a bar saying where they came from. Returns them."""
-        if self.autosave is None:
-            return []
-        try:
-            restored = self.autosave.read()
-        except AutosaveError as exc:
-            aside = self.autosave.path.with_suffix(".damaged.json")
-            try:
-                self.autosave.path.replace(aside)
-            except OSError:
-                aside = self.autosave.path
-            self.status.setText(f"{exc}; moved to {aside}")
-            self._owns_autosave = True
-            return []
-        self._owns_autosave = True
-        back = []
-        for edit in restored.edits if restored is not None else []:
-            if edit.level not in EDITABLE_LEVELS or edit.level in {e.level for e in back}:
-                continue
-            disk = _disk_text(edit.path)
-            saved = disk if disk is not None else ""
-            if edit.text == saved:
-                continue  # saved since: nothing to give back
-            back.append(UnsavedEdit(edit.level, edit.text, edit.path))
-            self._stash[edit.level] = _Buffer(edit.text, edit.path, saved)
-        self._restored_levels = [edit.level for edit in back]
-        if back:
-            self._fill_levels()
-            self.show_level(back[0].level)
-            self.restored_bar.show_restored(restored, back, str(self.autosave.path))
-        self._mark_levels()
-        self.keep_unsaved()
-        return back
-
-    def discard_restored(self) -> None:
-        """The bar's Discard: the restored texts go, the editor shows the files again."""
-        for level in self._restored_levels:
-            self._stash.pop(level, None)
-            if level == self.level:
-                self._show_running(level)
-        self._restored_levels = []
-        self.restored_bar.hide()
-        self._mark_levels()
-        self.keep_unsaved()
-        self.status.setText("discarded the unsaved edits of the last session")
-
     def show_file(self, level: str, path: Path) -> bool:
         """Show a rule file in a level's editor (e.g. one too broken to run yet), asking
         first if that level's text has changes. False when the user keeps them."""
@@ -669,13 +356,6 @@ class RuleEditor(QWidget):
         if not self.may_discard(level, f"showing {path.name}"):
             return False
         return self.open_file(path)
-
-    def _mark_levels(self) -> None:
-        """A dot after each level whose text has changes (shown or not)."""
-        for index in range(self.level_box.count()):
-            level = self.level_box.itemData(index)
-            dot = " •" if self._buffer_edit(level) is not None else ""
-            self.level_box.setItemText(index, f"{level}{dot}")
 
     # -- host events ----------------------------------------------------------------
 
