@@ -29,22 +29,23 @@ from exmor.behaviours.percept import Goal, Pose
 from exmor.body import KHEPERA_I, Body
 from exmor.khepera.twin.world import World
 from exmor.gui import map_paint as paint
+from exmor.gui.map_mouse import MAX_SCALE, MIN_SCALE, MapMouse
+from exmor.gui.map_overlay import LEGEND_BACKING, MapOverlay
 from exmor.gui.path_layer import PathLayer
 from exmor.gui.previous_run import PreviousRun
 from exmor.gui.runner import Snapshot
 
+__all__ = ["BACKGROUND", "HINT", "LEGEND_BACKING", "MapView", "NOT_CONNECTED"]
+
 BACKGROUND = QColor(226, 228, 232)
-LEGEND_BACKING = QColor(255, 255, 255, 200)
-"""Under the legend: white, mostly opaque, so that the labels read over any map."""
-DRAG_PIXELS = 6  # a press that moves less than this is a click
-ZOOM_STEP = 1.15
-MIN_SCALE, MAX_SCALE = 0.05, 60.0  # pixels per mm
 HINT = "click: goal · drag from it: goal heading · right-drag: pan · wheel: zoom · F: fit"
 NOT_CONNECTED = "not connected: Connect… (Ctrl+K) chooses the twin or a robot"
 
 
-class MapView(QWidget):
-    """Draws one session's state; emits `goal_picked` when the user sets a goal."""
+class MapView(MapOverlay, MapMouse, QWidget):
+    """Draws one session's state; emits `goal_picked` when the user sets a goal (its
+    parts: the legend and scale bar in map_overlay.py, the mouse and keys in
+    map_mouse.py)."""
 
     goal_picked = Signal(object)  # a Goal in the start frame
     hint = HINT  # the mouse and keys, bottom right (a view that sets no goal says less)
@@ -158,22 +159,22 @@ class MapView(QWidget):
 
     def start_transform(self) -> QTransform:
         """Start frame to world frame (identity without an arena)."""
-        t = QTransform()
-        if self.start is not None and self.world is not None:
-            x, y, heading = self.start
-            t.translate(x, y)
-            t.rotate(math.degrees(heading))
-        return t
+        return self._placed(self.start)
 
     def _previous_transform(self) -> QTransform:
         """The previous run's start frame to widget pixels (its start may lie elsewhere)."""
-        t = QTransform()
         run = self.previous
-        if run is not None and run.start is not None and self.world is not None:
-            x, y, heading = run.start
+        return self._placed(run.start if run is not None else None) * self.scene_transform()
+
+    def _placed(self, start: tuple[float, float, float] | None) -> QTransform:
+        """A start frame to the world frame, for a start pose in the world (x, y mm,
+        heading rad); identity without an arena or a start."""
+        t = QTransform()
+        if start is not None and self.world is not None:
+            x, y, heading = start
             t.translate(x, y)
             t.rotate(math.degrees(heading))
-        return t * self.scene_transform()
+        return t
 
     def widget_point(self, x: float, y: float) -> QPointF:
         """Where a start-frame point appears in the widget."""
@@ -391,155 +392,3 @@ class MapView(QWidget):
             origin = self._press[1]
             heading = math.atan2(self._drag_to.y() - origin.y(), self._drag_to.x() - origin.x())
             paint.draw_arrow(painter, origin.x(), origin.y(), heading, 40.0, paint.GOAL_COLOUR)
-
-    def _paint_overlay(self, painter: QPainter) -> None:
-        painter.setPen(QColor(40, 40, 40))
-        metrics = painter.fontMetrics()
-        line = metrics.height()
-        y = 6 + line
-        entries = [(paint.ODOMETRY_COLOUR, Qt.PenStyle.DashLine,
-                    "odometry: the robot's belief")]
-        if self.world is not None:
-            entries.insert(0, (paint.TRUE_COLOUR, Qt.PenStyle.SolidLine,
-                               "true pose and path (twin)"))
-        if self.previous_shown():  # two runs on the map: say which one is this one
-            first = entries[0]
-            entries[0] = (first[0], first[1], f"this run: {first[2]}")
-        entries.append((paint.GOAL_COLOUR, Qt.PenStyle.SolidLine, "goal"))
-        if self.previous_shown():
-            entries.append((paint.PREVIOUS_COLOUR, Qt.PenStyle.SolidLine, self.previous.label))
-        self._paint_legend_backing(painter, entries, line)
-        for colour, style, label in entries:
-            width = paint.PREVIOUS_WIDTH if colour is paint.PREVIOUS_COLOUR else 2.5
-            painter.setPen(paint.pen(colour, width, style))
-            painter.drawLine(QPointF(10, y - line / 3), QPointF(34, y - line / 3))
-            painter.setPen(QColor(40, 40, 40))
-            painter.drawText(QPointF(40, y), label)
-            y += line + 2
-        if self._exploring():
-            painter.drawText(QPointF(10, y), "sectors:")
-            x = 10 + metrics.horizontalAdvance("sectors: ")
-            for state, fill in paint.SECTOR_FILLS.items():
-                swatch = QColor(fill)
-                swatch.setAlpha(min(255, fill.alpha() * 2))
-                painter.fillRect(QRectF(x, y - line * 0.7, 14, line * 0.7), swatch)
-                painter.drawText(QPointF(x + 18, y), state)
-                x += 26 + metrics.horizontalAdvance(state)
-            painter.setPen(paint.pen(paint.SECTOR_TARGET, 2.5))
-            painter.drawRect(QRectF(x, y - line * 0.7, 14, line * 0.7))
-            painter.setPen(QColor(40, 40, 40))
-            painter.drawText(QPointF(x + 18, y), "next")
-            y += line + 2
-        self._paint_scale_bar(painter)
-        painter.setPen(QColor(90, 90, 90))
-        room = self.width() - 150  # keep clear of the scale bar
-        if room > 80:
-            hint = metrics.elidedText(self.hint, Qt.TextElideMode.ElideRight, room)
-            painter.drawText(QRectF(self.width() - room - 8, self.height() - line - 6, room,
-                                    line), Qt.AlignmentFlag.AlignRight, hint)
-
-    def _paint_legend_backing(self, painter: QPainter, entries: list, line: int) -> None:
-        """A pale panel under the legend, so that it stays readable over sectors and maps."""
-        metrics = painter.fontMetrics()
-        width = max(40 + metrics.horizontalAdvance(label) for _, _, label in entries)
-        rows = len(entries)
-        if self._exploring():
-            sectors = metrics.horizontalAdvance("sectors: ") + sum(
-                26 + metrics.horizontalAdvance(state) for state in paint.SECTOR_FILLS)
-            width = max(width, 10 + sectors + 18 + metrics.horizontalAdvance("next"))
-            rows += 1
-        painter.save()
-        painter.setPen(Qt.PenStyle.NoPen)
-        painter.setBrush(LEGEND_BACKING)
-        painter.drawRoundedRect(QRectF(4, 4, width + 10, rows * (line + 2) + 6), 4, 4)
-        painter.restore()
-
-    def _paint_scale_bar(self, painter: QPainter) -> None:
-        mm = 100.0
-        while mm * self._scale > 160 and mm > 1:
-            mm /= 10
-        while mm * self._scale < 40:
-            mm *= 2 if str(int(mm))[0] == "1" else 2.5
-        length = mm * self._scale
-        x, y = 12.0, self.height() - 30.0
-        painter.setPen(paint.pen(QColor(40, 40, 40), 2))
-        painter.drawLine(QPointF(x, y), QPointF(x + length, y))
-        painter.drawLine(QPointF(x, y - 4), QPointF(x, y + 4))
-        painter.drawLine(QPointF(x + length, y - 4), QPointF(x + length, y + 4))
-        painter.drawText(QPointF(x, y - 6), f"{mm:g} mm")
-
-    # -- interaction ----------------------------------------------------------------
-
-    def mousePressEvent(self, event) -> None:  # noqa: N802
-        pos = event.position()
-        if not self.connected:
-            return  # no session: no goal to set, nothing to pan
-        if event.button() == Qt.MouseButton.LeftButton:
-            self._press = (pos, self.start_point(pos))
-            self._drag_to = None
-        elif event.button() in (Qt.MouseButton.RightButton, Qt.MouseButton.MiddleButton):
-            self._pan_from = pos
-            self.setCursor(Qt.CursorShape.ClosedHandCursor)
-
-    def mouseMoveEvent(self, event) -> None:  # noqa: N802
-        pos = event.position()
-        if self._pan_from is not None:
-            delta = pos - self._pan_from
-            self._pan_from = pos
-            self._centre = QPointF(self._centre.x() - delta.x() / self._scale,
-                                   self._centre.y() + delta.y() / self._scale)
-            self._auto_fit = False
-            self.update()
-        elif self._press is not None:
-            moved = pos - self._press[0]
-            if abs(moved.x()) + abs(moved.y()) >= DRAG_PIXELS:
-                self._drag_to = self.start_point(pos)
-                self.update()
-
-    def mouseReleaseEvent(self, event) -> None:  # noqa: N802
-        if event.button() == Qt.MouseButton.LeftButton and self._press is not None:
-            origin = self._press[1]
-            heading = None
-            if self._drag_to is not None:
-                heading = math.degrees(math.atan2(self._drag_to.y() - origin.y(),
-                                                  self._drag_to.x() - origin.x()))
-            self._press = self._drag_to = None
-            self.update()
-            self.goal_picked.emit(Goal(round(origin.x(), 1), round(origin.y(), 1),
-                                       None if heading is None else round(heading, 1)))
-        elif self._pan_from is not None:
-            self._pan_from = None
-            self.unsetCursor()
-
-    def wheelEvent(self, event) -> None:  # noqa: N802
-        steps = event.angleDelta().y() / 120.0
-        if steps:
-            self.zoom(ZOOM_STEP ** steps, event.position())
-
-    def zoom(self, factor: float, about: QPointF | None = None) -> None:
-        """Zoom by `factor`, keeping the point under `about` (widget pixels) in place."""
-        about = about if about is not None else QPointF(self.width() / 2, self.height() / 2)
-        inverse, _ = self.scene_transform().inverted()
-        fixed = inverse.map(about)
-        self._scale = min(max(self._scale * factor, MIN_SCALE), MAX_SCALE)
-        self._centre = QPointF(fixed.x() - (about.x() - self.width() / 2) / self._scale,
-                               fixed.y() + (about.y() - self.height() / 2) / self._scale)
-        self._auto_fit = False
-        self.update()
-
-    def keyPressEvent(self, event) -> None:  # noqa: N802
-        key = event.key()
-        if key == Qt.Key.Key_F:
-            self._auto_fit = True
-            self.fit()
-        elif key in (Qt.Key.Key_Plus, Qt.Key.Key_Equal):
-            self.zoom(ZOOM_STEP)
-        elif key == Qt.Key.Key_Minus:
-            self.zoom(1 / ZOOM_STEP)
-        else:
-            super().keyPressEvent(event)
-
-    def resizeEvent(self, event) -> None:  # noqa: N802
-        if self._auto_fit:
-            self.fit()
-        super().resizeEvent(event)
