@@ -16,20 +16,17 @@ from typing import Any
 
 from PySide6.QtCore import QObject, Signal
 
-from exmor.behaviours.controllers import SlotController
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
-from exmor.language import Diagnostic, read_controller_text
-from exmor.languages import RULES, known_language, language_of
-from exmor.rules import compile_rules
-from exmor.session.loop_commands import (ApplyRules, Command, NotServed, SetGoal, SetMaxTime,
-                                     SetOptions)
-from exmor.session.experiment import (Experiment, ExperimentError, build_session,
-                                      controller_problem, default_rules, twin_goal_problem)
+from exmor.languages import language_of
+from exmor.session.loop_commands import Command, NotServed, SetMaxTime, SetOptions
+from exmor.session.experiment import Experiment, ExperimentError, build_session
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
 from exmor.session.run_folder import KEEP, new_log_path, prune
 from exmor.session.session import Session, State
+from exmor.gui.host_controllers import HostControllers
+from exmor.gui.host_goal import HostGoal
 from exmor.gui.previous_run import PreviousRun, previous_run
 from exmor.gui.runner import SessionRunner, Snapshot
 
@@ -38,7 +35,6 @@ DEFAULT_GOAL = Goal(300.0, -200.0)
 ENDED_BY_RESET = "reset by the user"
 REPLACED_BY_CONNECT = "ended by connecting to another world or robot"
 """Why a run that was still going ended (its result and log say so)."""
-
 
 
 @dataclass
@@ -51,8 +47,9 @@ class Choices:
     applied: dict[str, tuple[str, str]] = field(default_factory=dict)  # level: (text, source)
 
 
-class SessionHost(QObject):
-    """Builds, runs and replaces sessions for the window (GUI thread only)."""
+class SessionHost(HostControllers, HostGoal, QObject):
+    """Builds, runs and replaces sessions for the window (GUI thread only); its parts: the
+    controllers (host_controllers.py) and the goal (host_goal.py)."""
 
     session_changed = Signal()  # a new session (or none) replaced the old one
     message = Signal(str)  # something the status bar should say
@@ -291,7 +288,7 @@ class SessionHost(QObject):
         if changed:
             self.rate_changed.emit(rate)
 
-    # -- levels, controllers, goal --------------------------------------------------
+    # -- levels, map, time limit ------------------------------------------------------
 
     def set_level(self, level: str) -> bool:
         """Choose the level to run; it takes a new session, so not while a run goes."""
@@ -347,125 +344,6 @@ class SessionHost(QObject):
             self.message.emit(f"{_limit_text(seconds)}: this run ends at {seconds:g} s "
                               f"({seconds - ran:.1f} s from now)")
 
-    def controller(self, level: str) -> SlotController | None:
-        """The running controller of a movement level whose program the editor can swap:
-        a decision tree or a fuzzy controller (both keep it in a slot)."""
-        if self._session is None:
-            return None
-        for lv in self._session.levels:
-            if lv.name == level:
-                controller = getattr(lv, "controller", None)
-                if isinstance(controller, SlotController):
-                    return controller
-        return None
-
-    def rules_path(self, level: str) -> Path | None:
-        """The rule file a level's controller was loaded from (None: none)."""
-        return self.experiment.controller_file(level)
-
-    def set_rules_file(self, level: str, path: Path | None) -> list[Diagnostic] | str:
-        """Use a controller file for a level (None: the default), swapped in live when it
-        is an error-free rule file.
-
-        Returns the diagnostics (nothing changes when one is an error), or the core's
-        message when it refuses the file (e.g. a fuzzy controller it cannot run yet).
-        """
-        if path is not None and known_language(path) is not RULES:
-            return self._use_other_controller(level, path)
-        effective = path if path is not None or level == "forward" else self._default(level)
-        text: str | None = None
-        if effective is not None:
-            text, problems = read_controller_text(effective)
-            if text is None:
-                return problems
-            result = compile_rules(text, str(effective), names=self.options.names,
-                                   level=level)
-            if not result.ok:
-                return list(result.diagnostics)
-        self.choices.applied.pop(level, None)
-        self._remember_file(level, path)
-        controller = self.controller(level)
-        if controller is not None and text is not None and effective is not None:
-            self._ask(ApplyRules(controller, text, str(effective)))
-        elif self.state() in (None, State.IDLE, State.FINISHED):
-            self.reset()
-        else:
-            self.message.emit("the new controller takes over at the next reset")
-        self.rules_changed.emit(level)
-        return []
-
-    @staticmethod
-    def _default(level: str) -> Path:
-        return default_rules("goal.rules" if level == "goal" else "avoid.rules")
-
-    def _remember_file(self, level: str, path: Path | None) -> None:
-        if level == "avoid":
-            self._set_experiment(avoid_file=path)
-        elif level == "goal":
-            self._set_experiment(goal_file=path)
-        else:
-            self._set_experiment(forward_file=path)
-
-    def _use_other_controller(self, level: str, path: Path) -> list[Diagnostic] | str:
-        """A controller that is not a rule file (a fuzzy controller, .fcl): the core
-        decides whether it can run it; it then takes over at the next reset."""
-        message = controller_problem(self.experiment, level, path)
-        if message is not None:  # refused before the link was even opened
-            return message
-        self.choices.applied.pop(level, None)
-        self._remember_file(level, path)
-        if self.state() in (None, State.IDLE, State.FINISHED):
-            self.reset()
-        else:
-            self.message.emit("the new controller takes over at the next reset")
-        self.rules_changed.emit(level)
-        return []
-
-    def apply_rules(self, level: str, text: str, source: str) -> list[Diagnostic]:
-        """Swap a level's running program for `text` between two ticks (only when it has
-        no errors; the diagnostics say why not)."""
-        controller = self.controller(level)
-        if controller is None:
-            result = compile_rules(text, source, names=self.options.names, level=level)
-            problems = list(result.diagnostics)
-            if result.ok:
-                problems.append(Diagnostic(source, 0, 0, 0, "error",
-                                           f"no {level} level is running to apply this to"))
-            return problems
-        diagnostics = self._ask(ApplyRules(controller, text, source, level)) or []
-        if not any(d.is_error for d in diagnostics):
-            self.choices.applied[level] = (text, source)
-        return diagnostics
-
-    @property
-    def goal(self) -> Goal | None:
-        return self.experiment.goal
-
-    def goal_problem(self, goal: Goal | None = None) -> str | None:
-        """Why the twin refuses `goal` (default: the current one) for the goal level of
-        this session: outside the arena, or the robot would overlap an obstacle there.
-        None when it is fine, when no goal level runs, and on a real robot."""
-        session, built = self._session, self.built
-        if session is None or built is None:
-            return None
-        return twin_goal_problem(session.link, built, goal if goal is not None else self.goal,
-                                 session.start_world_pose)
-
-    def set_goal(self, goal: Goal) -> str | None:
-        """The goal, taken over at once by a running goal level. On the twin a goal the
-        robot cannot stand on is not taken: the window says why, and so does the result
-        (None when the goal was taken)."""
-        refused = self.goal_problem(goal)
-        if refused is not None:
-            self.error.emit(f"goal refused: {refused}")
-            return refused
-        self._set_experiment(goal=goal)
-        if self._session is not None:
-            self._ask(SetGoal(goal))
-        self.goal_changed.emit()
-        self.message.emit(_goal_text(goal))
-        return None
-
     # -- options --------------------------------------------------------------------
 
     def apply_options(self, options: Options, *, save: bool = True) -> list[str]:
@@ -507,10 +385,3 @@ class SessionHost(QObject):
 
 def _limit_text(seconds: float | None) -> str:
     return "no time limit" if seconds is None else f"time limit {seconds:g} s"
-
-
-def _goal_text(goal: Goal) -> str:
-    ahead = f"{goal.x:.0f} mm ahead" if goal.x >= 0 else f"{-goal.x:.0f} mm behind"
-    side = f"{goal.y:.0f} mm left" if goal.y >= 0 else f"{-goal.y:.0f} mm right"
-    heading = "any heading" if goal.heading is None else f"heading {goal.heading:.0f}° ccw"
-    return f"goal: {ahead}, {side}, {heading}"
