@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from dataclasses import dataclass, field
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -239,15 +240,7 @@ class SessionHost(HostControllers, HostGoal, QObject):
     # -- running --------------------------------------------------------------------
 
     def start(self) -> None:
-        if self._runner is None:
-            return
-        if self._session.state is State.FINISHED:
-            if not self.reset():
-                return
-        if self._refuse_start():
-            return
-        self._runner.start()
-        self.commanded.emit()
+        self._go(lambda runner: runner.start())
 
     def pause(self) -> None:
         if self._runner is not None:
@@ -255,6 +248,11 @@ class SessionHost(HostControllers, HostGoal, QObject):
             self.commanded.emit()
 
     def step(self) -> None:
+        self._go(lambda runner: runner.step())
+
+    def _go(self, how: Callable[[SessionRunner], None]) -> None:
+        """Start or step: a run that has ended is reset first (a new session, whose runner
+        then goes), unless the twin refuses its goal."""
         if self._runner is None:
             return
         if self._session.state is State.FINISHED:
@@ -262,7 +260,7 @@ class SessionHost(HostControllers, HostGoal, QObject):
                 return
         if self._refuse_start():
             return
-        self._runner.step()
+        how(self._runner)
         self.commanded.emit()
 
     def _refuse_start(self) -> bool:
