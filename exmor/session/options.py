@@ -24,6 +24,7 @@ from exmor.session.option_tables import (MAX_FORWARD_SPEED_MM_S, SECTIONS, Explo
                                          GoalOptions, LinkOptions, LoopOptions, MapOptions,
                                          MotorOptions, OptionsError, RobotOptions,
                                          SensorOptions, Setting, Section, suggest)
+from exmor.session.user_dirs import exmor_dir
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import show, toml_key, toml_number
 
@@ -95,14 +96,8 @@ def forward_speed_problem(speed: str | float, names: NamedValues) -> str | None:
 def default_options_path(*, environ: Mapping[str, str] | None = None,
                          windows: bool | None = None) -> Path:
     """$XDG_CONFIG_HOME/exmor/options.toml, else ~/.config/...; %APPDATA%\\exmor on Windows."""
-    env = os.environ if environ is None else environ
-    on_windows = os.name == "nt" if windows is None else windows
-    if on_windows:
-        base = env.get("APPDATA") or str(Path.home() / "AppData" / "Roaming")
-        return Path(base) / "exmor" / "options.toml"
-    xdg = env.get("XDG_CONFIG_HOME", "")
-    base_path = Path(xdg) if xdg and os.path.isabs(xdg) else Path.home() / ".config"
-    return base_path / "exmor" / "options.toml"
+    return exmor_dir("APPDATA", ("AppData", "Roaming"), "XDG_CONFIG_HOME", (".config",),
+                     environ=environ, windows=windows) / "options.toml"
 
 
 def load_options(path: str | os.PathLike[str], *, missing_ok: bool = False) -> Options:

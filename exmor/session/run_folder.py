@@ -7,12 +7,12 @@ The folder keeps the newest `KEEP` runs and deletes older ones, so it never fill
 
 from __future__ import annotations
 
-import os
 from collections.abc import Mapping
 from datetime import datetime
 from pathlib import Path
 
 from exmor.session.runlog import sectors_path
+from exmor.session.user_dirs import exmor_dir
 
 KEEP = 50
 """How many runs the folder keeps (a CSV with its JSON sidecar and, for an exploration, its
@@ -23,14 +23,8 @@ def default_runs_dir(*, environ: Mapping[str, str] | None = None,
                      windows: bool | None = None) -> Path:
     """$XDG_STATE_HOME/exmor/runs, else ~/.local/state/exmor/runs; %LOCALAPPDATA% on
     Windows."""
-    env = os.environ if environ is None else environ
-    on_windows = os.name == "nt" if windows is None else windows
-    if on_windows:
-        base = env.get("LOCALAPPDATA") or str(Path.home() / "AppData" / "Local")
-        return Path(base) / "exmor" / "runs"
-    xdg = env.get("XDG_STATE_HOME", "")
-    base_path = Path(xdg) if xdg and os.path.isabs(xdg) else Path.home() / ".local" / "state"
-    return base_path / "exmor" / "runs"
+    return exmor_dir("LOCALAPPDATA", ("AppData", "Local"), "XDG_STATE_HOME", (".local", "state"),
+                     environ=environ, windows=windows) / "runs"
 
 
 def new_log_path(folder: Path, now: datetime | None = None) -> Path:
