@@ -288,9 +288,11 @@ def test_rules_applied_during_a_run_are_kept_in_its_run_log(qtbot, window, host)
     from tests.gui.conftest import run_until
 
     run_until(qtbot, host, 5)
+    host.pause()  # so that "now" stands still while the change is looked at
+    qtbot.waitUntil(lambda: host.state() is State.PAUSED, timeout=WAIT_MS)
     text = "0: ir2<far; v=0, phi=r_fast\n"
     assert not [d for d in host.apply_rules("avoid", text, "mine.rules") if d.is_error]
     changes = host.session.runlog.settings["program_changes"]
     assert [(c["level"], c["file"], c["text"]) for c in changes] == [
         ("avoid", "mine.rules", text)]
-    assert changes[0]["after"] >= host.session.last.time - 1.0
+    assert host.session.last.time - 0.2 <= changes[0]["after"] <= host.session.last.time + 0.2

@@ -28,6 +28,7 @@ def test_the_banner_says_where_the_robot_is_stuck_while_it_lasts_and_lists_it_af
     no_escape(host)
     host.set_goal(Goal(330.0, -420.0))
     host.set_max_time(25.0)
+    host.set_rate(5.0)  # the stall lasts some 2 s of the run: 0.4 s to see the banner in
     banner = window.stall_banner
     assert not banner.isVisible()
     host.start()
