@@ -22,7 +22,7 @@ from exmor.language.names import DEFAULT_NAMES
 from exmor.language.names_file import NamesFileError, load_names_with_warnings
 from exmor.language.text import read_controller_text, split_lines
 from exmor.language.vocabulary import LEVELS_WITH_GOAL
-from exmor.languages import language_of
+from exmor.language_registry import language_of
 from exmor.toml_reader import TomlError, read_toml
 
 _LEVEL_HELP = ("check for this level: " + ", ".join(

@@ -19,7 +19,7 @@ from exmor.session.loop_commands import SaveLog, SaveMap
 from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
 from exmor.language import declared_level, read_controller_text
-from exmor.languages import FUZZY, RULES
+from exmor.language_registry import FUZZY, RULES
 
 if TYPE_CHECKING:
     from exmor.gui.main_window import MainWindow

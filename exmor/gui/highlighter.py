@@ -2,7 +2,7 @@
 
 Colouring with the lexer the checker uses (instead of regular expressions of our own)
 means a word is coloured as a variable exactly when the checker reads it as one; the
-language (exmor.languages) says which parts to colour, the styles here how.
+language (exmor.language_registry) says which parts to colour, the styles here how.
 """
 
 from __future__ import annotations
@@ -10,7 +10,7 @@ from __future__ import annotations
 from PySide6.QtGui import QColor, QFont, QSyntaxHighlighter, QTextCharFormat, QTextDocument
 
 from exmor.language import DEFAULT_NAMES, NamedValues
-from exmor.languages import RULES, Language
+from exmor.language_registry import RULES, Language
 
 
 def _format(colour: str, *, bold: bool = False, italic: bool = False) -> QTextCharFormat:

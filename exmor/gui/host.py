@@ -19,7 +19,7 @@ from PySide6.QtCore import QObject, Signal
 
 from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
-from exmor.languages import language_of
+from exmor.language_registry import language_of
 from exmor.session.loop_commands import Command, NotServed, SetMaxTime, SetOptions
 from exmor.session.experiment import Experiment, ExperimentError, build_session
 from exmor.session.mapping import MapSettings

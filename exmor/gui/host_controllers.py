@@ -7,7 +7,7 @@ from pathlib import Path
 
 from exmor.behaviours.controllers import SlotController
 from exmor.language import Diagnostic, read_controller_text
-from exmor.languages import RULES, known_language
+from exmor.language_registry import RULES, known_language
 from exmor.rules import compile_rules
 from exmor.session.experiment import controller_problem, default_rules
 from exmor.session.loop_commands import ApplyRules

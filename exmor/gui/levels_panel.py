@@ -19,7 +19,7 @@ from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.gui.host import SessionHost
 from exmor.gui.resources import examples_dir
 from exmor.language import Diagnostic
-from exmor.languages import LANGUAGES, language_of
+from exmor.language_registry import LANGUAGES, language_of
 from exmor.maps import METHODS
 from exmor.session.session import State
 

@@ -32,7 +32,7 @@ from exmor.gui.rule_keeping import EDITABLE_LEVELS, TextBuffer, UnsavedRules
 from exmor.gui.rule_marks import FIRED_COLOUR, RuleMarks
 from exmor.gui.unsaved import RestoredBar
 from exmor.language import Diagnostic, read_controller_text
-from exmor.languages import language_of
+from exmor.language_registry import language_of
 from exmor.rules import Program
 
 __all__ = ["CHECK_DELAY_MS", "EDITABLE_LEVELS", "FIRED_COLOUR", "RuleEditor"]

@@ -11,7 +11,7 @@ from exmor.atomic import write_text_atomically
 from exmor.gui.resources import examples_dir, is_shipped
 from exmor.gui.unsaved import Button
 from exmor.language import read_controller_text
-from exmor.languages import language_of, open_filters
+from exmor.language_registry import language_of, open_filters
 
 
 def disk_text(path: Path | None) -> str | None:

@@ -10,7 +10,7 @@ the fuzzy controllers (exmor.fuzzy) alike.
     compiling and swapping            result: CheckResult; program; slot: Slot
 
 The two languages are peers: each imports this package, neither imports the other, and
-the registry of languages (exmor.languages) pairs each with its file suffix.
+the registry of languages (exmor.language_registry) pairs each with its file suffix.
 """
 
 from exmor.language.diagnostics import (ERROR, WARNING, Diagnostic, RulesError, render_all,

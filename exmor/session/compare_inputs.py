@@ -11,7 +11,7 @@ from collections.abc import Sequence
 import os
 from pathlib import Path
 
-from exmor.languages import known_language
+from exmor.language_registry import known_language
 
 
 class InputError(ValueError):

@@ -19,7 +19,7 @@ from exmor.behaviours.percept import Goal
 from exmor.clock import Clock
 from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
-from exmor.languages import language_of
+from exmor.language_registry import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, resolve_profile

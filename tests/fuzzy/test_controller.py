@@ -13,7 +13,7 @@ from exmor.behaviours.controllers import ControlOutput, Controller, FuzzyControl
 from exmor.behaviours.levels import AvoidLevel
 from exmor.fuzzy import FuzzySlot, compile_fcl, load_fcl
 from exmor.language import DEFAULT_NAMES, RulesError
-from exmor.languages import FUZZY, RULES, known_language, language_of
+from exmor.language_registry import FUZZY, RULES, known_language, language_of
 
 from .golden import EXAMPLES
 

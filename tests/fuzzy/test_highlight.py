@@ -4,7 +4,7 @@ a block comment carried over lines."""
 from __future__ import annotations
 
 from exmor.fuzzy.highlight import highlight_line
-from exmor.languages import FUZZY, RULES, language_of
+from exmor.language_registry import FUZZY, RULES, language_of
 
 
 def _parts(line: str, painted) -> dict[str, str]:
