@@ -97,6 +97,13 @@ def arc_end(x: float, y: float, heading: float, distance: Any, turn: Any
     (mm, along the arc) that turns it by `turn` (rad, counter-clockwise); numbers, or
     arrays for many arcs from the same pose. The heading is not wrapped."""
     half = turn / 2.0
+    if isinstance(half, float) and isinstance(distance, float):
+        # The twin moves its body with this thousands of times a second: the scalar case
+        # without the calls, the same operations as sinc and _trig.
+        chord = distance * (1.0 - half * half / 6.0 if abs(half) < _SERIES_BELOW
+                            else math.sin(half) / half)
+        angle = heading + half
+        return x + chord * math.cos(angle), y + chord * math.sin(angle), heading + turn
     chord = distance * sinc(half)
     c, s = _trig(heading + half)
     return x + chord * c, y + chord * s, heading + turn

@@ -190,12 +190,66 @@ class DifferentialDrive:
             end_tick, end_offset = int(nearest), 0.0
         else:
             end_tick, end_offset = math.floor(q), t - math.floor(q) * TICK_S
-        while self._tick < end_tick:
-            self._run_until(TICK_S)
-            self._finish_tick()
-        if end_offset > self._offset:
-            self._run_until(end_offset)
+        left, right = self.wheels
+        if left.mode == SPEED_MODE and right.mode == SPEED_MODE:
+            self._run_speed_mode(end_tick, end_offset)
+        else:
+            while self._tick < end_tick:
+                self._run_until(TICK_S)
+                self._finish_tick()
+            if end_offset > self._offset:
+                self._run_until(end_offset)
         self._time = float(t)
+
+    def _run_speed_mode(self, end_tick: int, end_offset: float) -> None:
+        """`advance_to` with both wheels in speed mode, the common case, in few calls.
+
+        It does what the general path (`_run_until`, `_enter_tick`, `_move_body`) does,
+        with the same floating-point operations in the same order, so the numbers are the
+        same bit for bit; only moves that need a collision check (or splitting) go the
+        general way.
+        """
+        left, right = self.wheels
+        unit, base, noisy = SPEED_UNIT_MM_S, self.body.wheel_base, self._noise > 0
+        while True:
+            whole = self._tick < end_tick
+            if not whole and not end_offset > self._offset:
+                return
+            if not self._entered:
+                if noisy:
+                    if not self._pending_factors:
+                        self._draw_factors()
+                    self._factors = self._pending_factors.pop()
+                left.speed, left._arrives = left.commanded_speed, False
+                right.speed, right._arrives = right.commanded_speed, False
+                self._entered = True
+            offset = TICK_S if whole else end_offset
+            duration = offset - self._offset
+            if duration > 0:
+                ticks = duration / TICK_S
+                left.position += left.speed * ticks
+                right.position += right.speed * ticks
+                f_left, f_right = self._factors
+                v_left = left.speed * f_left * unit
+                v_right = right.speed * f_right * unit
+                v = (v_left + v_right) / 2.0
+                turn = (v_right - v_left) / base * duration
+                path = abs(v) * duration
+                if path == 0.0:
+                    self._heading += turn
+                    self.in_contact = False
+                elif path <= self._margin and path <= LONGEST_STEP_MM:
+                    self._x, self._y, self._heading = arc_end(
+                        self._x, self._y, self._heading, v * duration, turn)
+                    self._margin -= path
+                    self.in_contact = False
+                else:
+                    self._move_body(duration)
+            self._offset = offset
+            if whole:
+                self._tick += 1  # _finish_tick: in speed mode no wheel ends on a target
+                self._offset = 0.0
+                self._entered = False
 
     def _run_until(self, offset: float) -> None:
         if not self._entered:
@@ -210,16 +264,19 @@ class DifferentialDrive:
     def _enter_tick(self) -> None:
         if self._noise > 0:
             if not self._pending_factors:
-                # Drawn for many ticks at once (numpy calls cost more than the numbers);
-                # the stream of factors per tick is the same for a seed either way.
-                sd = self._noise
-                draws = np.clip(self._rng.normal(0.0, sd, (_NOISE_BATCH_TICKS, 2)),
-                                -3 * sd, 3 * sd) + 1.0
-                self._pending_factors = [tuple(pair) for pair in draws.tolist()[::-1]]
+                self._draw_factors()
             self._factors = self._pending_factors.pop()
         for wheel in self.wheels:
             wheel.start_tick()
         self._entered = True
+
+    def _draw_factors(self) -> None:
+        """Wheel factors for many ticks at once (numpy calls cost more than the numbers);
+        the stream of factors per tick is the same for a seed either way."""
+        sd = self._noise
+        draws = np.clip(self._rng.normal(0.0, sd, (_NOISE_BATCH_TICKS, 2)),
+                        -3 * sd, 3 * sd) + 1.0
+        self._pending_factors = [tuple(pair) for pair in draws.tolist()[::-1]]
 
     def _finish_tick(self) -> None:
         for wheel in self.wheels:
