@@ -64,6 +64,8 @@ RESET_BANNER = b"BIOS"
 """A Khepera prints its BIOS version when it starts (power-up, reset button, a power dip):
 such a line in place of a reply means the robot restarted."""
 
+_PORT_ERRORS = (serial.SerialException, OSError)
+
 MAX_LINES_PER_ATTEMPT = 16
 """Lines read while one reply is awaited before the attempt is given up, so a port that
 streams lines (a rogue device, a loop-back cable) cannot hold a command for ever."""
@@ -148,7 +150,10 @@ class Khepera:
             if attempt:
                 self.retried += 1
             self._drain()
-            self._io(self.port.write, data)
+            try:
+                self.port.write(data)
+            except _PORT_ERRORS as exc:
+                raise self._lose(exc) from exc
             self.exchanges += 1
             got = self._await_reply(letter, data, late_due)
             if not got.answered:
@@ -241,7 +246,10 @@ class Khepera:
             if partial.strip(b"\r\0"):  # the rest comes later, and will not be a reply
                 self.stray += 1
                 self._note_banner(partial)
-        self._io(self.port.reset_input_buffer)
+        try:
+            self.port.reset_input_buffer()
+        except _PORT_ERRORS as exc:
+            raise self._lose(exc) from exc
 
     def _count_stray(self, line: bytes) -> bool:
         """Count a line (or piece) not taken as a reply; True when it is the reset banner.
@@ -260,7 +268,10 @@ class Khepera:
         return self._note_banner(line)
 
     def _waiting(self) -> int:
-        waiting = self._io(getattr, self.port, "in_waiting", 0)
+        try:
+            waiting = getattr(self.port, "in_waiting", 0)
+        except _PORT_ERRORS as exc:
+            raise self._lose(exc) from exc
         return waiting if isinstance(waiting, int) else 0
 
     def _note_banner(self, data: bytes) -> bool:
@@ -275,7 +286,10 @@ class Khepera:
         """The next non-empty line, or None when the timeout passed first (a piece of a
         line cut by the timeout is counted as stray)."""
         for _ in range(MAX_LINES_PER_ATTEMPT):
-            line = self._io(self.port.read_until, b"\n")
+            try:
+                line = self.port.read_until(b"\n")
+            except _PORT_ERRORS as exc:
+                raise self._lose(exc) from exc
             if not line or not line.endswith(b"\n"):
                 if line.strip(b"\r\0"):
                     self.stray += 1
@@ -287,9 +301,14 @@ class Khepera:
     def _io(self, fn: Callable[..., Any], *args: Any) -> Any:
         try:
             return fn(*args)
-        except (serial.SerialException, OSError) as exc:
-            self._lost = True
-            raise ConnectionLost(f"connection to the robot lost: {exc}") from exc
+        except _PORT_ERRORS as exc:
+            raise self._lose(exc) from exc
+
+    def _lose(self, exc: Exception) -> ConnectionLost:
+        """The port failed: the link is lost for good (the hot calls above catch this
+        themselves rather than through `_io`, one call fewer each)."""
+        self._lost = True
+        return ConnectionLost(f"connection to the robot lost: {exc}")
 
     # -- lifetime -------------------------------------------------------------------
 

@@ -92,14 +92,59 @@ def _decimal(text: str) -> int:
     return int(text)
 
 
+_CACHE_LIMIT = 4096
+"""Entries each memo below keeps before it starts afresh: a control loop sends and
+receives the same few lines over and over (N, O, H, D at a handful of speeds)."""
+
+_encoded: dict[tuple, bytes] = {}
+_parsed_commands: dict[bytes, tuple[str, tuple[int, ...]]] = {}
+
+
+def _remember(memo: dict, key, value) -> None:
+    if len(memo) >= _CACHE_LIMIT:
+        memo.clear()
+    memo[key] = value
+
+
 def encode_command(letter: str, *args: int, terminator: bytes = b"\n") -> bytes:
     """The bytes to send for one command, e.g. `encode_command("D", 5, -5)` -> b"D,5,-5\\n"."""
+    key = (letter, args, terminator)
+    data = _encoded.get(key)
+    # Only plain ints are remembered (True == 1 as a key, but a bool is refused).
+    if data is not None and all(type(a) is int for a in args):
+        return data
+    data = _encode_command(letter, args, terminator)
+    if all(type(a) is int for a in args):
+        _remember(_encoded, key, data)
+    return data
+
+
+def _encode_command(letter: str, args: tuple, terminator: bytes) -> bytes:
     spec = COMMANDS.get(letter)
     if spec is None:
         raise ValueError(f"unknown Khepera command {letter!r}; known: {''.join(COMMANDS)}")
-    spec.check_args(tuple(args))
+    spec.check_args(args)
     body = ",".join((letter, *(str(a) for a in args)))
     return body.encode("ascii") + terminator
+
+
+def _reply_pattern(spec: CommandSpec) -> re.Pattern[bytes]:
+    """The whole of a well-formed integer reply to `spec`, its values in group 1."""
+    fields = rb"(?:,-?[0-9]+)" + b"{%d}" % spec.reply_fields
+    return re.compile(re.escape(spec.letter.lower().encode("ascii")) + b"(" + fields
+                      + rb")[\r\n]*\Z")
+
+
+def _uniform_range(spec: CommandSpec) -> tuple[int, int] | None:
+    ranges = set(spec.reply_ranges)
+    return ranges.pop() if len(ranges) == 1 else None
+
+
+_REPLY_SHAPES = {letter: (_reply_pattern(spec).match, _uniform_range(spec))
+                 for letter, spec in COMMANDS.items() if not spec.reply_is_text}
+"""Per integer reply: a matcher and the one range all its values share (None if they
+differ). A line that matches and fits is the reply; any other gets the full check below,
+which names what is wrong."""
 
 
 def parse_reply(letter: str, line: bytes) -> tuple:
@@ -109,6 +154,21 @@ def parse_reply(letter: str, line: bytes) -> tuple:
     to that command: the letter, the field count, plain decimals, and each value within
     what a Khepera I can report (a caller must never take an unexpected line as data).
     """
+    shape = _REPLY_SHAPES.get(letter)
+    if shape is not None:
+        match = shape[0](line)
+        if match is not None:
+            values = match.group(1)
+            if not values:
+                return ()
+            numbers = tuple(map(int, values[1:].split(b",")))
+            bounds = shape[1]
+            if bounds is not None and bounds[0] <= min(numbers) and max(numbers) <= bounds[1]:
+                return numbers
+    return _parse_reply(letter, line)
+
+
+def _parse_reply(letter: str, line: bytes) -> tuple:
     spec = COMMANDS[letter]
     text = line.rstrip(b"\r\n")
     try:
@@ -165,6 +225,14 @@ class CommandError(ValueError):
 
 def parse_command(line: bytes) -> tuple[str, tuple[int, ...]]:
     """Split one received command line (terminator removed) into letter and arguments."""
+    parsed = _parsed_commands.get(line)
+    if parsed is None:
+        parsed = _parse_command(line)
+        _remember(_parsed_commands, line, parsed)
+    return parsed
+
+
+def _parse_command(line: bytes) -> tuple[str, tuple[int, ...]]:
     try:
         text = line.decode("ascii")
     except UnicodeDecodeError:
@@ -187,5 +255,6 @@ def parse_command(line: bytes) -> tuple[str, tuple[int, ...]]:
 
 def encode_reply(letter: str, values: tuple = ()) -> bytes:
     """The reply line the robot sends for `letter`, e.g. b"d\\r\\n" or b"h,12,-3\\r\\n"."""
-    parts = [letter.lower(), *(str(v) for v in values)]
-    return ",".join(parts).encode("ascii") + REPLY_TERMINATOR
+    if not values:
+        return letter.lower().encode("ascii") + REPLY_TERMINATOR
+    return (letter.lower() + "," + ",".join(map(str, values))).encode("ascii") + REPLY_TERMINATOR

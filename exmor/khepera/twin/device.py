@@ -10,8 +10,9 @@ which their last byte has arrived; the port or the pty server delivers them then
 
 from __future__ import annotations
 
+import re
 from collections import deque
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -23,11 +24,13 @@ DEFAULT_ERROR_REPLY = b"z,Protocol error"
 DEFAULT_BANNER = b"\r\nExmoR Khepera twin\r\nBIOS version 5.02, protocol 5.01\r\n"
 _GARBLE_BYTES = b"!#$%&*+/:;<=>?@[]^_{|}~"
 MAX_LINE = 128  # a longer line without terminator is refused and dropped
+_ONE_LINE = re.compile(rb"[^\r\n\0]+\n\Z").match
+"""A write that is exactly one non-empty line ended by LF, nothing else."""
 
 
-@dataclass(frozen=True)
-class Exchange:
-    """One command as the device saw it, for transcripts and tests."""
+class Exchange(NamedTuple):
+    """One command as the device saw it, for transcripts and tests (a named tuple: one is
+    made per command)."""
 
     time: float  # when the command was executed
     command: bytes  # without its terminator
@@ -90,6 +93,10 @@ class TwinDevice:
             ready = max(self._rx_free, self._busy_until) + self._wire(len(noise))
             self._busy_until = ready
             return [(ready, noise)]
+        if (not self._line and not self._line_too_long and data[-1:] == b"\n"
+                and len(data) <= MAX_LINE + 1 and _ONE_LINE(data) is not None):
+            # The usual write: one whole command and LF; its bytes need no framing one by one.
+            return self._execute(data[:-1], False, start + self._wire(len(data)))
         out: list[tuple[float, bytes]] = []
         for i, byte in enumerate(data):
             if byte in (0x0A, 0x0D):
@@ -114,6 +121,10 @@ class TwinDevice:
         faults = self.faults.take(line[:1].decode("ascii", "replace"))
         t_exec = max(arrived, self._busy_until) + self.processing_delay
         self.robot.advance_to(t_exec)
+        if not faults:  # the usual case
+            reply = self.error_reply if too_long else self._answer(line)
+            self.transcript.append(Exchange(t_exec, line, reply))
+            return self._send(t_exec, reply)
         kinds = {f.kind for f in faults}
         if FaultKind.RESET in kinds:
             self._reset_robot()

@@ -90,6 +90,8 @@ class FaultPlan:
         """Count one more command (of `letter`) and return the faults that hit it; a fault
         for another letter moves on to the next command."""
         self.commands_seen += 1
+        if not self._by_command:
+            return []
         faults: list[Fault] = []
         for fault in self._by_command.pop(self.commands_seen, []):
             if fault.letter and fault.letter != letter:

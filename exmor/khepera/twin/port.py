@@ -12,6 +12,7 @@ buffering (a write never blocks).
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import TYPE_CHECKING
 from urllib.parse import parse_qs, urlsplit
@@ -132,27 +133,33 @@ class TwinPort(SerialBase):
             raise SerialException("device disconnected (the twin's link was cut)")
 
     def write(self, data) -> int:
-        self._check()
+        if not self.is_open or self.device.disconnected:
+            self._check()
         data = bytes(data)
         self._pending.put(self.device.receive(data, self.clock.now(), host_baud=self._baudrate))
         return len(data)
 
     def _deliver(self) -> None:
-        self._rx += self._pending.take_ready(self.clock.now())
+        pending = self._pending
+        if pending.first <= self.clock.now():  # else nothing is due: no heap work
+            self._rx += pending.take_ready(self.clock.now())
 
-    def _wait(self, done) -> None:
-        """Let time pass until `done()` holds or the timeout runs out."""
+    def _wait(self, expected: bytes | None, size: int | None) -> None:
+        """Let time pass until `expected` has arrived (or `size` bytes have) or the timeout
+        runs out."""
         deadline = None if self._timeout is None else self.clock.now() + self._timeout
+        rx = self._rx
         while True:
             self._deliver()
-            if done():
+            if (expected is not None and expected in rx) or (size is not None
+                                                              and len(rx) >= size):
                 return
-            if not self._pending:
+            next_ready = self._pending.first
+            if next_ready == math.inf:
                 # Nothing more is on its way: with no timeout a real port would hang.
                 if deadline is not None:
                     self.clock.sleep_until(deadline)
                 return
-            next_ready = self._pending.next_ready()
             if deadline is not None and next_ready > deadline:
                 self.clock.sleep_until(deadline)
                 self._deliver()
@@ -163,18 +170,15 @@ class TwinPort(SerialBase):
         self._check()
         if size <= 0:
             return b""
-        self._wait(lambda: len(self._rx) >= size)
+        self._wait(None, size)
         out = bytes(self._rx[:size])
         del self._rx[:size]
         return out
 
     def read_until(self, expected: bytes = b"\n", size: int | None = None) -> bytes:
-        self._check()
-
-        def found() -> bool:
-            return expected in self._rx or (size is not None and len(self._rx) >= size)
-
-        self._wait(found)
+        if not self.is_open or self.device.disconnected:
+            self._check()
+        self._wait(expected, size)
         end = self._rx.find(expected)
         end = len(self._rx) if end < 0 else end + len(expected)
         if size is not None:
@@ -185,13 +189,15 @@ class TwinPort(SerialBase):
 
     @property
     def in_waiting(self) -> int:
-        self._check()
+        if not self.is_open or self.device.disconnected:
+            self._check()
         self._deliver()
         return len(self._rx)
 
     def reset_input_buffer(self) -> None:
         """Drop what has arrived; bytes still on the wire arrive later, as on a cable."""
-        self._check()
+        if not self.is_open or self.device.disconnected:
+            self._check()
         self._deliver()
         self._rx.clear()
 
