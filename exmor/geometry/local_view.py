@@ -23,10 +23,22 @@ class LocalView:
         self.trusted = self.reach - self.slack
         self._centre: tuple[float, float] | None = None
         self._local: Scene = scene
+        self._free: float | None = None  # clearance at the centre, up to reach
 
     def around(self, x: float, y: float) -> Scene:
         c = self._centre
         if c is None or (x - c[0]) ** 2 + (y - c[1]) ** 2 > self.slack**2:
             self._local = self.scene.near(x, y, self.reach)
             self._centre = (x, y)
+            self._free = None
         return self._local
+
+    def free_distance(self, x: float, y: float) -> float:
+        """A lower bound on the distance from (x, y) to the nearest solid: known once per
+        rebuild at the centre, so a sensor far from everything can tell so without asking
+        the scene (nothing nearer than `reach` to the centre was left out of the view)."""
+        self.around(x, y)
+        cx, cy = self._centre  # type: ignore[misc]
+        if self._free is None:
+            self._free = min(float(self._local.clearance(cx, cy)[0][0]), self.reach)
+        return self._free - ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5

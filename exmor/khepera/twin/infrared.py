@@ -148,6 +148,11 @@ LOCAL_SLACK_MM = 40.0
 """Rays are cast against the shapes near the robot only, refreshed after it moved this far."""
 
 
+DARK_MARGIN_MM = 1.0
+"""Beyond the curve's range by this much, a pose's rays are known to see nothing without
+casting them (far above the rounding of a ray's hit distance)."""
+
+
 class InfraredModel:
     """The eight sensors of one body in one world (its shapes, surfaces and light)."""
 
@@ -166,6 +171,7 @@ class InfraredModel:
         self._view = LocalView(world.geometry,
                                reach=farthest_mount + settings.curve.range_mm + LOCAL_SLACK_MM,
                                slack=LOCAL_SLACK_MM)
+        self._dark_beyond = farthest_mount + settings.curve.range_mm + DARK_MARGIN_MM
         self.gains = np.asarray(table[light], dtype=float) / flat_wall_response(settings)
         levels = dict(settings.ambient_levels)
         self._ambient = np.asarray(settings.ambient_offsets, dtype=float) + levels[light]
@@ -183,6 +189,9 @@ class InfraredModel:
     def reflected(self, pose: tuple[float, float, float]) -> np.ndarray:
         """Noise-free proximity values (floats, not yet clipped) at a pose (x, y, rad)."""
         x, y, heading = pose
+        if self._view.free_distance(x, y) >= self._dark_beyond:
+            # No ray can meet a surface within the curve's range: every term is an exact 0.
+            return np.zeros(SENSOR_COUNT)
         scene = self._view.around(x, y)
         ox, oy = from_frame(self._mx, self._my, pose)
         dx, dy = rotate(self._ux, self._uy, heading)
@@ -195,24 +204,33 @@ class InfraredModel:
     def proximity(self, pose: tuple[float, float, float],
                   rng: np.random.Generator | None = None) -> tuple[int, ...]:
         """What `N` answers. Without a generator: exact and deterministic."""
-        values = self.reflected(pose)
+        # Eight values are too few for numpy to pay: the rest is plain Python floats, the
+        # same IEEE operations in the same order as array arithmetic would do.
+        values = self.reflected(pose).tolist()
         if rng is None:
-            return tuple(np.clip(np.floor(values + 0.5), 0, MAX_READING).astype(int).tolist())
+            return tuple(_count(v, 0, MAX_READING) for v in values)
         # One draw for both: the first eight scale the values, the last eight pick the
         # random value (0..floor-1) that replaces a reading below the noise floor.
-        u = rng.random(2 * SENSOR_COUNT)
+        u = rng.random(2 * SENSOR_COUNT).tolist()
         noise = self.settings.relative_noise
-        values = values * (1.0 + noise * (2.0 * u[:SENSOR_COUNT] - 1.0))
-        counts = np.clip(np.floor(values + 0.5), 0, MAX_READING)
         floor = self.settings.noise_floor
-        counts = np.where(counts < floor, np.floor(u[SENSOR_COUNT:] * floor), counts)
-        return tuple(counts.astype(int).tolist())
+        counts = []
+        for k, v in enumerate(values):
+            c = _count(v * (1.0 + noise * (2.0 * u[k] - 1.0)), 0, MAX_READING)
+            counts.append(c if c >= floor else math.floor(u[SENSOR_COUNT + k] * floor))
+        return tuple(counts)
 
     def ambient(self, rng: np.random.Generator | None = None,
                 relative_noise: float = 0.0) -> tuple[int, ...]:
         """What `O` answers: a level per light condition plus small per-sensor offsets."""
-        values = self._ambient
-        if rng is not None and relative_noise > 0:
-            values = values * (1.0 + relative_noise * (2.0 * rng.random(SENSOR_COUNT) - 1.0))
-        values = np.clip(np.floor(values + 0.5), self.settings.ambient_floor, MAX_READING)
-        return tuple(values.astype(int).tolist())
+        low = self.settings.ambient_floor
+        if rng is None or relative_noise <= 0:
+            return tuple(_count(v, low, MAX_READING) for v in self._ambient.tolist())
+        u = rng.random(SENSOR_COUNT).tolist()
+        return tuple(_count(v * (1.0 + relative_noise * (2.0 * r - 1.0)), low, MAX_READING)
+                     for v, r in zip(self._ambient.tolist(), u))
+
+
+def _count(value: float, low: float, high: int) -> int:
+    """A reading: the nearest count (halves up), within low..high."""
+    return int(min(max(math.floor(value + 0.5), low), high))
