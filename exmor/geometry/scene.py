@@ -32,6 +32,20 @@ _POINT_BLOCK = 4096
 thin strip and the shapes culled by it are few."""
 
 
+_ROWS: dict[int, np.ndarray] = {}
+
+
+def _rows(n: int) -> np.ndarray:
+    """0..n-1, kept per n: the IR model casts the same number of rays at every reading."""
+    rows = _ROWS.get(n)
+    if rows is None:
+        if len(_ROWS) > 64:
+            _ROWS.clear()
+        rows = _ROWS[n] = np.arange(n)
+        rows.flags.writeable = False
+    return rows
+
+
 @dataclass(frozen=True)
 class RayHits:
     """Per ray: distance to the first surface (inf if none), which shape, incidence cosine.
@@ -189,11 +203,12 @@ class Scene:
 
     def _cast(self, ox: np.ndarray, oy: np.ndarray, dx: np.ndarray, dy: np.ndarray) -> RayHits:
         rays = ox.shape[0]
-        best = np.full(rays, np.inf)
-        index = np.full(rays, NO_HIT, dtype=np.intp)
-        cosine = np.zeros(rays)
-        rows = np.arange(rays)
-        if self._seg_count:
+        rows = _rows(rays)
+        if not self._seg_count:
+            best = np.full(rays, np.inf)
+            index = np.full(rays, NO_HIT, dtype=np.intp)
+            cosine = np.zeros(rays)
+        else:
             denom = dx * self._ey - dy * self._ex  # cross(d, e), (R, S)
             wx = self._ax - ox
             wy = self._ay - oy

@@ -61,7 +61,8 @@ class ResponseCurve:
     def __call__(self, distance: np.ndarray) -> np.ndarray:
         d = np.asarray(distance, dtype=float)
         end, last = self.distances_mm[-1], self.distances_mm[-2]
-        tail = np.clip((end - d) / (end - last), 0.0, 1.0)
+        # minimum/maximum rather than np.clip: the same values, without clip's Python layers
+        tail = np.minimum(np.maximum((end - d) / (end - last), 0.0), 1.0)
         return np.exp(np.interp(d, self._knots, self._logs)) * tail  # type: ignore[attr-defined]
 
 
