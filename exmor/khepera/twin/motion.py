@@ -207,49 +207,62 @@ class DifferentialDrive:
         It does what the general path (`_run_until`, `_enter_tick`, `_move_body`) does,
         with the same floating-point operations in the same order, so the numbers are the
         same bit for bit; only moves that need a collision check (or splitting) go the
-        general way.
+        general way. The state lives in local variables through the loop and goes back to
+        the object at its end (and around a checked move, which reads and writes it).
         """
         left, right = self.wheels
+        # In speed mode a wheel turns at its commanded speed from the moment it is set.
+        left.speed, left._arrives = left.commanded_speed, False
+        right.speed, right._arrives = right.commanded_speed, False
+        speed_left, speed_right = left.speed, right.speed
+        position_left, position_right = left.position, right.position
         unit, base, noisy = SPEED_UNIT_MM_S, self.body.wheel_base, self._noise > 0
+        tick, at, entered, factors = self._tick, self._offset, self._entered, self._factors
+        x, y, heading, margin, contact = (self._x, self._y, self._heading, self._margin,
+                                          self.in_contact)
         while True:
-            whole = self._tick < end_tick
-            if not whole and not end_offset > self._offset:
-                return
-            if not self._entered:
+            whole = tick < end_tick
+            if not whole and not end_offset > at:
+                break
+            if not entered:
                 if noisy:
                     if not self._pending_factors:
                         self._draw_factors()
-                    self._factors = self._pending_factors.pop()
-                left.speed, left._arrives = left.commanded_speed, False
-                right.speed, right._arrives = right.commanded_speed, False
-                self._entered = True
+                    factors = self._pending_factors.pop()
+                entered = True
             offset = TICK_S if whole else end_offset
-            duration = offset - self._offset
+            duration = offset - at
             if duration > 0:
                 ticks = duration / TICK_S
-                left.position += left.speed * ticks
-                right.position += right.speed * ticks
-                f_left, f_right = self._factors
-                v_left = left.speed * f_left * unit
-                v_right = right.speed * f_right * unit
+                position_left += speed_left * ticks
+                position_right += speed_right * ticks
+                v_left = speed_left * factors[0] * unit
+                v_right = speed_right * factors[1] * unit
                 v = (v_left + v_right) / 2.0
                 turn = (v_right - v_left) / base * duration
                 path = abs(v) * duration
                 if path == 0.0:
-                    self._heading += turn
-                    self.in_contact = False
-                elif path <= self._margin and path <= LONGEST_STEP_MM:
-                    self._x, self._y, self._heading = arc_end(
-                        self._x, self._y, self._heading, v * duration, turn)
-                    self._margin -= path
-                    self.in_contact = False
+                    heading += turn
+                    contact = False
+                elif path <= margin and path <= LONGEST_STEP_MM:
+                    x, y, heading = arc_end(x, y, heading, v * duration, turn)
+                    margin -= path
+                    contact = False
                 else:
+                    self._x, self._y, self._heading, self._margin = x, y, heading, margin
+                    self._tick, self._factors = tick, factors
                     self._move_body(duration)
-            self._offset = offset
+                    x, y, heading, margin, contact = (self._x, self._y, self._heading,
+                                                      self._margin, self.in_contact)
+            at = offset
             if whole:
-                self._tick += 1  # _finish_tick: in speed mode no wheel ends on a target
-                self._offset = 0.0
-                self._entered = False
+                tick += 1  # _finish_tick: in speed mode no wheel ends on a target
+                at = 0.0
+                entered = False
+        left.position, right.position = position_left, position_right
+        self._tick, self._offset, self._entered, self._factors = tick, at, entered, factors
+        self._x, self._y, self._heading, self._margin = x, y, heading, margin
+        self.in_contact = contact
 
     def _run_until(self, offset: float) -> None:
         if not self._entered:
