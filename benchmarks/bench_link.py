@@ -5,7 +5,7 @@ nothing (these machines are shared and noisy; compare runs on one machine).
 
 1. One control cycle (N, O, H, D) through the driver and the twin on simulated time, in
    µs of CPU, and the ratio of simulated to wall time it gives at 9600 and 38400 baud
-   (target: at least 300x real time at 9600 baud).
+   (issue 2 asked for at least 300x real time at 9600 baud, issue 17 for 1,500x).
 2. The driver's overhead per exchange over a real pseudo-terminal against an instant
    responder (a thread answering canned lines), beside the wire time the baud rate implies.
 """
@@ -96,7 +96,7 @@ def main() -> None:
         for noise in (False, True):
             cpu_us, sim_ms, ratio = control_cycles(baud, args.cycles, noise)
             print(f"{baud:>6} {str(noise):>5} {cpu_us:>13.0f} {sim_ms:>13.1f} {ratio:>8.0f}x")
-    print("target: at least 300x real time at 9600 baud")
+    print("targets at 9600 baud with noise: at least 300x (issue 2), 1,500x (issue 17)")
     print()
     print(f"driver over a pty against an instant responder, median of {args.exchanges} exchanges")
     print(f"{'cmd':>4} {'driver µs':>10} {'wire µs @9600':>14} {'wire µs @38400':>15} {'share @38400':>13}")
