@@ -4,15 +4,16 @@ The cone test is exact at each cell centre (distance and angle from the true sen
 position), but it only runs on candidates. Per direction bucket (72 of 5°) a template
 lists the cell offsets, relative to the sensor's cell, that can lie in the cone for ANY
 sensor position inside that cell and ANY direction inside the bucket. That set is a proven
-superset (see `_template`), sorted by distance so that a short reading takes a prefix of
-it; at 5 mm cells it is about 80 cells against 600 in the disc of the reach. Templates are
-built once per map; a tick's readings are then one batch of numpy operations.
+superset (see `_template`), sorted by distance; at 5 mm cells it is about 80 cells against
+600 in the disc of the reach. Templates are built once per map and stacked, padded to one
+length, so a tick's readings take theirs in one gather and are one batch of numpy
+operations on (readings, template) arrays; the cells are handed out as flat indices into
+the window, which is what numpy indexes fastest.
 """
 
 from __future__ import annotations
 
 import math
-from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -24,32 +25,55 @@ from exmor.maps.storage import Window
 DIRECTION_BUCKETS = 72
 """Templates per turn: 5° each."""
 
+_FAR = 1e9
+"""mm: where the padding of a stacked template lies (beyond any reach)."""
+
 _ANGLE_SLACK = 1e-9
 """Rounding slack on the template's bounds (rad, and cells of length): it must stay a
 superset."""
 
 
-@dataclass
 class ConeCells:
     """The cells of a batch of readings' cones that fall inside a window, one entry per
-    (reading, cell): which reading, the window row and column, and the cell centre's
-    distance and angle off the axis (rad) as the sensor sees it."""
+    (reading, cell) in reading order and, per reading, nearest first: which reading, the
+    cell as a flat index into the window's (ny, nx) cells (row * nx + col), and the cell
+    centre's distance from the sensor. Where the cell lies off the axis (along, across,
+    theta) is gathered from the whole batch only when a method asks for it."""
 
-    reading: np.ndarray
-    row: np.ndarray
-    col: np.ndarray
-    delta: np.ndarray
-    along: np.ndarray  # mm along the axis
-    across: np.ndarray  # mm off the axis, + to the left
-    dropped: int  # cells of these cones outside the window (outside a static map)
+    def __init__(self, reading: np.ndarray, flat: np.ndarray, nx: int, delta: np.ndarray,
+                 picks: tuple[np.ndarray, np.ndarray, np.ndarray], dropped: int) -> None:
+        self.reading = reading
+        self.flat = flat
+        self.nx = nx
+        self.delta = delta
+        self._picks = picks  # the kept entries and the batch's along and across
+        self.dropped = dropped  # cells of these cones outside the window (static map)
+
+    @cached_property
+    def row(self) -> np.ndarray:
+        return self.flat // self.nx
+
+    @cached_property
+    def col(self) -> np.ndarray:
+        return self.flat % self.nx
+
+    @cached_property
+    def along(self) -> np.ndarray:
+        """mm along the axis."""
+        return self._picks[1][self._picks[0]]
+
+    @cached_property
+    def across(self) -> np.ndarray:
+        """mm off the axis, + to the left."""
+        return self._picks[2][self._picks[0]]
 
     @cached_property
     def theta(self) -> np.ndarray:
         """The angle off the axis, rad (computed only for the methods that need it). A cell
         whose centre is the sensor itself lies on the axis (along may be -0.0 there, which
         arctan2 would turn into pi)."""
-        along = np.where(self.along == 0.0, 0.0, self.along)
-        return np.arctan2(self.across, along)
+        along = self.along
+        return np.arctan2(self.across, np.where(along == 0.0, 0.0, along))
 
 
 @dataclass(frozen=True)
@@ -77,7 +101,17 @@ class Cones:
         self.bucket = math.tau / DIRECTION_BUCKETS
         self.half_diagonal = self.cell * math.sqrt(0.5)
         self.templates = [self._template(b * self.bucket) for b in range(DIRECTION_BUCKETS)]
-        self.template_lengths = [t[:, 4].tolist() for t in self.templates]
+        # The templates stacked and padded to one length, so that a tick's readings take
+        # theirs in one gather: offsets (row, column) and vectors (vx, vy), each (2, 72, L).
+        # A pad entry lies so far away that no reach includes it.
+        self.length = max(len(t) for t in self.templates)
+        padded = np.zeros((DIRECTION_BUCKETS, self.length, 4))
+        padded[:, :, 2:] = _FAR
+        for b, template in enumerate(self.templates):
+            padded[b, :len(template)] = template[:, :4]
+        self.offsets = np.ascontiguousarray(padded[:, :, 1::-1].transpose(2, 0, 1)).astype(np.int64)
+        self.vectors = np.ascontiguousarray(padded[:, :, 2:].transpose(2, 0, 1))
+        self._flat_cache: dict[int, np.ndarray] = {}
 
     def _template(self, bucket_direction: float) -> np.ndarray:
         """(n, 5) float rows (column, row, vx, vy, |v|) of the candidate cells of one
@@ -105,60 +139,79 @@ class Cones:
         return table[np.argsort(table[:, 4], kind="stable")]
 
     def window_bounds(self, table: np.ndarray, margin: int = 0) -> tuple[int, int, int, int]:
-        """The cells [ix0, ix1) x [iy0, iy1) that a batch of readings can touch."""
+        """The cells [ix0, ix1) x [iy0, iy1) that a batch of readings can touch (a
+        dynamic map's bounds grow by exactly these windows)."""
         model = self.model
         distance = table[:, 3]
         reach = np.where(distance <= model.max_range, distance + model.range_error,
-                         model.max_range)[:, None] + self.cell
-        (x_lo, y_lo), (x_hi, y_hi) = ((table[:, :2] - reach).min(axis=0).tolist(),
-                                      (table[:, :2] + reach).max(axis=0).tolist())
+                         model.max_range)
+        reach += self.cell
+        reach = reach[:, None]
+        xy = table[:, :2]
+        (x_lo, y_lo), (x_hi, y_hi) = ((xy - reach).min(axis=0).tolist(),
+                                      (xy + reach).max(axis=0).tolist())
         c = self.cell
         return (math.floor(x_lo / c) - margin, math.floor(y_lo / c) - margin,
                 math.floor(x_hi / c) + 1 + margin, math.floor(y_hi / c) + 1 + margin)
 
+    def _flat_offsets(self, nx: int) -> np.ndarray:
+        """The stacked templates' offsets as flat steps (row * nx + col) in a window nx
+        cells wide (a handful of widths occur, each computed once)."""
+        found = self._flat_cache.get(nx)
+        if found is None:
+            found = self.offsets[0] * nx + self.offsets[1]
+            self._flat_cache[nx] = found
+        return found
+
     def cone_cells(self, table: np.ndarray, window: Window) -> ConeCells:
         """The cells of every reading's cone (out to the arc's far edge for a hit, to
-        max_range for nothing seen) that lie in `window`."""
+        max_range for nothing seen) that lie in `window`.
+
+        All readings at once on (k, L) arrays: each takes its bucket's whole stacked
+        template; the exact test at the cell centres keeps what its reach and cone hold.
+        """
         model = self.model
-        x, y, direction, distance = table[:, 0], table[:, 1], table[:, 2], table[:, 3]
+        x, y, direction, distance = table.T
         reach = np.where(distance <= model.max_range, distance + model.range_error,
                          model.max_range)
-        buckets = np.rint(direction * (1.0 / self.bucket)).astype(np.int64) % DIRECTION_BUCKETS
-        # Each template is sorted by distance: keep the prefix this reading can reach.
-        parts = []
-        for b, r in zip(buckets.tolist(), (reach + self.half_diagonal).tolist()):
-            template = self.templates[b]
-            parts.append(template[:bisect_right(self.template_lengths[b], r)])
-        candidates = np.concatenate(parts)
-        reading = np.repeat(np.arange(len(table)), [len(p) for p in parts])
+        buckets = np.rint(direction * (1.0 / self.bucket)).astype(np.int64)
+        buckets %= DIRECTION_BUCKETS
         sensor_ix, sensor_iy = np.floor(x / self.cell), np.floor(y / self.cell)
-        dx = candidates[:, 2] + ((sensor_ix + 0.5) * self.cell - x)[reading]
-        dy = candidates[:, 3] + ((sensor_iy + 0.5) * self.cell - y)[reading]
-        cos_d, sin_d = np.cos(direction)[reading], np.sin(direction)[reading]
-        along = dx * cos_d + dy * sin_d
-        across = dy * cos_d - dx * sin_d
-        d2 = dx * dx + dy * dy
-        inside = (d2 <= (reach * reach)[reading]) & (np.abs(across) <= along * self.tan_half)
+        # d from the true sensor to each candidate: v from the sensor cell's centre to
+        # the candidate's, plus the sensor's offset from that centre.
+        dx = self.vectors[0][buckets]
+        dx += ((sensor_ix + 0.5) * self.cell - x)[:, None]
+        dy = self.vectors[1][buckets]
+        dy += ((sensor_iy + 0.5) * self.cell - y)[:, None]
+        cos_d, sin_d = np.cos(direction)[:, None], np.sin(direction)[:, None]
+        along = dx * cos_d
+        along += dy * sin_d
+        across = dy * cos_d
+        across -= dx * sin_d
+        dx *= dx
+        dy *= dy
+        dx += dy
+        d2 = dx
+        inside = d2 <= (reach * reach)[:, None]
+        inside &= np.abs(across) <= along * self.tan_half
         if model.min_range > 0:
             inside &= d2 >= model.min_range ** 2
-        keep = np.flatnonzero(inside)
-        reading = reading[keep]
-        ix = (sensor_ix[reading] + candidates[keep, 0]).astype(np.int64)
-        iy = (sensor_iy[reading] + candidates[keep, 1]).astype(np.int64)
+        keep = inside.ravel().nonzero()[0]
+        reading = keep // self.length
+        base_col, base_row = sensor_ix - window.ix0, sensor_iy - window.iy0
         dropped = 0
         if window.clipped:
-            in_window = window.contains(ix, iy)
+            col = (self.offsets[1][buckets].ravel()[keep] + base_col[reading]).astype(np.int64)
+            row = (self.offsets[0][buckets].ravel()[keep] + base_row[reading]).astype(np.int64)
+            in_window = (col >= 0) & (col < window.nx) & (row >= 0) & (row < window.ny)
             dropped = int(in_window.size - np.count_nonzero(in_window))
-            keep, reading, ix, iy = keep[in_window], reading[in_window], ix[in_window], iy[in_window]
-        return ConeCells(
-            reading=reading,
-            row=iy - window.iy0,
-            col=ix - window.ix0,
-            delta=np.sqrt(d2[keep]),
-            along=along[keep],
-            across=across[keep],
-            dropped=dropped,
-        )
+            keep, reading = keep[in_window], reading[in_window]
+            flat = row[in_window] * window.nx + col[in_window]
+        else:
+            start = (base_row * window.nx + base_col).astype(np.int64)
+            flat = (self._flat_offsets(window.nx)[buckets] + start[:, None]).ravel()[keep]
+        return ConeCells(reading, flat, window.nx, np.sqrt(d2.ravel()[keep]),
+                         (keep, along.ravel(), across.ravel()), dropped)
 
     def ray_cells(self, table: np.ndarray, window: Window) -> RayCells:
         """The cells along each reading's axis, sampled every quarter cell: from

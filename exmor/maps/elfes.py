@@ -54,6 +54,13 @@ def display_value(emp: np.ndarray, occ: np.ndarray) -> np.ndarray:
     return np.where(occ >= emp, occ, -emp)
 
 
+_NO_ARC = -1e6
+"""mm: the measured distance put in for a reading of nothing seen, so that its "arc"
+lies far behind the sensor and holds no cell."""
+
+_TINY = 5e-324  # the smallest float above 0
+
+
 class ElfesMap(GridMap):
     """Cells hold Emp and Occ; `value_image()` is the display value in [-1, 1]."""
 
@@ -61,36 +68,62 @@ class ElfesMap(GridMap):
     layer_specs = (LayerSpec("emp", np.float64, 0.0), LayerSpec("occ", np.float64, 0.0))
 
     def _apply(self, table: np.ndarray, window: Window) -> int:
+        # The same arithmetic as `empty_evidence` and `occupied_evidence`, cell for cell,
+        # with the per-reading terms computed once per reading and gathered in one step.
         model = self.model
         cells = self.cones.cone_cells(table, window)
         distance = table[:, 3]
         seen = distance <= model.max_range
-        measured = distance[cells.reading]
-        hit = seen[cells.reading]
-        empty_end = np.where(hit, measured - model.range_error, model.max_range)
-        p_empty = empty_evidence(cells.delta, cells.theta, empty_end, model)
+        empty_end = np.where(seen, distance - model.range_error, model.max_range)
+        span = empty_end - model.min_range
+        has_region = span > 0
+        terms = np.empty((4, len(table)))
+        terms[0] = np.where(has_region, span, 1.0)
+        terms[1] = np.where(has_region, empty_end, -1.0)  # no empty region: no cell
+        terms[2] = np.where(seen, distance, _NO_ARC)  # nothing seen: no cell on an arc
+        terms[3] = model.range_error
+        per_cell = terms[:, cells.reading]
+        delta = cells.delta
+        angular = 2.0 * cells.theta
+        angular /= model.cone_width
+        angular *= angular
+        np.subtract(1.0, angular, out=angular)
+        np.maximum(angular, 0.0, out=angular)  # outside the cone's angle: no evidence
+        radial = np.empty((2, delta.size))
+        np.subtract(delta, model.min_range, out=radial[0])
+        np.subtract(delta, per_cell[2], out=radial[1])
+        radial /= per_cell[[0, 3]]
+        radial *= radial
+        np.subtract(1.0, radial, out=radial)
+        radial *= angular
+        p_empty, p_occupied = radial
+        e = (p_empty > 0) & (delta <= per_cell[1])
+        if model.min_range > 0:
+            e &= delta >= model.min_range
         emp, occ = window.layers["emp"], window.layers["occ"]
 
         # Step 1: every reading's empty evidence, before any arc is weighed.
-        e = p_empty > 0
         not_empty = 1.0 - emp
-        np.multiply.at(not_empty, (cells.row[e], cells.col[e]), 1.0 - p_empty[e])
-        emp[...] = 1.0 - not_empty
+        np.multiply.at(not_empty.reshape(-1), cells.flat[e], 1.0 - p_empty[e])
+        now_empty = np.subtract(1.0, not_empty, out=not_empty)
+        emp[...] = now_empty
 
         # Step 2: each arc weighed by how little this view left it empty, normalised.
-        p_occupied = np.where(hit, occupied_evidence(cells.delta, cells.theta,
-                                                     np.where(hit, measured, 0.0), model), 0.0)
-        a = p_occupied > 0
-        rows, cols, owner = cells.row[a], cells.col[a], cells.reading[a]
-        weighed = p_occupied[a] * (1.0 - emp[rows, cols])
+        a = (p_occupied > 0).nonzero()[0]
+        if not a.size:
+            return cells.dropped  # no arc: Occ stays as it is
+        flat, owner = cells.flat[a], cells.reading[a]
+        weighed = 1.0 - now_empty.reshape(-1)[flat]
+        weighed *= p_occupied[a]
         arc_sum = np.bincount(owner, weights=weighed, minlength=len(table))
-        total = arc_sum[owner]
-        normalised = np.where(total > 0, weighed / np.where(total > 0, total, 1.0), 0.0)
+        # An arc's sum is 0 only if all its terms are (they are >= 0): 0 / tiny is 0.
+        np.maximum(arc_sum, _TINY, out=arc_sum)
+        weighed /= arc_sum[owner]
 
         # Step 3.
-        not_occupied = 1.0 - occ
-        np.multiply.at(not_occupied, (rows, cols), 1.0 - normalised)
-        occ[...] = 1.0 - not_occupied
+        not_occupied = np.subtract(1.0, occ)
+        np.multiply.at(not_occupied.reshape(-1), flat, 1.0 - weighed)
+        occ[...] = np.subtract(1.0, not_occupied, out=not_occupied)
         return cells.dropped
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:

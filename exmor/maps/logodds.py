@@ -54,7 +54,7 @@ class LogOddsMap(GridMap):
         change = np.where(arc, self.l_occupied, np.where(free, self.l_free, 0.0))
         layer = window.layers["log_odds"]
         total = layer.astype(np.float64)
-        np.add.at(total, (cells.row, cells.col), change)
+        np.add.at(total.reshape(-1), cells.flat, change)
         np.clip(total, -self.clamp, self.clamp, out=total)
         layer[...] = total
         return cells.dropped
