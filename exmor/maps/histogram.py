@@ -32,7 +32,9 @@ def grow(certainty: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarra
     """The growth-rate operator's new values at (rows, cols) of `certainty` (an int
     array; neighbours outside it count as 0): centre + 0.5 x the eight neighbours,
     rounded down, at most 15."""
-    padded = np.pad(certainty.astype(np.int64), 1)
+    ny, nx = certainty.shape
+    padded = np.zeros((ny + 2, nx + 2), dtype=np.int64)  # np.pad costs ten times this
+    padded[1:-1, 1:-1] = certainty
     rows, cols = rows + 1, cols + 1
     neighbours = np.zeros(rows.shape, dtype=np.int64)
     for dr in (-1, 0, 1):
