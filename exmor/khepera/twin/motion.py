@@ -1,4 +1,4 @@
-"""Differential drive for the twin: wheel controllers, encoders, wheel noise, collisions.
+"""Differential drive for the twin: two wheels (wheels.py), wheel noise, the body, collisions.
 
 Physics runs on a fixed 10 ms tick on a global grid (tick k covers [k*0.01, (k+1)*0.01) s),
 like the robot's own 100 Hz motor controller: each wheel's speed is decided when a tick is
@@ -13,16 +13,13 @@ travel. That gap is the odometry drift that the paper names as the main limit of
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
 from exmor.body import Body
 from exmor.geometry import LocalView, Scene, arc_end
-from exmor.units import ACCEL_UNIT_MM_S2, MAX_SPEED_UNITS, MM_PER_PULSE, SPEED_UNIT_MM_S
-
-TICK_S = 0.01
-"""Length of one physics tick, s (the unit of Khepera speeds)."""
+from exmor.khepera.twin.wheels import SPEED_MODE, TICK_S, WheelController, round_half_up
+from exmor.units import SPEED_UNIT_MM_S
 
 MAX_SUBSTEP_MM = 2.0
 """Longest translation checked in one piece: far below the body's radius, so no tunnelling."""
@@ -47,102 +44,6 @@ _NORMAL_STEP_MM = 0.05
 
 _BOUNDARY_TOLERANCE_TICKS = 1e-9
 _NOISE_BATCH_TICKS = 256
-
-DEFAULT_PROFILE = (20, 64)
-"""J defaults: max speed (pulses/10 ms) and acceleration (units of 3.125 mm/s^2)."""
-
-SPEED_MODE, POSITION_MODE = 1, 0
-"""Mode numbers as `K` reports them."""
-
-
-def _round_half_up(value: float) -> int:
-    """Nearest integer, halves upwards, the same rule for negative counts."""
-    return math.floor(value + 0.5)
-
-
-@dataclass
-class WheelController:
-    """One wheel: an ideal speed loop, or a trapezoidal position profile; its encoder.
-
-    Units are the robot's: pulses, ticks, pulses per tick. `position` is the encoder's
-    exact (float) count.
-    """
-
-    mode: int = SPEED_MODE
-    speed: float = 0.0  # held for the rest of the current tick
-    commanded_speed: float = 0.0
-    target: float = 0.0
-    position: float = 0.0
-    max_speed: float = DEFAULT_PROFILE[0]
-    acceleration: float = DEFAULT_PROFILE[1] * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
-    _arrives: bool = False  # this tick ends exactly on the target
-
-    def set_speed(self, speed: int) -> None:
-        self.mode = SPEED_MODE
-        self.commanded_speed = float(max(-MAX_SPEED_UNITS, min(MAX_SPEED_UNITS, speed)))
-        self.speed = self.commanded_speed
-        self._arrives = False
-
-    def set_target(self, target: int) -> None:
-        """Position mode: the profile takes over when the next tick starts."""
-        self.mode = POSITION_MODE
-        self.target = float(target)
-        self._arrives = False
-
-    def set_profile(self, max_speed: int, acceleration: int) -> None:
-        """J values; values below 1 are taken as 1 so that a wheel can always stop."""
-        self.max_speed = float(max(1, max_speed))
-        self.acceleration = max(1, acceleration) * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
-
-    def set_position(self, position: int) -> None:
-        self.position = float(position)
-        self._arrives = False
-
-    def start_tick(self) -> None:
-        """Choose the speed for the tick that begins now."""
-        self._arrives = False
-        if self.mode == SPEED_MODE:
-            self.speed = self.commanded_speed
-            return
-        remaining = self.target - self.position
-        a = self.acceleration
-        wanted = math.copysign(min(self.max_speed, _braking_speed(abs(remaining), a)),
-                               remaining)
-        self.speed = max(self.speed - a, min(self.speed + a, wanted))
-        self._arrives = remaining != 0.0 and self.speed == wanted == remaining
-
-    def run(self, ticks: float) -> None:
-        self.position += self.speed * ticks
-
-    def end_tick(self) -> None:
-        if self._arrives:
-            self.position = self.target  # no rounding drift: the profile ends on the target
-            self._arrives = False
-
-    @property
-    def on_target(self) -> bool:
-        if self.mode == SPEED_MODE:
-            return True  # the ideal speed loop is always at its set point
-        return self.position == self.target
-
-    @property
-    def error(self) -> int:
-        if self.mode == SPEED_MODE:
-            return 0
-        return _round_half_up(self.target - self.position)
-
-
-def _braking_speed(distance: float, a: float) -> float:
-    """Fastest speed (pulses/tick) from which ticks at v, v-a, v-2a... stop within `distance`.
-
-    With n such ticks the distance is n*v - a*n*(n-1)/2; n follows from the distance.
-    The last tick then covers exactly what is left, so the wheel stops on the target.
-    """
-    if distance <= 0.0:
-        return 0.0
-    n = max(1, math.ceil((math.sqrt(1.0 + 8.0 * distance / a) - 1.0) / 2.0 - 1e-12))
-    return distance / n + a * (n - 1) / 2.0
-
 
 class DifferentialDrive:
     """The robot's motors and body in one arena: commands in, counters and true pose out."""
@@ -317,10 +218,10 @@ class DifferentialDrive:
         self.wheels[1].set_position(right)
 
     def counters(self) -> tuple[int, int]:
-        return tuple(_round_half_up(w.position) for w in self.wheels)  # type: ignore[return-value]
+        return tuple(round_half_up(w.position) for w in self.wheels)  # type: ignore[return-value]
 
     def speeds(self) -> tuple[int, int]:
-        return tuple(_round_half_up(w.speed) for w in self.wheels)  # type: ignore[return-value]
+        return tuple(round_half_up(w.speed) for w in self.wheels)  # type: ignore[return-value]
 
     def motion_status(self) -> tuple[int, int, int, int, int, int]:
         left, right = self.wheels

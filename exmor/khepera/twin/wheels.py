@@ -1,0 +1,107 @@
+"""One wheel of the twin: an ideal speed loop or a trapezoidal position profile, and its
+encoder, in the robot's units (pulses, 10 ms ticks, pulses per tick)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from exmor.units import ACCEL_UNIT_MM_S2, MAX_SPEED_UNITS, MM_PER_PULSE
+
+TICK_S = 0.01
+"""Length of one physics tick, s (the unit of Khepera speeds)."""
+
+DEFAULT_PROFILE = (20, 64)
+"""J defaults: max speed (pulses/10 ms) and acceleration (units of 3.125 mm/s^2)."""
+
+SPEED_MODE, POSITION_MODE = 1, 0
+"""Mode numbers as `K` reports them."""
+
+
+def round_half_up(value: float) -> int:
+    """Nearest integer, halves upwards, the same rule for negative counts."""
+    return math.floor(value + 0.5)
+
+
+@dataclass
+class WheelController:
+    """One wheel: an ideal speed loop, or a trapezoidal position profile; its encoder.
+
+    Units are the robot's: pulses, ticks, pulses per tick. `position` is the encoder's
+    exact (float) count.
+    """
+
+    mode: int = SPEED_MODE
+    speed: float = 0.0  # held for the rest of the current tick
+    commanded_speed: float = 0.0
+    target: float = 0.0
+    position: float = 0.0
+    max_speed: float = DEFAULT_PROFILE[0]
+    acceleration: float = DEFAULT_PROFILE[1] * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
+    _arrives: bool = False  # this tick ends exactly on the target
+
+    def set_speed(self, speed: int) -> None:
+        self.mode = SPEED_MODE
+        self.commanded_speed = float(max(-MAX_SPEED_UNITS, min(MAX_SPEED_UNITS, speed)))
+        self.speed = self.commanded_speed
+        self._arrives = False
+
+    def set_target(self, target: int) -> None:
+        """Position mode: the profile takes over when the next tick starts."""
+        self.mode = POSITION_MODE
+        self.target = float(target)
+        self._arrives = False
+
+    def set_profile(self, max_speed: int, acceleration: int) -> None:
+        """J values; values below 1 are taken as 1 so that a wheel can always stop."""
+        self.max_speed = float(max(1, max_speed))
+        self.acceleration = max(1, acceleration) * ACCEL_UNIT_MM_S2 / MM_PER_PULSE * TICK_S**2
+
+    def set_position(self, position: int) -> None:
+        self.position = float(position)
+        self._arrives = False
+
+    def start_tick(self) -> None:
+        """Choose the speed for the tick that begins now."""
+        self._arrives = False
+        if self.mode == SPEED_MODE:
+            self.speed = self.commanded_speed
+            return
+        remaining = self.target - self.position
+        a = self.acceleration
+        wanted = math.copysign(min(self.max_speed, _braking_speed(abs(remaining), a)),
+                               remaining)
+        self.speed = max(self.speed - a, min(self.speed + a, wanted))
+        self._arrives = remaining != 0.0 and self.speed == wanted == remaining
+
+    def run(self, ticks: float) -> None:
+        self.position += self.speed * ticks
+
+    def end_tick(self) -> None:
+        if self._arrives:
+            self.position = self.target  # no rounding drift: the profile ends on the target
+            self._arrives = False
+
+    @property
+    def on_target(self) -> bool:
+        if self.mode == SPEED_MODE:
+            return True  # the ideal speed loop is always at its set point
+        return self.position == self.target
+
+    @property
+    def error(self) -> int:
+        if self.mode == SPEED_MODE:
+            return 0
+        return round_half_up(self.target - self.position)
+
+
+def _braking_speed(distance: float, a: float) -> float:
+    """Fastest speed (pulses/tick) from which ticks at v, v-a, v-2a... stop within `distance`.
+
+    With n such ticks the distance is n*v - a*n*(n-1)/2; n follows from the distance.
+    The last tick then covers exactly what is left, so the wheel stops on the target.
+    """
+    if distance <= 0.0:
+        return 0.0
+    n = max(1, math.ceil((math.sqrt(1.0 + 8.0 * distance / a) - 1.0) / 2.0 - 1e-12))
+    return distance / n + a * (n - 1) / 2.0
