@@ -16,6 +16,7 @@ from exmor.fuzzy.checker import check
 from exmor.fuzzy.parser import parse
 from exmor.fuzzy.program import FuzzyProgram
 from exmor.fuzzy.syntax import FclFile
+from exmor.language.compile_cache import cached_compile
 from exmor.language.diagnostics import has_errors, sort_diagnostics
 from exmor.language.names import DEFAULT_NAMES, NamedValues
 from exmor.language.result import CheckResult
@@ -32,6 +33,7 @@ class FuzzyCheckResult(CheckResult):
     syntax: FclFile | None = None
 
 
+@cached_compile("<fcl>")
 def compile_fcl(text: str, source: str = "<fcl>", *, names: NamedValues = DEFAULT_NAMES,
                 level: str | None = None,
                 available: Collection[str] | None = None) -> FuzzyCheckResult:

@@ -11,6 +11,7 @@ import difflib
 import os
 from collections.abc import Collection
 
+from exmor.language.compile_cache import cached_compile
 from exmor.language.diagnostics import (WARNING, Diagnostic, RulesError, has_errors,
                                         sort_diagnostics)
 from exmor.language.header import level_header
@@ -24,6 +25,7 @@ from exmor.rules.parser import parse
 from exmor.rules.program import Program
 
 
+@cached_compile("<rules>")
 def compile_rules(text: str, source: str = "<rules>", *, names: NamedValues = DEFAULT_NAMES,
                   level: str | None = None,
                   available: Collection[str] | None = None,
