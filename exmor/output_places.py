@@ -84,7 +84,7 @@ def place_problem(place: OutputPlace) -> str | None:
     target = place.target
     if str(place.given) == "-":
         return ("'-' is not standard output here: give a file name "
-                "(e.g. ./- for a file called '-')")
+                "(for a file called '-', its full path)")
     try:
         info = target.stat()
     except (FileNotFoundError, NotADirectoryError):  # not there yet, or under a file

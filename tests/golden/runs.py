@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import io
 import json
+import os
 import sys
 import tempfile
 from pathlib import Path
@@ -20,7 +21,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 RECORDED = Path(__file__).with_name("recorded.json")
 
-WALL_CLOCK_KEYS = {"wall_time", "speedup", "elapsed", "wall"}
+WALL_CLOCK_KEYS = {"wall_time"}
 
 RUNS: dict[str, list[str]] = {
     "goal_vertex": ["run", "--world", "examples/worlds/several_obstacles.toml",
@@ -48,8 +49,6 @@ def _strip_wall_clock(value):
 
 def run_one(name: str) -> object:
     """The named run's result: the JSON of `exmor run --json`, or compare's CSV rows."""
-    import os
-
     from exmor.cli import main
 
     args = list(RUNS[name])

@@ -252,3 +252,10 @@ def test_a_dash_for_an_output_is_refused_before_the_run_and_no_file_called_dash_
     assert done.returncode == 2, done.stderr
     assert "'-' is not standard output here: give a file name" in done.stderr
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_file_called_dash_is_written_when_given_by_its_full_path(tmp_path):
+    # what the refusal of '-' advises (./- would not do: a path drops the ./)
+    done = exmor("run", "--log", str(tmp_path / "-"), *QUICK, cwd=tmp_path)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "-").read_text().startswith("tick,")
