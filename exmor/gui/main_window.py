@@ -18,7 +18,6 @@ from PySide6.QtGui import QAction, QCloseEvent, QKeySequence
 from PySide6.QtWidgets import (QDockWidget, QFileDialog, QGroupBox, QMainWindow, QMessageBox,
                                QToolBar, QVBoxLayout, QWidget)
 
-from exmor.body import Body
 from exmor.session.explain import explain_tick
 from exmor.session.session import State
 from exmor.gui import switch_interval
@@ -185,8 +184,7 @@ class MainWindow(QMainWindow):
             self.status.set_link(None, False)
             self.setWindowTitle("ExmoR — not connected")
         else:
-            robot = self.host.options.robot
-            body = Body(radius=robot.body_radius, wheel_base=robot.wheel_base)
+            body = self.host.options.robot.body()
             self.map_view.set_scene(session.link.world, session.start_world_pose, body)
             self.status.set_link(session.link.description, session.link.twin is not None)
             self.status.set_error(None)

@@ -18,7 +18,7 @@ from PySide6.QtGui import QFontDatabase
 from PySide6.QtWidgets import (QDockWidget, QHBoxLayout, QLabel, QMainWindow, QPushButton,
                                QSlider, QStyle, QVBoxLayout, QWidget)
 
-from exmor.body import SENSOR_NAMES, Body
+from exmor.body import SENSOR_NAMES
 from exmor.session.replay import MapReplay, Recording
 from exmor.session.session import State
 from exmor.gui.arguments import save_picture
@@ -98,9 +98,7 @@ class ReplayWindow(QMainWindow):
         start = None
         if world is not None:
             start = world.start_pose
-        robot = options.robot
-        self.map_view.set_scene(world, start, Body(radius=robot.body_radius,
-                                                   wheel_base=robot.wheel_base))
+        self.map_view.set_scene(world, start, options.robot.body())
         self.status.showMessage(self.describe())
         self.status.setToolTip(self.describe())  # the whole line, when the window cuts it
         self.show_index(0)

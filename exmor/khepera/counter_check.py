@@ -13,20 +13,19 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 
-from exmor.units import MAX_SPEED_UNITS
+from exmor.units import KHEPERA_I_UNITS, WheelUnits
 
 SPEED_MARGIN = 0.25
 """Overshoot allowed over a commanded speed, as a fraction (the speed loop is a PID)..."""
-SPEED_MARGIN_UNITS = 2
-"""...and at least this many units, in both directions (small speeds overshoot more)."""
+SPEED_MARGIN_MM_S = 2 * KHEPERA_I_UNITS.speed_unit_mm_s
+"""...and at least this much, in both directions (small speeds overshoot more): two
+Khepera speed units, in the robot's own units."""
 LAG_S = 0.05
 """Time added to the interval between two readings: the robot samples its counters a
 reply's transit before the host reads them, and that transit varies with the line length
 and the serial adapter."""
-SLACK_PULSES = 12
-"""Counts a wheel may differ by in any case: 1 mm, rounding and encoder jitter."""
-
-_UNKNOWN = (-MAX_SPEED_UNITS, MAX_SPEED_UNITS)
+SLACK_MM = 1.0
+"""Wheel travel the counters may differ by in any case: rounding and encoder jitter."""
 
 
 class CounterCheck:
@@ -36,30 +35,39 @@ class CounterCheck:
     monotonic wall clock on a cable.
     """
 
-    def __init__(self, now: Callable[[], float]) -> None:
+    def __init__(self, now: Callable[[], float], units: WheelUnits = KHEPERA_I_UNITS) -> None:
         self.now = now
+        most = units.max_speed_units
+        self._unknown = (-most, most)
+        self._margin_units = max(1, round(SPEED_MARGIN_MM_S / units.speed_unit_mm_s))
+        self._slack = max(1, round(SLACK_MM / units.mm_per_pulse))
+        self._per_second = units.pulses_per_second_per_unit
         self.forget()
 
     def forget(self) -> None:
         """No reference (at start, after a reset): the next reading is taken as it is."""
         self._last: tuple[int, int] | None = None
         self._last_time = 0.0
-        self._speed: list[tuple[int, int]] = [_UNKNOWN, _UNKNOWN]  # in effect now, per wheel
-        self._span: list[tuple[int, int]] = [_UNKNOWN, _UNKNOWN]  # since the last reading
+        unknown = self._unknown
+        self._speed: list[tuple[int, int]] = [unknown, unknown]  # in effect now, per wheel
+        self._span: list[tuple[int, int]] = [unknown, unknown]  # since the last reading
 
-    def commanded(self, letter: str, args: tuple[int, ...]) -> None:
-        """Note a command the robot has acknowledged."""
-        if letter == "D":
-            for wheel, v in enumerate(args):
-                self._speed[wheel] = (v, v)
-                lo, hi = self._span[wheel]
-                self._span[wheel] = (min(lo, v), max(hi, v))
-        elif letter == "C":  # position mode: up to the J profile's speed, either way
-            self._speed = [_UNKNOWN, _UNKNOWN]
-            self._span = [_UNKNOWN, _UNKNOWN]
-        elif letter == "G":  # the counters were preset: a fresh, exact reference
-            self._last = (args[0], args[1])
-            self._last_time = self.now()
+    def speeds_set(self, speeds: tuple[int, ...]) -> None:
+        """The robot acknowledged wheel speeds (its speed units)."""
+        for wheel, v in enumerate(speeds):
+            self._speed[wheel] = (v, v)
+            lo, hi = self._span[wheel]
+            self._span[wheel] = (min(lo, v), max(hi, v))
+
+    def moving_to_position(self) -> None:
+        """Position mode: up to the profile's speed, either way."""
+        self._speed = [self._unknown, self._unknown]
+        self._span = [self._unknown, self._unknown]
+
+    def preset(self, counts: tuple[int, ...]) -> None:
+        """The counters were preset: a fresh, exact reference."""
+        self._last = (counts[0], counts[1])
+        self._last_time = self.now()
 
     def stopped(self) -> None:
         """The robot restarted: stopped, counters cleared; the next reading is the reference."""
@@ -75,25 +83,25 @@ class CounterCheck:
         t = self.now()
         if self._last is not None and not self._reachable(self._last, counts, self._span,
                                                           t - self._last_time):
-            if earlier is None or not self._reachable(earlier[0], counts, [_UNKNOWN] * 2,
+            if earlier is None or not self._reachable(earlier[0], counts, [self._unknown] * 2,
                                                       t - earlier[1]):
                 return False
         self._last, self._last_time = counts, t
         self._span = list(self._speed)
         return True
 
-    @staticmethod
-    def _reachable(before: tuple[int, int], after: tuple[int, int],
+    def _reachable(self, before: tuple[int, int], after: tuple[int, int],
                    span: list[tuple[int, int]], seconds: float) -> bool:
         horizon = max(0.0, seconds) + LAG_S
+        margin, slack, per_second = self._margin_units, self._slack, self._per_second
         for wheel in (0, 1):
             lo, hi = span[wheel]
             lo, hi = min(lo, 0), max(hi, 0)  # a wheel may also be stalled
-            lo -= max(SPEED_MARGIN_UNITS, math.ceil(-lo * SPEED_MARGIN))
-            hi += max(SPEED_MARGIN_UNITS, math.ceil(hi * SPEED_MARGIN))
+            lo -= max(margin, math.ceil(-lo * SPEED_MARGIN))
+            hi += max(margin, math.ceil(hi * SPEED_MARGIN))
             change = after[wheel] - before[wheel]
-            # speeds are pulses per 10 ms: 100 of them a second
-            if not lo * 100 * horizon - SLACK_PULSES <= change <= hi * 100 * horizon + SLACK_PULSES:
+            # a speed unit is this many pulses a second (100 on a Khepera: one per 10 ms)
+            if not lo * per_second * horizon - slack <= change <= hi * per_second * horizon + slack:
                 return False
         return True
 

@@ -1,4 +1,9 @@
-"""The Khepera I driver: one method per protocol command, over any pyserial-like port.
+"""The robot driver: one method per protocol command, over any pyserial-like port.
+
+A robot profile (exmor/khepera/profiles.py) says which robot it talks to: its command
+table, which letter does what, its reset banner, its sensors' numbering. The methods speak
+the robot's units (speed units, encoder pulses or motor steps); the readings come in
+ExmoR's sensor order whatever the robot's numbering.
 
 The port may be a `serial.Serial` on a real cable or the twin's simulated port; the
 driver cannot tell them apart, which is the point. It keeps strictly one command in
@@ -20,9 +25,10 @@ from typing import Any, Protocol
 
 import serial
 
-from exmor.khepera import protocol
 from exmor.khepera.counter_check import CounterCheck
-from exmor.khepera.errors import ConnectionLost, KheperaError, LinkTimeout, ProtocolError
+from exmor.khepera.errors import (ConnectionLost, KheperaError, LinkTimeout, ProtocolError,
+                                  UnsupportedCommand)
+from exmor.khepera.profiles import KHEPERA_1, RobotProfile
 
 log = logging.getLogger(__name__)
 
@@ -60,9 +66,9 @@ Trace = Callable[[bytes, bytes | None], None]
 """Called after each exchange with the command sent and the reply line (None: none came)."""
 
 
-RESET_BANNER = b"BIOS"
+RESET_BANNER = KHEPERA_1.banner_marker
 """A Khepera prints its BIOS version when it starts (power-up, reset button, a power dip):
-such a line in place of a reply means the robot restarted."""
+such a line in place of a reply means the robot restarted (each profile names its own)."""
 
 _PORT_ERRORS = (serial.SerialException, OSError)
 
@@ -89,7 +95,7 @@ def _reply_clock(port: Any) -> Callable[[], float]:
 
 
 class Khepera:
-    """A Khepera I reached through `port`.
+    """A robot (a Khepera I unless `profile` says otherwise) reached through `port`.
 
     Use it as a context manager: leaving the block, normally or by an exception, stops the
     motors (`D,0,0`) if the link still allows it, then closes the port.
@@ -103,6 +109,7 @@ class Khepera:
         retries: int = 2,
         terminator: bytes = b"\n",
         trace: Trace | None = None,
+        profile: RobotProfile = KHEPERA_1,
     ) -> None:
         if timeout <= 0:
             raise ValueError(f"timeout must be positive, got {timeout}")
@@ -111,6 +118,9 @@ class Khepera:
         if terminator not in (b"\n", b"\r", b"\r\n"):
             raise ValueError(f"terminator must be LF, CR or CRLF, got {terminator!r}")
         self.port = port
+        self.profile = profile
+        self.table = profile.commands
+        self.verbs = profile.verbs
         self.timeout = timeout
         self.retries = retries
         self.terminator = terminator
@@ -120,7 +130,8 @@ class Khepera:
         self.resets = 0  # reset banners seen: the robot restarted (counters cleared, stopped)
         self.stray = 0  # lines (or pieces of lines) received and not taken as a reply
         self.doubtful = 0  # replies taken that a later, second reply to the same command put in doubt
-        self.counters = CounterCheck(_reply_clock(port))
+        self.counters = CounterCheck(_reply_clock(port), profile.units)
+        self._wrapped: tuple[tuple[int, ...], tuple[int, ...]] | None = None  # (raw, unwrapped)
         self._last_letter: str | None = None  # the last command answered
         self._late_due = 0  # its replies still on their way (attempts that timed out)
         self._lost = False
@@ -140,9 +151,11 @@ class Khepera:
             raise ConnectionLost("the link is closed")
         if self._lost:
             raise ConnectionLost("the connection to the robot was lost earlier")
-        data = protocol.encode_command(letter, *args, terminator=self.terminator)
+        table = self.table
+        data = table.encode_command(letter, *args, terminator=self.terminator)
         # Toggling an LED is the one command that is not idempotent: never resend it.
-        attempts_allowed = 1 if (letter == "L" and args[1] == 2) else 1 + self.retries
+        attempts_allowed = 1 if table[letter].toggles(args) else 1 + self.retries
+        reads_counters = letter == self.verbs.read_counters
         failure: ProtocolError | None = None
         refused_jump: tuple[tuple[int, int], float] | None = None
         late_due = 0  # earlier attempts of this command whose reply may still come
@@ -158,8 +171,10 @@ class Khepera:
             got = self._await_reply(letter, data, late_due)
             if not got.answered:
                 late_due += 1
-            if got.values is not None and letter == "H" and not self.counters.plausible(
-                    got.values, refused_jump):
+            unwrapped = None
+            if got.values is not None and reads_counters:
+                unwrapped = got.values = self._unwrap(got.values)
+            if unwrapped is not None and not self.counters.plausible(unwrapped, refused_jump):
                 self.stray += 1
                 got.failure = ProtocolError(
                     f"the position counters jumped from {self.counters.reference} to "
@@ -168,7 +183,9 @@ class Khepera:
                 got.values = None
             if got.values is not None:
                 self._last_letter, self._late_due = letter, late_due
-                self.counters.commanded(letter, args)
+                self._acknowledged(letter, args)
+                if unwrapped is not None:
+                    self._wrapped = self._unwrapping
                 return got.values
             failure = got.failure
             log.debug("no reply taken for %r (attempt %d): %s", data, attempt + 1, failure)
@@ -176,26 +193,54 @@ class Khepera:
             raise failure
         raise LinkTimeout(data, self.timeout, attempts_allowed)
 
+    def _acknowledged(self, letter: str, args: tuple[int, ...]) -> None:
+        """Tell the counter check what the robot has just accepted."""
+        verbs = self.verbs
+        if letter == verbs.set_speed:
+            self.counters.speeds_set(args)
+        elif letter == verbs.move_to:
+            self.counters.moving_to_position()
+        elif letter == verbs.set_counters:
+            self.counters.preset(args)
+            self._wrapped = (args, args)
+
+    def _unwrap(self, raw: tuple[int, ...]) -> tuple[int, ...]:
+        """Counters that wrap (the e-puck1's 16 bits) as counts that run on; the state
+        moves on only when the reading is taken (`_unwrapping` holds it till then)."""
+        modulus = self.profile.counter_modulus
+        if modulus is None or self._wrapped is None:
+            counts = raw
+        else:
+            (last_raw, last), half = self._wrapped, modulus // 2
+            counts = tuple(c + (r - lr + half) % modulus - half
+                           for r, lr, c in zip(raw, last_raw, last))
+        self._unwrapping = (raw, counts)
+        return counts
+
     def _await_reply(self, letter: str, data: bytes, late_due: int) -> _Attempt:
         """Read until the reply to `letter`: lines that are not it are counted and skipped,
         except a reset banner or an error reply, which end the attempt (no reply follows)."""
         got = _Attempt()
+        table = self.table
         for _ in range(MAX_LINES_PER_ATTEMPT):
             line = self._read_line()
             if line is None:
                 break
             got.line = line
             try:
-                values = protocol.parse_reply(letter, line)
+                values = table.parse_reply(letter, line)
             except ProtocolError as exc:
                 got.failure = exc
-                got.answered |= protocol.reply_letter_matches(letter, line)
-                if self._count_stray(line) or protocol.reply_letter_matches("Z", line):
+                got.answered |= table.reply_letter_matches(letter, line)
+                if self._count_stray(line) or table.is_error_reply(line):
                     got.answered = True
                     break
                 continue
             got.answered = True
             got.values, got.failure = values, None
+            extra = table[letter].extra_lines
+            if extra:
+                got.values = values + self._extra_lines(extra)
             self._refuse_if_ambiguous(letter, got, late_due)
             break
         else:
@@ -204,6 +249,17 @@ class Khepera:
         if self.trace is not None:
             self.trace(data, got.line)
         return got
+
+    def _extra_lines(self, count: int) -> tuple[str, ...]:
+        """The lines that belong to a reply (the e-puck's V answers two), as text; a line
+        that does not come in time is simply missing."""
+        lines = []
+        for _ in range(count):
+            line = self._read_line()
+            if line is None:
+                break
+            lines.append(line.decode("ascii", "replace").strip())
+        return tuple(lines)
 
     def _refuse_if_ambiguous(self, letter: str, got: _Attempt, late_due: int) -> None:
         """Read what already follows the reply: a second well-formed reply to the same
@@ -218,7 +274,7 @@ class Khepera:
             if line is None:
                 break
             try:
-                rivals.append((line, protocol.parse_reply(letter, line)))
+                rivals.append((line, self.table.parse_reply(letter, line)))
             except ProtocolError:
                 self._count_stray(line)
         if not rivals or not got.values:
@@ -258,7 +314,7 @@ class Khepera:
         (that one may have been a stray that came first), unless it is the late reply of an
         attempt that timed out."""
         self.stray += 1
-        if self._last_letter is not None and protocol.is_reply(self._last_letter, line):
+        if self._last_letter is not None and self.table.is_reply(self._last_letter, line):
             if self._late_due:
                 self._late_due -= 1
             else:
@@ -275,10 +331,11 @@ class Khepera:
         return waiting if isinstance(waiting, int) else 0
 
     def _note_banner(self, data: bytes) -> bool:
-        if RESET_BANNER not in data.upper():
+        if self.profile.banner_marker not in data.upper():
             return False
         self.resets += 1  # the robot restarted; the caller decides what that means
         self.counters.stopped()
+        self._wrapped = None
         log.warning("the robot sent its reset banner: %r", data)
         return True
 
@@ -345,67 +402,88 @@ class Khepera:
 
     # -- one method per command, in the robot's units --------------------------------
 
-    def set_speed_pid(self, kp: int, ki: int, kd: int) -> None:
-        """A: speed controller gains (robot defaults 3800, 800, 100)."""
-        self.command("A", kp, ki, kd)
+    def _letter(self, verb: str, what: str, instead: str = "") -> str:
+        """The letter that does `verb` on this robot; UnsupportedCommand when none does."""
+        letter = getattr(self.verbs, verb)
+        if letter is None:
+            raise UnsupportedCommand(f"{self.profile.title} has no command to {what}"
+                                     + (f"; {instead}" if instead else ""))
+        return letter
 
-    def version(self) -> tuple[str, str]:
-        """B: (BIOS version, protocol version)."""
-        bios, proto = self.command("B")
-        return bios, proto
+    def set_speed_pid(self, kp: int, ki: int, kd: int) -> None:
+        """A on a Khepera: speed controller gains (robot defaults 3800, 800, 100)."""
+        self.command(self._letter("speed_pid", "set the speed controller's gains"), kp, ki, kd)
+
+    def version(self) -> tuple[str, ...]:
+        """B on a Khepera: (BIOS version, protocol version); V on an e-puck: (firmware,
+        hardware) lines."""
+        return tuple(self.command(self.verbs.version))
 
     def move_to(self, left: int, right: int) -> None:
-        """C: drive the wheels to absolute positions (pulses), following the J profile."""
-        self.command("C", left, right)
+        """C on a Khepera: drive the wheels to absolute positions (pulses), following the
+        J profile."""
+        self.command(self._letter("move_to", "move the wheels to a position",
+                                  "drive with set_speed and read the counters instead"),
+                     left, right)
 
     def set_speed(self, left: int, right: int) -> None:
-        """D: wheel speeds in pulses per 10 ms (±127; 1 unit = 8.33 mm/s)."""
-        self.command("D", left, right)
+        """D: wheel speeds in the robot's units (a Khepera's pulses per 10 ms, ±127, one
+        unit 8.33 mm/s on a Khepera I; an e-puck's steps per second)."""
+        self.command(self.verbs.set_speed, left, right)
 
     def stop(self) -> None:
         """D,0,0."""
-        self.command("D", 0, 0)
+        self.command(self.verbs.set_speed, 0, 0)
 
     def speed(self) -> tuple[int, int]:
-        """E: instantaneous wheel speeds, pulses per 10 ms."""
-        left, right = self.command("E")
+        """E: the wheel speeds (a Khepera measures them; an e-puck repeats those set)."""
+        left, right = self.command(self.verbs.read_speed)
         return left, right
 
     def set_position_pid(self, kp: int, ki: int, kd: int) -> None:
-        """F: position controller gains (robot defaults 3000, 20, 4000)."""
-        self.command("F", kp, ki, kd)
+        """F on a Khepera: position controller gains (robot defaults 3000, 20, 4000)."""
+        self.command(self._letter("position_pid", "set the position controller's gains"),
+                     kp, ki, kd)
 
     def set_position(self, left: int = 0, right: int = 0) -> None:
-        """G: preset the position counters; `set_position()` resets odometry."""
-        self.command("G", left, right)
+        """G on a Khepera, P on an e-puck: preset the counters; `set_position()` resets
+        odometry."""
+        self.command(self.verbs.set_counters, left, right)
 
     def position(self) -> tuple[int, int]:
-        """H: the wheel position counters, pulses (1/12 mm)."""
-        left, right = self.command("H")
+        """H on a Khepera, Q on an e-puck: the wheel counters (pulses, or motor steps),
+        running on where the robot's own counters wrap."""
+        left, right = self.command(self.verbs.read_counters)
         return left, right
 
     def analog(self, channel: int) -> int:
-        """I: one 10-bit A/D channel."""
-        (value,) = self.command("I", channel)
+        """I on a Khepera: one 10-bit A/D channel."""
+        (value,) = self.command(self._letter("analog", "read an A/D channel"), channel)
         return value
 
     def set_profile(self, max_left: int, acc_left: int, max_right: int, acc_right: int) -> None:
-        """J: speed and acceleration limits for position mode (defaults 20, 64, 20, 64)."""
-        self.command("J", max_left, acc_left, max_right, acc_right)
+        """J on a Khepera: speed and acceleration limits for position mode (defaults 20,
+        64, 20, 64)."""
+        self.command(self._letter("set_profile", "set a position-mode profile"),
+                     max_left, acc_left, max_right, acc_right)
 
     def motion_status(self) -> MotionStatus:
-        """K: whether each wheel is on target, its control mode and its position error."""
-        tl, ml, el, tr, mr, er = self.command("K")
+        """K on a Khepera: whether each wheel is on target, its control mode and its
+        position error."""
+        tl, ml, el, tr, mr, er = self.command(
+            self._letter("motion_status", "report the motion controller's status"))
         return MotionStatus(WheelStatus(bool(tl), ml, el), WheelStatus(bool(tr), mr, er))
 
     def set_led(self, led: int, action: int) -> None:
-        """L: LED 0 or 1; action 0 off, 1 on, 2 toggle (a toggle is never resent)."""
-        self.command("L", led, action)
+        """L: an LED (a Khepera's 0 or 1, an e-puck's ring LED 0..7, 8 for all); action 0
+        off, 1 on, 2 toggle (a toggle is never resent)."""
+        self.command(self.verbs.led, led, action)
 
     def proximity(self) -> tuple[int, ...]:
-        """N: the eight reflected-light values, 0 (nothing) .. 1023 (touching)."""
-        return self.command("N")
+        """N: the eight reflected-light values in ExmoR's sensor order, 0 (nothing) up to
+        the profile's proximity_max (touching)."""
+        return self.profile.in_sensor_order(self.command(self.verbs.proximity))
 
     def ambient(self) -> tuple[int, ...]:
-        """O: the eight ambient light values (about 500 dark, lower is brighter)."""
-        return self.command("O")
+        """O: the eight ambient light values in ExmoR's sensor order (lower is brighter)."""
+        return self.profile.in_sensor_order(self.command(self.verbs.ambient))

@@ -40,3 +40,7 @@ class RobotReset(KheperaError):
     def __init__(self) -> None:
         super().__init__("the robot was reset during the run (its reset button or a dip in "
                          "its power): it stopped and its position counters were cleared")
+
+
+class UnsupportedCommand(KheperaError):
+    """The robot driven has no such command (an e-puck cannot move to a position)."""

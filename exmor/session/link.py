@@ -69,7 +69,7 @@ def builtin_world(level: str | None = None) -> World:
 def _driver(port, options: Options) -> Khepera:
     link = options.link
     return Khepera(port, timeout=link.timeout, retries=link.retries,
-                   terminator=TERMINATORS[link.terminator])
+                   terminator=TERMINATORS[link.terminator], profile=options.robot.profile)
 
 
 def open_twin(world: World | Path | None = None, *, seed: int = 0, ideal: bool = False,
@@ -82,7 +82,7 @@ def open_twin(world: World | Path | None = None, *, seed: int = 0, ideal: bool =
         world = builtin_world(level)
     elif not isinstance(world, World):
         world = load_world(world)
-    twin = make_twin(world, seed=seed, noise=not ideal)
+    twin = make_twin(world, seed=seed, noise=not ideal, profile=options.robot.profile)
     clock = clock or SimClock()
     port = open_twin_port(twin, clock=clock, baudrate=options.link.baud,
                           timeout=options.link.timeout)

@@ -13,6 +13,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, ClassVar, Sequence
 
+from exmor.body import Body
+from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES, RobotProfile
 from exmor.maps import METHODS
 from exmor.problems import FileProblems
 from exmor.toml_text import show, toml_number
@@ -156,15 +158,33 @@ class GoalOptions(Section):
 
 @dataclass(frozen=True)
 class RobotOptions(Section):
-    wheel_base: float = 53.0
-    body_radius: float = 27.5
+    model: str = DEFAULT_ROBOT
+    wheel_base: float = 0.0
+    body_radius: float = 0.0
 
     TABLE = "robot"
     SETTINGS = (
-        Setting("wheel_base", "float", "mm", "distance between the wheels; 52 on some robots",
-                40, 70),
+        Setting("model", "choice", "", "the robot driven (its protocol, units and body)",
+                choices=tuple(PROFILES)),
+        Setting("wheel_base", "float", "mm",
+                "distance between the wheels, 0 = the model's (53 on a Khepera I)", 40, 70,
+                or_zero=True),
         Setting("body_radius", "float", "mm",
-                "half the body's width; the sensors sit 25 mm from the centre", 25, 40))
+                "half the body's width, 0 = the model's (27.5 on a Khepera I)", 25, 40,
+                or_zero=True))
+
+    @property
+    def profile(self) -> RobotProfile:
+        """The robot model's profile (protocol, units, body)."""
+        return PROFILES[self.model]
+
+    def body(self) -> Body:
+        """The model's body, with the wheel base and radius set here where they are not 0."""
+        body = self.profile.body
+        changes = {k: getattr(self, k) for k in ("wheel_base", "body_radius") if getattr(self, k)}
+        if "body_radius" in changes:
+            changes["radius"] = changes.pop("body_radius")
+        return dataclasses.replace(body, **changes) if changes else body
 
 
 @dataclass(frozen=True)

@@ -10,6 +10,7 @@ range, all problems at once. The format is documented in docs/options.md.
 from __future__ import annotations
 
 import dataclasses
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,6 +28,7 @@ from exmor.session.option_tables import (MAX_FORWARD_SPEED_MM_S, SECTIONS, Explo
 from exmor.session.user_dirs import exmor_dir
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import show, toml_key, toml_number
+from exmor.units import KHEPERA_I_UNITS
 
 __all__ = ["MAX_FORWARD_SPEED_MM_S", "SECTIONS", "ExploreOptions", "GoalOptions", "LinkOptions",
            "LoopOptions", "MapOptions", "MotorOptions", "Options", "OptionsError",
@@ -66,7 +68,21 @@ class Options:
     def output_limits(self) -> OutputLimits:
         """What the wheels drive with these options, for the checker's beyond-limit
         warnings (the window checks with the options it runs, not the defaults)."""
-        return OutputLimits(self.motor.speed_limit, self.robot.wheel_base)
+        return OutputLimits(self.wheel_limit(), self.robot.body().wheel_base,
+                            self.robot.profile.units)
+
+    def wheel_limit(self) -> int:
+        """motor.speed_limit in the robot's own speed units.
+
+        The option counts Khepera I units (8.33 mm/s each); another robot gets the same
+        speed in mm/s in its units, rounded down, at most its top speed.
+        """
+        wheel_units = self.robot.profile.units
+        if wheel_units == KHEPERA_I_UNITS:
+            return self.motor.speed_limit
+        mm_s = KHEPERA_I_UNITS.speed_units_to_mm_s(self.motor.speed_limit)
+        own = math.floor(wheel_units.mm_s_to_speed_units(mm_s) + 1e-9)
+        return max(1, min(wheel_units.max_speed_units, own))
 
     def forward_speed_mm_s(self) -> float:
         """The forward speed in mm/s, looking a name up in the named speeds."""

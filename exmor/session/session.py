@@ -27,6 +27,7 @@ from exmor.behaviours.levels import GoalLevel, Level
 from exmor.behaviours.odometry import Odometry
 from exmor.behaviours.percept import Goal, Percept
 from exmor.calibration import CalibrationProfile
+from exmor.language.limits import OutputLimits
 from exmor.khepera.errors import KheperaError, RobotReset
 from exmor.session.loop_commands import (Command, SaveLog, SaveMap, SetGoal, SetMaxTime,
                                      SetOptions)
@@ -88,7 +89,11 @@ class Session:
         self._finishers: list[Finishes] = every(self.levels, Finishes)
         self._pose_fixers: list[CorrectsPose] = every(self.levels, CorrectsPose)
         self.pictured: Pictured | None = first(self.levels, Pictured)  # the exploration
-        self.odometry = Odometry(options.robot.wheel_base)
+        robot_options = options.robot
+        self._limits_of: Options | None = None
+        self._limits_now = options.output_limits()
+        self.odometry = Odometry(robot_options.body().wheel_base,
+                                 robot_options.profile.units.mm_per_pulse)
         self.state = State.IDLE
         self.listeners: list[TickListener] = []
         self.ticks = 0
@@ -111,6 +116,13 @@ class Session:
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
         self.loop = RunLoop(self)  # the one loop; it serves commands between ticks
         self.board: SnapshotBoard | None = None  # what a window draws (loop.publish())
+
+    @property
+    def _limits(self) -> OutputLimits:
+        """What the wheels drive with the options in force (they may change mid-run)."""
+        if self._limits_of is not self.options:
+            self._limits_of, self._limits_now = self.options, self.options.output_limits()
+        return self._limits_now
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
@@ -279,8 +291,9 @@ class Session:
         return self.arbiter.tick(percept), False
 
     def _act(self, percept: Percept, decision: TickResult, arrived: bool) -> TickRecord:
-        wheels = wheel_speeds(decision.command, self.options.robot.wheel_base,
-                              self.options.motor.speed_limit)
+        limits = self._limits
+        wheels = wheel_speeds(decision.command, limits.wheel_base, limits.speed_limit,
+                              limits.wheel_units)
         self.robot.set_speed(*wheels)
         self.last_command_wall = time.monotonic()
         self.command = decision.command

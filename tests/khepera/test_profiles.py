@@ -36,8 +36,8 @@ def test_the_khepera_ii_adds_two_rates_and_has_its_own_units_and_body():
 
 def test_a_profile_is_found_by_name_and_an_unknown_one_is_refused_with_the_known_ones():
     assert robot_profile("Khepera2") is KHEPERA_2
-    assert set(PROFILES) == {"khepera1", "khepera2"}
-    with pytest.raises(ValueError, match="unknown robot 'khepera3'; known: khepera1, khepera2"):
+    assert set(PROFILES) == {"khepera1", "khepera2", "epuck"}
+    with pytest.raises(ValueError, match="unknown robot 'khepera3'; known: khepera1, khepera2, epuck"):
         robot_profile("khepera3")
     with pytest.raises(CannotOpen, match="unknown robot 'khepera3'; known: khepera1"):
         connect(f"ksim://?world={WORLD}&robot=khepera3", clock=SimClock())

@@ -27,12 +27,30 @@ def problems(text: str) -> list[str]:
 
 # --- defaults -----------------------------------------------------------------------------
 
+def test_a_robot_model_brings_its_body_and_units_unless_the_file_sets_them():
+    epuck = Options().replace(robot=RobotOptions(model="epuck"))
+    assert (epuck.robot.body().wheel_base, epuck.robot.body().radius) == (53.0, 35.5)
+    # motor.speed_limit counts Khepera I units (8.33 mm/s): 20 is 167 mm/s, above the
+    # e-puck's 1000 steps/s (129 mm/s), so the e-puck gets its top speed.
+    assert epuck.wheel_limit() == 1000
+    assert epuck.output_limits().max_speed == pytest.approx(128.8, abs=0.1)
+    slow = epuck.replace(motor=epuck.motor.replace(speed_limit=6))  # 50 mm/s
+    assert slow.wheel_limit() == 388
+    k2 = Options().replace(robot=RobotOptions(model="khepera2", wheel_base=56.0))
+    assert k2.wheel_limit() == 20 and k2.robot.body().wheel_base == 56.0
+    with pytest.raises(OptionsError, match="robot.model: \"epuk\" is not an allowed value "
+                                           "\\(did you mean \"epuck\"\\?\\)"):
+        RobotOptions(model="epuk")
+
+
 def test_the_defaults():
     o = Options()
     assert o.names == DEFAULT_NAMES
     assert (o.motor.speed_limit, o.motor.forward_speed) == (20, "slow")
     assert (o.goal.distance_tolerance, o.goal.heading_tolerance) == (10.0, 5.0)
-    assert (o.robot.wheel_base, o.robot.body_radius) == (53.0, 27.5)
+    assert (o.robot.model, o.robot.wheel_base, o.robot.body_radius) == ("khepera1", 0.0, 0.0)
+    body = o.robot.body()  # 0 means the model's own
+    assert (body.wheel_base, body.radius) == (53.0, 27.5)
     assert (o.link.baud, o.link.timeout, o.link.retries, o.link.terminator) == (
         9600, 0.5, 2, "LF")
     assert (o.loop.period, o.loop.ambient_every, o.loop.watchdog) == (0.0, 10, 1.0)
@@ -132,9 +150,9 @@ RANGE_ERRORS = [
      "goal.heading_tolerance: -1 is outside the allowed range more than 0, at most 180 "
      "(degrees)"),
     ("robot", "wheel_base", "39.9",
-     "robot.wheel_base: 39.9 is outside the allowed range 40..70 (mm)"),
+     "robot.wheel_base: 39.9 is outside the allowed range 0, or 40..70 (mm)"),
     ("robot", "body_radius", '"big"',
-     'robot.body_radius: expected a number 25..40 (mm), got "big"'),
+     'robot.body_radius: expected a number 0, or 25..40 (mm), got "big"'),
     ("link", "baud", "9601",
      "link.baud: 9601 is not an allowed value (did you mean 9600?); allowed: 9600, 19200, "
      "38400, 57600, 115200 (baud)"),
