@@ -131,6 +131,28 @@ def test_to_toml_reads_back_equal(profile, tmp_path):
     assert load_profile(tmp_path / "p.toml") == profile
 
 
+def test_a_profile_names_its_robot_and_its_largest_reading(tmp_path):
+    epuck = parse_profile(profile_text(40, 'robot = "epuck"\nmax_raw = 4095').replace(
+        "raw = [1023", "raw = [4000"), "e.toml")
+    assert (epuck.robot, epuck.max_raw) == ("epuck", 4095)
+    assert parse_profile(epuck.to_toml(), "again.toml") == epuck
+    # a Khepera's profile says neither (1023 and khepera1 are the defaults)
+    plain = parse_profile(profile_text(), "k.toml")
+    assert (plain.robot, plain.max_raw) == ("khepera1", 1023)
+    assert "robot" not in plain.to_toml() and "max_raw" not in plain.to_toml()
+
+
+def test_a_reading_above_the_robots_largest_is_refused_at_its_position():
+    text = profile_text(8).replace("raw = [1023", "raw = [4000")
+    with pytest.raises(CalibrationError) as err:
+        parse_profile(text, "k.toml")
+    assert "k.toml:" in str(err.value) and "expected a number from 0 to 1023, got 4000" in str(
+        err.value)
+    with pytest.raises(CalibrationError, match="max_raw: expected a whole number from 1 to "
+                                               "65535"):
+        parse_profile(profile_text(8, "max_raw = 0"), "k.toml")
+
+
 def test_optional_keys_take_their_defaults(profile):
     assert profile.name == "test" and profile.light == "darkness"
     assert profile.max_range == 50 and profile.measured == ""
@@ -191,7 +213,7 @@ ERRORS = [
      "t.toml:14:1: sensor.3.mean: unknown key; allowed in a sensor table: raw"),
     (_replace('name = "test"', 'name = "test"\ncolour = "white"'),
      "t.toml:2:1: colour: unknown key; allowed at the top level: name, light, measured, "
-     "detection_threshold, max_range, distances, sensor"),
+     "robot, max_raw, detection_threshold, max_range, distances, sensor"),
     (profile_text(extra="max_range = 60"),
      "t.toml:5:13: max_range: expected a number from 10 to 50 (mm, within the measured "
      "distances), got 60"),

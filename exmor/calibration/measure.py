@@ -14,7 +14,7 @@ from collections.abc import Callable, Sequence
 from typing import Protocol
 
 from exmor.body import SENSOR_COUNT
-from exmor.calibration.profile import CalibrationProfile, SensorTable
+from exmor.calibration.profile import DEFAULT_ROBOT, MAX_RAW, CalibrationProfile, SensorTable
 
 ReadProximity = Callable[[], Sequence[int]]
 """One N reading: eight values."""
@@ -46,12 +46,14 @@ def check_distances(distances: Sequence[float]) -> tuple[float, ...]:
 
 def measure_profile(read: ReadProximity, place: Place, clear: Clear | None, *, light: str,
                     distances: Sequence[float], samples: int, name: str, how: str,
-                    detection_threshold: int | None = None) -> CalibrationProfile:
+                    detection_threshold: int | None = None, robot: str = DEFAULT_ROBOT,
+                    max_raw: int = MAX_RAW) -> CalibrationProfile:
     """Measure every sensor at every distance; `clear` reads the noise floor first.
 
     Each point is the mean of `samples` readings rounded to 0.1; each sensor's table is
     then made non-increasing by pooling neighbours that rise (noise can do that). The
-    threshold defaults to the highest reading seen with nothing in range.
+    threshold defaults to the highest reading seen with nothing in range. `robot` names
+    the model measured and `max_raw` its largest reading, for the profile to record.
     """
     dists = check_distances(distances)
     if samples < 1:
@@ -71,7 +73,7 @@ def measure_profile(read: ReadProximity, place: Place, clear: Clear | None, *, l
         cleaned = [round(v, 1) for v in monotone_non_increasing(means)]
         tables.append(SensorTable(dists, tuple(cleaned)))
     return CalibrationProfile(name, light, tuple(tables), int(detection_threshold), dists[-1],
-                              how)
+                              how, robot, max_raw)
 
 
 def monotone_non_increasing(values: Sequence[float]) -> list[float]:

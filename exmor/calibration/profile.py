@@ -1,4 +1,4 @@
-"""IR calibration profiles: from a sensor's raw reading (0..1023) back to a distance (mm).
+"""IR calibration profiles: from a sensor's raw reading back to a distance (mm).
 
 The paper measured every sensor at known distances under each light condition (its
 Table 1 is the 40 mm column) because the curves differ by sensor and by light. A profile
@@ -6,6 +6,10 @@ keeps those measurements, one table per sensor, and inverts them each control ti
 linear between measured points on the raw axis, "nothing seen" (`math.inf`) at or below
 the detection threshold or beyond the farthest point, the nearest measured distance when
 a reading is brighter than any measured (saturation: a sensor cannot tell nearer).
+
+A profile names the robot model it was measured on (`robot`, a Khepera I unless it says
+otherwise) and the largest reading that robot gives (`max_raw`: 1023 on a Khepera, 4095
+on an e-puck), so that a run never reads one robot's sensors through another's tables.
 
 Profiles are small TOML files (docs/calibration.md), read by `profile_file`. This module
 knows nothing of the twin; `exmor.calibration.twin` measures profiles on it.
@@ -23,7 +27,15 @@ from exmor.problems import FileProblems
 from exmor.toml_text import toml_number, toml_string
 
 MAX_RAW = 1023
-"""Largest 10-bit reading."""
+"""Largest 10-bit reading: a Khepera's, the default."""
+
+RAW_CEILING = 65535
+"""No robot's reading goes beyond this (a table's readings are checked against the
+profile's own `max_raw`)."""
+
+DEFAULT_ROBOT = "khepera1"
+"""The robot a profile was measured on when it does not say (files from before robots
+had names were all measured on a Khepera I)."""
 
 BUILTIN_LIGHTS: tuple[str, ...] = ("darkness", "daylight")
 """Light conditions with a profile shipped in exmor/data/calibration/."""
@@ -65,8 +77,8 @@ def _table_problem(distances: tuple[float, ...], raw: tuple[float, ...]) -> str 
         return "distances must be positive numbers (mm)"
     if any(b <= a for a, b in zip(distances, distances[1:])):
         return "distances must increase"
-    if not all(math.isfinite(r) and 0 <= r <= MAX_RAW for r in raw):
-        return f"readings must be numbers from 0 to {MAX_RAW}"
+    if not all(math.isfinite(r) and 0 <= r <= RAW_CEILING for r in raw):
+        return f"readings must be numbers from 0 to {RAW_CEILING}"
     return rise_problem(distances, raw)
 
 
@@ -121,6 +133,8 @@ class CalibrationProfile:
     detection_threshold: int
     max_range: float
     measured: str = ""  # free text: when, how, by whom
+    robot: str = DEFAULT_ROBOT  # the robot model measured (a profile name, exmor.khepera)
+    max_raw: int = MAX_RAW  # that robot's largest reading
     _inverse: tuple[_Inverse, ...] = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -137,10 +151,17 @@ class CalibrationProfile:
         problems = []
         if any(t.distances != self.sensors[0].distances for t in self.sensors):
             problems.append("every sensor table must use the same distances")
+        top = self.max_raw
+        if isinstance(top, bool) or not isinstance(top, int) or not 1 <= top <= RAW_CEILING:
+            return [f"max_raw must be a whole number from 1 to {RAW_CEILING}"]
+        if any(r > top for t in self.sensors for r in t.raw):
+            problems.append(f"readings must be numbers from 0 to {top} (max_raw)")
+        if not (isinstance(self.robot, str) and self.robot.strip()):
+            problems.append("robot must name a robot model, such as \"khepera1\"")
         threshold = self.detection_threshold
         if isinstance(threshold, bool) or not isinstance(threshold, int) or not (
-                0 <= threshold <= MAX_RAW):
-            problems.append(f"detection_threshold must be a whole number from 0 to {MAX_RAW}")
+                0 <= threshold <= top):
+            problems.append(f"detection_threshold must be a whole number from 0 to {top}")
         first, last = self.sensors[0].distances[0], self.sensors[0].distances[-1]
         if not (isinstance(self.max_range, (int, float)) and first <= self.max_range <= last):
             problems.append(f"max_range must be from {toml_number(first)} to {toml_number(last)} mm")
@@ -174,11 +195,14 @@ class CalibrationProfile:
         """The profile in the file format `parse_profile` reads."""
         lines = [
             "# ExmoR IR calibration profile (docs/calibration.md): the mean raw reading of",
-            "# each sensor, 0..1023, with a white wall at each distance, the sensor's axis",
+            f"# each sensor, 0..{self.max_raw}, with a white wall at each distance, the "
+            "sensor's axis",
             "# perpendicular to it; distances in mm from the sensor's mount point.",
             f"name = {toml_string(self.name)}",
             f"light = {toml_string(self.light)}",
         ]
+        if (self.robot, self.max_raw) != (DEFAULT_ROBOT, MAX_RAW):
+            lines += [f"robot = {toml_string(self.robot)}", f"max_raw = {self.max_raw}"]
         if self.measured:
             lines.append(f"measured = {toml_string(self.measured)}")
         lines += [

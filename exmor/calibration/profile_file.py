@@ -12,15 +12,15 @@ from typing import Any
 
 from exmor.atomic import write_text_atomically
 from exmor.body import SENSOR_COUNT
-from exmor.calibration.profile import (BUILTIN_LIGHTS, MAX_RAW, CalibrationError,
-                                       CalibrationProfile, SensorTable, rise_problem)
+from exmor.calibration.profile import (BUILTIN_LIGHTS, DEFAULT_ROBOT, MAX_RAW, RAW_CEILING,
+                                       CalibrationError, CalibrationProfile, SensorTable,
+                                       rise_problem)
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import toml_key, toml_number
 
-_TOP_KEYS = ("name", "light", "measured", "detection_threshold", "max_range", "distances",
-             "sensor")
+_TOP_KEYS = ("name", "light", "measured", "robot", "max_raw", "detection_threshold",
+             "max_range", "distances", "sensor")
 _SENSOR_KEYS = ("raw",)
-_RAW_FORM = f"a number from 0 to {MAX_RAW}"
 
 
 def load_profile(path: str | os.PathLike[str]) -> CalibrationProfile:
@@ -52,15 +52,25 @@ def parse_profile(text: str, source: str = "<profile>") -> CalibrationProfile:
     return profile
 
 
+def builtin_path(light: str, robot: str = DEFAULT_ROBOT) -> tuple[str, ...]:
+    """Where, inside the package, the profile shipped for `light` on `robot` lives: the
+    Khepera I's in exmor/data/calibration/, each other robot's in a folder of its name."""
+    folder = ("data", "calibration") + (() if robot == DEFAULT_ROBOT else (robot,))
+    return folder + (f"{light}.toml",)
+
+
 @lru_cache(maxsize=None)
-def builtin_profile(light: str) -> CalibrationProfile:
-    """The profile shipped for `light` ("darkness" or "daylight"), measured on the twin."""
+def builtin_profile(light: str, robot: str = DEFAULT_ROBOT) -> CalibrationProfile:
+    """The profile shipped for `light` ("darkness" or "daylight") on the robot model
+    `robot`, measured on its twin."""
     if light not in BUILTIN_LIGHTS:
         raise CalibrationError([f"no built-in calibration profile for light {light!r}; "
                                 f"built-in: {', '.join(BUILTIN_LIGHTS)}"])
-    resource = resources.files("exmor").joinpath("data", "calibration", f"{light}.toml")
-    return parse_profile(resource.read_text(encoding="utf-8"),
-                         f"exmor/data/calibration/{light}.toml")
+    parts = builtin_path(light, robot)
+    resource = resources.files("exmor").joinpath(*parts)
+    if not resource.is_file():
+        raise CalibrationError([f"no built-in calibration profile for the robot {robot!r}"])
+    return parse_profile(resource.read_text(encoding="utf-8"), "exmor/" + "/".join(parts))
 
 
 class _Reader:
@@ -92,9 +102,15 @@ class _Reader:
         light = self.get(data, "light", 'a non-empty string such as "darkness"',
                          lambda v: _is_string(v) and v.strip())
         measured = self.get(data, "measured", text, _is_string, required=False)
+        robot = self.get(data, "robot", 'a robot model such as "khepera1" or "epuck"',
+                         lambda v: _is_string(v) and v.strip(), required=False)
+        top = self.get(data, "max_raw", f"a whole number from 1 to {RAW_CEILING} (the robot's "
+                       "largest reading: 1023 on a Khepera, 4095 on an e-puck)",
+                       lambda v: _is_whole(v) and 1 <= v <= RAW_CEILING, required=False)
+        top = MAX_RAW if top is None else top
         threshold = self.get(data, "detection_threshold",
-                             f"a whole number from 0 to {MAX_RAW} (readings at or below it "
-                             "mean nothing seen)", lambda v: _is_whole(v) and 0 <= v <= MAX_RAW)
+                             f"a whole number from 0 to {top} (readings at or below it "
+                             "mean nothing seen)", lambda v: _is_whole(v) and 0 <= v <= top)
         distances = self.distances(data)
         if distances is None:
             form, ok = "a positive number (mm)", lambda v: _is_number(v) and v > 0
@@ -103,12 +119,12 @@ class _Reader:
                     "(mm, within the measured distances)")
             ok = lambda v: _is_number(v) and distances[0] <= v <= distances[-1]  # noqa: E731
         max_range = self.get(data, "max_range", form, ok, required=False)
-        tables = self.sensor_tables(data, distances)
+        tables = self.sensor_tables(data, distances, top)
         if self.problems or tables is None or distances is None:
             return None
         return CalibrationProfile(name or default_name, light, tables, threshold,
                                   distances[-1] if max_range is None else max_range,
-                                  measured or "")
+                                  measured or "", (robot or DEFAULT_ROBOT).strip(), top)
 
     def numbers(self, data: dict[str, Any], key: str, path: str, form: str, each: str,
                 ok: Any) -> list[float] | None:
@@ -137,8 +153,8 @@ class _Reader:
                 return None
         return tuple(float(d) for d in value)
 
-    def sensor_tables(self, data: dict[str, Any], distances: tuple[float, ...] | None
-                      ) -> tuple[SensorTable, ...] | None:
+    def sensor_tables(self, data: dict[str, Any], distances: tuple[float, ...] | None,
+                      top: int) -> tuple[SensorTable, ...] | None:
         sensors = self.get(data, "sensor", f"tables [sensor.0] .. [sensor.{SENSOR_COUNT - 1}]"
                            ", each with raw = [...]", lambda v: isinstance(v, dict))
         if sensors is None:
@@ -156,8 +172,8 @@ class _Reader:
             if table is None:
                 continue
             self.problems.unknown_keys(table, _SENSOR_KEYS, key + ".", "in a sensor table")
-            raw = self.numbers(table, "raw", key + ".raw", f"a list of {count}", _RAW_FORM,
-                               lambda v: 0 <= v <= MAX_RAW)
+            raw = self.numbers(table, "raw", key + ".raw", f"a list of {count}",
+                               f"a number from 0 to {top}", lambda v: 0 <= v <= top)
             if raw is None or distances is None:
                 continue
             if len(raw) != len(distances):

@@ -3,7 +3,8 @@
 One long white wall; for each sensor in turn and each distance, the robot is placed so
 that this sensor's axis meets the wall at right angles, `distance` mm from the sensor's
 mount point, and the mean of a number of readings is kept. The shipped profiles in
-exmor/data/calibration/ are made by `write_shipped_profiles()` (docs/calibration.md).
+exmor/data/calibration/ (one folder per robot model besides the Khepera I's) are made by
+`write_shipped_profiles()` (docs/calibration.md).
 """
 
 from __future__ import annotations
@@ -12,11 +13,12 @@ import math
 from pathlib import Path
 from typing import Sequence
 
-from exmor.body import KHEPERA_I, Body
+from exmor.body import Body
 from exmor.calibration.measure import check_distances, measure_profile
 from exmor.calibration.profile import BUILTIN_LIGHTS, CalibrationProfile
-from exmor.calibration.profile_file import save_profile
+from exmor.calibration.profile_file import builtin_path, save_profile
 from exmor.khepera.driver import Khepera
+from exmor.khepera.profiles import KHEPERA_1, PROFILES, RobotProfile
 from exmor.khepera.twin.factory import make_twin
 from exmor.khepera.twin.port import open_twin_port
 from exmor.khepera.twin.robot import SimRobot
@@ -51,21 +53,24 @@ def calibration_world(light: str) -> World:
 
 
 def calibration_twin(light: str, *, seed: int = 0, noise: bool = True,
-                     body: Body = KHEPERA_I) -> SimRobot:
-    """A twin before the calibration wall with only its IR noise: the robot is placed,
-    never driven, and the light stays steady, so wheel and ambient noise are off."""
+                     body: Body | None = None, robot: RobotProfile = KHEPERA_1) -> SimRobot:
+    """A twin of `robot` before the calibration wall with only its IR noise: the robot is
+    placed, never driven, and the light stays steady, so wheel and ambient noise are off.
+    `body` replaces the model's."""
     return make_twin(calibration_world(light), body, seed=seed, noise=noise, wheel_noise=0.0,
-                     ambient_noise=0.0)
+                     ambient_noise=0.0, profile=robot)
 
 
-def twin_driver(light: str, *, seed: int = 0, noise: bool = True) -> tuple[Khepera, SimRobot]:
-    """The driver on a calibration twin (measured through the link, as a robot is), and
-    the twin, which the program places itself."""
-    robot = calibration_twin(light, seed=seed, noise=noise)
-    return Khepera(open_twin_port(robot, baudrate=38400, timeout=0.5)), robot
+def twin_driver(light: str, *, seed: int = 0, noise: bool = True,
+                robot: RobotProfile = KHEPERA_1) -> tuple[Khepera, SimRobot]:
+    """The driver on a calibration twin of `robot` (measured through the link, as a robot
+    is), and the twin, which the program places itself."""
+    twin = calibration_twin(light, seed=seed, noise=noise, robot=robot)
+    baud = 38400 if 38400 in robot.baud_rates else robot.default_baud
+    return Khepera(open_twin_port(twin, baudrate=baud, timeout=0.5), profile=robot), twin
 
 
-def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
+def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_1.body, *,
                 wall_y: float = WALL_FACE_Y, x: float = MEASURING_X
                 ) -> tuple[float, float, float]:
     """Robot pose (x, y mm, heading rad) putting `sensor` square to the wall y = wall_y.
@@ -83,24 +88,31 @@ def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_I, *,
 def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, *,
                     samples: int = 20, seed: int = 0, noise: bool = True,
                     detection_threshold: int | None = None,
-                    body: Body = KHEPERA_I) -> CalibrationProfile:
-    """A profile measured sensor by sensor in front of a white wall, on the twin.
+                    body: Body | None = None, robot: RobotProfile = KHEPERA_1
+                    ) -> CalibrationProfile:
+    """A profile measured sensor by sensor in front of a white wall, on the twin of
+    `robot` (with `body` in place of the model's, when given).
 
     The program places the robot itself (`facing_pose`). One reading per point when
     `noise` is off: they would all be equal.
     """
     check_distances(distances)
-    robot = calibration_twin(light, seed=seed, noise=noise, body=body)
+    body = robot.body if body is None else body
+    twin = calibration_twin(light, seed=seed, noise=noise, body=body, robot=robot)
+    model = "" if robot is KHEPERA_1 else f", robot={robot.name!r}"
     return measure_profile(
-        robot.proximity, twin_placer(robot, body), lambda: robot.place(*FAR_AWAY),
+        twin.proximity, twin_placer(twin, body), lambda: twin.place(*FAR_AWAY),
         light=light, distances=distances, samples=samples if noise else 1,
-        name=f"twin, {light}", detection_threshold=detection_threshold,
+        name=f"twin, {light}" + ("" if robot is KHEPERA_1 else f", {robot.title}"),
+        detection_threshold=detection_threshold, robot=robot.name,
+        max_raw=robot.proximity_max,
         how=f"on the twin: measure_on_twin({light!r}, samples={samples}, seed={seed}, "
-            f"noise={noise})")
+            f"noise={noise}{model})")
 
 
-def twin_placer(robot: SimRobot, body: Body = KHEPERA_I):
+def twin_placer(robot: SimRobot, body: Body | None = None):
     """Placing a twin robot in front of the calibration wall, with a clear error."""
+    body = robot.body if body is None else body
 
     def place(sensor: int, distance: float) -> None:
         try:
@@ -113,20 +125,26 @@ def twin_placer(robot: SimRobot, body: Body = KHEPERA_I):
     return place
 
 
-def shipped_profile(light: str) -> CalibrationProfile:
-    """The measurement that the profile shipped for `light` holds (deterministic)."""
+def shipped_profile(light: str, robot: RobotProfile = KHEPERA_1) -> CalibrationProfile:
+    """The measurement that the profile shipped for `light` on `robot` holds
+    (deterministic)."""
     return measure_on_twin(light, DEFAULT_DISTANCES, samples=SHIPPED_SAMPLES,
-                           seed=SHIPPED_SEED, noise=True)
+                           seed=SHIPPED_SEED, noise=True, robot=robot)
 
 
-def write_shipped_profiles(folder: str | Path | None = None) -> list[Path]:
-    """Measure and write darkness.toml and daylight.toml (default: into the package)."""
-    target = Path(folder) if folder is not None else (
-        Path(__file__).resolve().parents[1] / "data" / "calibration")
-    target.mkdir(parents=True, exist_ok=True)
+def write_shipped_profiles(folder: str | Path | None = None,
+                           robots: Sequence[RobotProfile] = tuple(PROFILES.values())
+                           ) -> list[Path]:
+    """Measure and write darkness.toml and daylight.toml for each robot model (default:
+    into the package; the Khepera I's at the top, the others in folders of their names)."""
+    package = Path(__file__).resolve().parents[1]
+    target = Path(folder) if folder is not None else package
     written = []
-    for light in BUILTIN_LIGHTS:
-        path = target / f"{light}.toml"
-        save_profile(path, shipped_profile(light))
-        written.append(path)
+    for robot in robots:
+        for light in BUILTIN_LIGHTS:
+            parts = builtin_path(light, robot.name)
+            path = target.joinpath(*(parts if folder is None else parts[2:]))
+            path.parent.mkdir(parents=True, exist_ok=True)
+            save_profile(path, shipped_profile(light, robot))
+            written.append(path)
     return written

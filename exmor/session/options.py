@@ -17,7 +17,8 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from exmor.atomic import write_text_atomically
-from exmor.calibration import BUILTIN_LIGHTS, CalibrationProfile, builtin_profile, load_profile
+from exmor.calibration import (BUILTIN_LIGHTS, CalibrationError, CalibrationProfile,
+                              builtin_profile, load_profile)
 from exmor.language.limits import OutputLimits
 from exmor.language.names import DEFAULT_NAMES, NamedValues
 from exmor.language.names_file import NamesFileError, dump_names, parse_names
@@ -241,14 +242,25 @@ def save_options(path: str | os.PathLike[str], options: Options) -> None:
 
 def resolve_profile(options: Options, options_path: str | os.PathLike[str] | None = None
                     ) -> CalibrationProfile:
-    """The calibration profile options name: built in, or a file (relative to the options).
+    """The calibration profile options name: built in (the one shipped for the options'
+    robot), or a file (relative to the options), which must have been measured on that
+    robot model.
 
-    A bad or missing profile file raises CalibrationError (a ValueError) naming it.
+    A bad or missing profile file, or one of another robot, raises CalibrationError (a
+    ValueError) naming it.
     """
     value = options.sensors.profile
+    model = options.robot.profile
     if value in BUILTIN_LIGHTS:
-        return builtin_profile(value)
+        return builtin_profile(value, model.name)
     path = Path(value).expanduser()
     if not path.is_absolute() and options_path is not None:
         path = Path(options_path).parent / path
-    return load_profile(path)
+    profile = load_profile(path)
+    if profile.robot != model.name:
+        raise CalibrationError([
+            f"{path}: this calibration was measured on the robot {show(profile.robot)}, but "
+            f"the run drives {show(model.name)} ({model.title}); measure one on it "
+            f"(exmor calibrate --robot {model.name}), or, if it truly is that robot's, "
+            f"write robot = {show(model.name)} in the file"])
+    return profile

@@ -64,6 +64,11 @@ class ScriptedPort:
         del self._rx[: end + len(expected)]
         return out
 
+    def read(self, size: int = 1) -> bytes:
+        out = bytes(self._rx[:size])
+        del self._rx[:size]
+        return out
+
     @property
     def in_waiting(self) -> int:
         return len(self._rx)

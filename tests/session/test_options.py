@@ -387,6 +387,21 @@ def test_a_profile_path_is_resolved_relative_to_the_options_file(tmp_path):
     assert resolve_profile(absolute) == mine
 
 
+def test_a_profile_measured_on_another_robot_is_refused_naming_both(tmp_path):
+    path = tmp_path / "lab.toml"
+    save_profile(path, builtin_profile("darkness"))  # a Khepera I's
+    options = Options(sensors=SensorOptions(profile=str(path)),
+                      robot=RobotOptions(model="epuck"))
+    with pytest.raises(CalibrationError) as err:
+        resolve_profile(options)
+    assert str(err.value) == (
+        f'{path}: this calibration was measured on the robot "khepera1", but the run drives '
+        '"epuck" (e-puck); measure one on it (exmor calibrate --robot epuck), or, if it truly '
+        'is that robot\'s, write robot = "epuck" in the file')
+    # the same file serves the Khepera I it was measured on
+    assert resolve_profile(options.replace(robot=RobotOptions())).robot == "khepera1"
+
+
 def test_a_missing_profile_file_is_a_calibration_error_naming_it(tmp_path):
     options = Options(sensors=SensorOptions(profile="gone.toml"))
     with pytest.raises(CalibrationError, match=r"gone\.toml: cannot read the calibration"):
