@@ -17,6 +17,7 @@ from exmor.calibration import (CalibrationError, CalibrationProfile, SensorTable
 from exmor.calibration.twin import (DEFAULT_DISTANCES, calibration_world, facing_pose,
                                     measure_on_twin, shipped_profile)
 from exmor.calibration.measure import monotone_non_increasing
+from exmor.khepera.profiles import robot_profile
 from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world_file import parse_world
 
@@ -383,10 +384,19 @@ def test_the_shipped_profiles_match_an_ideal_measurement(ideal_profiles, light):
                     f"sensor {sensor} at {distance} mm")
 
 
+@pytest.mark.parametrize("robot", ["khepera1", "khepera2"])
 @pytest.mark.parametrize("light", ["darkness", "daylight"])
-def test_the_shipped_profiles_are_what_their_documented_call_measures(light):
-    assert shipped_profile(light) == builtin_profile(light), (
+def test_the_shipped_profiles_are_what_their_documented_call_measures(light, robot):
+    shipped = builtin_profile(light, robot)
+    assert shipped_profile(light, robot_profile(robot)) == shipped, (
         "the twin changed: regenerate with exmor.calibration.twin.write_shipped_profiles()")
+    assert shipped.robot == robot
+
+
+def test_a_robot_without_shipped_profiles_is_told_so():
+    with pytest.raises(CalibrationError, match="no built-in calibration profile for the "
+                                               "robot 'khepera9'"):
+        builtin_profile("darkness", "khepera9")
 
 
 def test_an_unknown_light_has_no_builtin_profile():

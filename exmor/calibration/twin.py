@@ -18,7 +18,7 @@ from exmor.calibration.measure import check_distances, measure_profile
 from exmor.calibration.profile import BUILTIN_LIGHTS, CalibrationProfile
 from exmor.calibration.profile_file import builtin_path, save_profile
 from exmor.khepera.driver import Khepera
-from exmor.khepera.profiles import KHEPERA_1, PROFILES, RobotProfile
+from exmor.khepera.profiles import KHEPERA_1, PROFILES, RobotProfile, robot_profile
 from exmor.khepera.twin.factory import make_twin
 from exmor.khepera.twin.port import open_twin_port
 from exmor.khepera.twin.robot import SimRobot
@@ -27,6 +27,18 @@ from exmor.khepera.twin.world import LIGHT_CONDITIONS, Obstacle, World
 DEFAULT_DISTANCES: tuple[float, ...] = tuple(float(d) for d in range(5, 75, 5))
 """5 to 70 mm: a sensor's mount point can come within 2.5 mm of a wall (mount 25 mm from
 the centre, body radius 27.5 mm), and the twin's IR reaches about 75 mm."""
+
+
+
+def distances_for(robot: RobotProfile) -> tuple[float, ...]:
+    """The distances a robot's twin is measured at: from the nearest 5 mm step its every
+    sensor can reach (the mount points sit 2.5 mm inside a Khepera I's rim, 5 mm inside a
+    Khepera II's, up to 4.5 mm inside an e-puck's), to 70 mm."""
+    body = robot.body
+    inside = max(body.radius - math.hypot(s.x, s.y) for s in body.sensors)
+    first = 5 * math.ceil((inside + 2.5) / 5 - 1e-9)
+    return tuple(float(d) for d in range(max(5, first), 75, 5))
+
 
 SHIPPED_SAMPLES = 100
 SHIPPED_SEED = 1
@@ -85,17 +97,20 @@ def facing_pose(sensor: int, distance: float, body: Body = KHEPERA_1.body, *,
     return centre_x, centre_y, heading
 
 
-def measure_on_twin(light: str, distances: Sequence[float] = DEFAULT_DISTANCES, *,
+def measure_on_twin(light: str, distances: Sequence[float] | None = None, *,
                     samples: int = 20, seed: int = 0, noise: bool = True,
                     detection_threshold: int | None = None,
-                    body: Body | None = None, robot: RobotProfile = KHEPERA_1
+                    body: Body | None = None, robot: RobotProfile | str = KHEPERA_1
                     ) -> CalibrationProfile:
     """A profile measured sensor by sensor in front of a white wall, on the twin of
-    `robot` (with `body` in place of the model's, when given).
+    `robot` (with `body` in place of the model's, when given), at `distances` (default:
+    `distances_for(robot)`, 5..70 mm on a Khepera I).
 
     The program places the robot itself (`facing_pose`). One reading per point when
     `noise` is off: they would all be equal.
     """
+    robot = robot_profile(robot) if isinstance(robot, str) else robot
+    distances = distances_for(robot) if distances is None else distances
     check_distances(distances)
     body = robot.body if body is None else body
     twin = calibration_twin(light, seed=seed, noise=noise, body=body, robot=robot)
@@ -128,7 +143,7 @@ def twin_placer(robot: SimRobot, body: Body | None = None):
 def shipped_profile(light: str, robot: RobotProfile = KHEPERA_1) -> CalibrationProfile:
     """The measurement that the profile shipped for `light` on `robot` holds
     (deterministic)."""
-    return measure_on_twin(light, DEFAULT_DISTANCES, samples=SHIPPED_SAMPLES,
+    return measure_on_twin(light, distances_for(robot), samples=SHIPPED_SAMPLES,
                            seed=SHIPPED_SEED, noise=True, robot=robot)
 
 
