@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 SENSOR_COUNT = 8
 
@@ -42,6 +43,12 @@ class Body:
     sensor_radius: float = 25.0  # mm, circle on which the sensors are mounted
     sensors: tuple[SensorPose, ...] = field(default=())
 
+    @property
+    def directions_deg(self) -> tuple[float, ...]:
+        """Where each sensor points, degrees from straight ahead, positive to the left
+        (rounded to 1e-9 degrees, so a Khepera I's are its whole numbers exactly)."""
+        return _directions_deg(self.sensors)
+
     def __post_init__(self) -> None:
         if self.radius <= 0 or self.wheel_base <= 0 or self.sensor_radius < 0:
             raise ValueError("body radius, wheel base and sensor radius must be positive")
@@ -57,6 +64,11 @@ class Body:
             object.__setattr__(self, "sensors", poses)
         if len(self.sensors) != SENSOR_COUNT:
             raise ValueError(f"a Khepera has {SENSOR_COUNT} sensors, got {len(self.sensors)}")
+
+
+@lru_cache(maxsize=16)
+def _directions_deg(sensors: tuple[SensorPose, ...]) -> tuple[float, ...]:
+    return tuple(round(math.degrees(s.direction), 9) for s in sensors)
 
 
 KHEPERA_I = Body()

@@ -21,6 +21,7 @@ from exmor.behaviours.levels import (LEVEL_ORDER, AvoidLevel, ForwardLevel, Goal
                                      MapLevel, MapSink, Proposal)
 from exmor.behaviours.explore.following import default_wall_follower
 from exmor.behaviours.explore.level import ExploreLevel, ExploreSettings
+from exmor.body import KHEPERA_I, Body
 from exmor.behaviours.percept import Goal, Percept
 
 AVOID = "avoid"
@@ -96,7 +97,7 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
                 wall_follower: Controller | None = None,
                 explore_settings: ExploreSettings | None = None,
                 escape_follower: Controller | None = None,
-                escape: bool = True) -> list[Level]:
+                escape: bool = True, body: Body = KHEPERA_I) -> list[Level]:
     """The levels that choosing `top` runs, bottom first: a level always comes with all
     the levels below it ("every upper level uses the data and functionality of the lower
     levels"). The map level joins the forward and goal levels only when `mapping` is on; the
@@ -104,7 +105,8 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
     `wall_follower` (default: the shipped left-hand wall follower) along walls. With an
     `escape_follower` (a left-hand wall follower) the goal level escapes along an
     obstacle's outline when it is stuck (exmor.behaviours.escape), while `escape` is on;
-    never while exploring, which handles its own stalls."""
+    never while exploring, which handles its own stalls. `body` is the robot's (where
+    its sensors sit, how wide it is)."""
     if top not in LEVEL_ORDER:
         raise ValueError(f"unknown level {top!r}; the levels are {', '.join(LEVEL_ORDER)}")
     stack: list[Level] = [AvoidLevel(avoid)]
@@ -127,12 +129,12 @@ def build_stack(top: str, *, avoid: Controller, forward_speed: float,
         raise ValueError(f"the goal level needs {missing}")
     outline = None
     if escape_follower is not None and top != "explore":
-        outline = OutlineEscape(escape_follower, enabled=escape)
+        outline = OutlineEscape(escape_follower, enabled=escape, body=body)
     goal_level = GoalLevel(goal_controller, goal, distance_tolerance=distance_tolerance,
-                           heading_tolerance=heading_tolerance, escape=outline)
+                           heading_tolerance=heading_tolerance, escape=outline, body=body)
     stack.append(goal_level)
     if top == "explore":
         stack.append(ExploreLevel(goal_level, wall_follower or default_wall_follower(),
                                   forward_speed=forward_speed,
-                                  settings=explore_settings or ExploreSettings()))
+                                  settings=explore_settings or ExploreSettings(), body=body))
     return stack

@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.controllers import ControlOutput, Controller
 from exmor.behaviours.percept import Goal, Percept
-from exmor.body import SENSOR_DIRECTIONS_DEG
+from exmor.body import KHEPERA_I, Body
 
 LEFT, RIGHT = "left", "right"
 
@@ -143,6 +143,7 @@ class OutlineEscape:
     settings: EscapeSettings = field(default_factory=EscapeSettings)
     enabled: bool = True  # off: the goal rules always drive (the options' goal.escape)
     episodes: list[EscapeEpisode] = field(default_factory=list)
+    body: Body = KHEPERA_I  # the robot's: where its sensors look
 
     def __post_init__(self) -> None:
         self._mirrored = MirroredController(self.follower)
@@ -289,7 +290,7 @@ class OutlineEscape:
         """No sensor within `cone` degrees of the goal's bearing sees anything near that
         is not beyond the goal."""
         bearing = -alpha  # the sensors' directions are positive to the left
-        for direction, distance in zip(SENSOR_DIRECTIONS_DEG, distances):
+        for direction, distance in zip(self.body.directions_deg, distances):
             off = abs(math.remainder(direction - bearing, 360.0))
             if off <= cone and distance < min(self.settings.near, rho):
                 return False

@@ -19,6 +19,7 @@ from exmor.behaviours.controllers import ControlOutput, Controller
 from exmor.behaviours.escape import OutlineEscape
 from exmor.behaviours.last_approach import passes_avoid
 from exmor.behaviours.percept import Goal, Percept
+from exmor.body import KHEPERA_I, Body
 
 LEVEL_ORDER: tuple[str, ...] = ("avoid", "forward", "map", "goal", "explore")
 """The built-in levels from bottom to top; choosing one runs it with all below it."""
@@ -134,7 +135,7 @@ class GoalLevel:
 
     def __init__(self, controller: Controller, goal: Goal, *,
                  distance_tolerance: float = 10.0, heading_tolerance: float = 5.0,
-                 escape: OutlineEscape | None = None) -> None:
+                 escape: OutlineEscape | None = None, body: Body = KHEPERA_I) -> None:
         for label, value in (("distance", distance_tolerance), ("heading", heading_tolerance)):
             if not (math.isfinite(value) and value >= 0):
                 raise ValueError(f"the {label} tolerance must be a number >= 0, got {value}")
@@ -143,6 +144,7 @@ class GoalLevel:
         self.distance_tolerance = float(distance_tolerance)  # mm
         self.heading_tolerance = float(heading_tolerance)  # deg
         self.escape = escape
+        self.body = body  # the robot's: the last approach keeps it clear of what is seen
 
     @property
     def pursuing(self) -> Goal | None:
@@ -175,6 +177,6 @@ class GoalLevel:
         if proposal is not None and self.escape is not None and self.escape.enabled:
             geometry = percept.geometry
             assert geometry is not None
-            if passes_avoid(percept.distances, geometry.rho, geometry.alpha):
+            if passes_avoid(percept.distances, geometry.rho, geometry.alpha, self.body):
                 proposal = dataclasses.replace(proposal, over_avoid=True)
         return proposal

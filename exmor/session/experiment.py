@@ -218,7 +218,8 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
     if exp.map is not None:
         world = link.world
         try:
-            sink = exp.map.make_sink((world.width, world.height) if world is not None else None)
+            sink = exp.map.make_sink((world.width, world.height) if world is not None else None,
+                                     options.robot.body())
         except ValueError as exc:  # a static map over its memory budget
             link.close()
             raise ExperimentError(str(exc)) from None
@@ -230,7 +231,7 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
         forward_controller=forward_controller, wall_follower=forward_controller,
         explore_settings=ExploreSettings(sector=options.explore.sector,
                                          time_limit=options.explore.time_limit),
-        escape_follower=escape_follower, escape=options.goal.escape)
+        escape_follower=escape_follower, escape=options.goal.escape, body=options.robot.body())
     try:
         added = _plugin_levels(exp.plugin_levels, levels)
     except ExperimentError:

@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from exmor.body import KHEPERA_I
+from exmor.body import KHEPERA_I, Body
 from exmor.geometry import Scene, from_frame, into_frame
 from exmor.maps import METHODS, MapSink, SensorModel, make_map
 from exmor.maps.raster import grow, region_of
@@ -46,9 +46,11 @@ class MapSettings:
         values.update({k: v for k, v in overrides.items() if v is not None})
         return cls(**values)
 
-    def make_sink(self, world_extent: tuple[float, float] | None = None) -> MapSink:
-        """A map and its sink; a static map without an extent covers the world around the
-        start (twice its size, so any start fits) or 2 m x 2 m on a robot."""
+    def make_sink(self, world_extent: tuple[float, float] | None = None,
+                  body: Body = KHEPERA_I) -> MapSink:
+        """A map and its sink for a robot of `body` (where its sensors sit); a static map
+        without an extent covers the world around the start (twice its size, so any start
+        fits) or 2 m x 2 m on a robot."""
         extent = self.extent
         if self.storage == "static" and extent is None:
             w, h = world_extent or (1000.0, 1000.0)
@@ -56,7 +58,7 @@ class MapSettings:
             extent = (-size, -size, size, size)
         grid = make_map(self.method, storage=self.storage, cell=self.cell, extent=extent,
                         model=self.model)
-        return MapSink(grid, self.sensors)
+        return MapSink(grid, self.sensors, body)
 
     def describe(self) -> dict[str, Any]:
         return {"method": self.method, "storage": self.storage, "cell": self.cell,
@@ -78,7 +80,7 @@ def map_report(settings: MapSettings, sink: MapSink, *, world=None,
         return world.occupied(*from_frame(xs, ys, start_world_pose))
 
     truth = truth_image(image, occupied)
-    reach = KHEPERA_I.sensor_radius + settings.model.max_range
+    reach = sink.body.sensor_radius + settings.model.max_range
     observable = observable_mask(image, np.array(true_path, dtype=float), reach)
     scores = score_map(image.prob, truth, observable, grid.known_mask())
     report["scores"] = scores.to_json()
