@@ -61,11 +61,13 @@ def device_problem(target: str, exc: BaseException) -> str:
     return f"cannot open {target}: {reason}; {PORTS_HINT}"
 
 
-def open_port(target: str, *, baud: int = 9600, timeout: float = 0.5, **options: Any):
+def open_port(target: str, *, baud: int = 9600, timeout: float = 0.5, stop_bits: int = 2,
+              **options: Any):
     """A pyserial port for `target`: a device (`/dev/ttyUSB0`, `COM3`) or a URL (`ksim://...`).
 
-    Real ports are opened 8N2 without flow control, as the Khepera's RS-232 expects.
-    `options` reach the URL handler (for the twin: `clock=`, `world=`, ...).
+    Real ports are opened 8 data bits, no parity, `stop_bits` (2, as the Khepera's RS-232
+    expects; an e-puck's Bluetooth or USB serial takes 1), without flow control. `options`
+    reach the URL handler (for the twin: `clock=`, `world=`, ...).
     """
     try:
         if "://" in target:
@@ -77,7 +79,7 @@ def open_port(target: str, *, baud: int = 9600, timeout: float = 0.5, **options:
             baudrate=baud,
             bytesize=serial.EIGHTBITS,
             parity=serial.PARITY_NONE,
-            stopbits=serial.STOPBITS_TWO,
+            stopbits=serial.STOPBITS_TWO if stop_bits == 2 else serial.STOPBITS_ONE,
             timeout=timeout,
             xonxoff=False,
             rtscts=False,

@@ -84,14 +84,15 @@ def open_twin(world: World | Path | None = None, *, seed: int = 0, ideal: bool =
         world = load_world(world)
     twin = make_twin(world, seed=seed, noise=not ideal, profile=options.robot.profile)
     clock = clock or SimClock()
-    port = open_twin_port(twin, clock=clock, baudrate=options.link.baud,
+    port = open_twin_port(twin, clock=clock, baudrate=options.baud(),
                           timeout=options.link.timeout)
     return Link(_driver(port, options), clock, twin, f"twin: {world.name} (seed {seed})")
 
 
 def open_target(target: str, *, options: Options) -> Link:
     """A real robot on a device path, or any URL (a `ksim://` URL gives the twin)."""
-    port = open_port(target, baud=options.link.baud, timeout=options.link.timeout)
+    port = open_port(target, baud=options.baud(), timeout=options.link.timeout,
+                     stop_bits=options.robot.profile.stop_bits)
     if isinstance(port, TwinPort):
         return Link(_driver(port, options), port.clock, port.robot, f"twin: {target}")
-    return Link(_driver(port, options), WallClock(), None, f"{target} at {options.link.baud} baud")
+    return Link(_driver(port, options), WallClock(), None, f"{target} at {options.baud()} baud")

@@ -189,7 +189,7 @@ class RobotOptions(Section):
 
 @dataclass(frozen=True)
 class LinkOptions(Section):
-    baud: int = 9600
+    baud: int = 0
     timeout: float = 0.5
     retries: int = 2
     terminator: str = "LF"
@@ -197,8 +197,9 @@ class LinkOptions(Section):
     TABLE = "link"
     SETTINGS = (
         Setting("baud", "choice", "baud",
-                "serial rate (a Khepera I: 9600, 19200 or 38400, set by jumpers)",
-                choices=(9600, 19200, 38400, 57600, 115200)),
+                "serial rate, 0 = the model's usual (a Khepera I: 9600, 19200 or 38400, set "
+                "by jumpers; a Khepera II adds 57600 and 115200; an e-puck: 115200)",
+                choices=(0, 9600, 19200, 38400, 57600, 115200)),
         Setting("timeout", "float", "s", "wait this long for a reply", 0.05, 10),
         Setting("retries", "int", "",
                 "send a command again this often if its reply is wrong or late", 0, 10),

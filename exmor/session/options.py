@@ -28,6 +28,7 @@ from exmor.session.option_tables import (MAX_FORWARD_SPEED_MM_S, SECTIONS, Explo
                                          SensorOptions, Setting, Section, suggest)
 from exmor.session.user_dirs import exmor_dir
 from exmor.toml_problems import TomlProblems, decode
+from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 from exmor.toml_text import show, toml_key, toml_number
 from exmor.units import KHEPERA_I_UNITS
 
@@ -61,6 +62,13 @@ class Options:
         reason = forward_speed_problem(self.motor.forward_speed, self.names)
         if reason:
             raise OptionsError([f"motor.forward_speed: {reason}"])
+        reason = baud_problem(self.link.baud, self.robot.model)
+        if reason:
+            raise OptionsError([f"link.baud: {reason}"])
+
+    def baud(self) -> int:
+        """The serial rate: link.baud, or the robot model's usual one when it is 0."""
+        return self.link.baud or self.robot.profile.default_baud
 
     def replace(self, **changes: Any) -> Options:
         """A checked copy with some parts replaced: `o.replace(motor=o.motor.replace(...))`."""
@@ -89,6 +97,15 @@ class Options:
         """The forward speed in mm/s, looking a name up in the named speeds."""
         speed = self.motor.forward_speed
         return self.names.value("v", speed) if isinstance(speed, str) else float(speed)
+
+
+def baud_problem(baud: int, model: str) -> str | None:
+    """Why the serial rate `baud` cannot reach the robot model `model` (None when it can)."""
+    robot = PROFILES.get(model)
+    if not baud or robot is None or baud in robot.baud_rates:
+        return None
+    return (f"{baud} is not a rate {robot.title} speaks; allowed: "
+            f"{', '.join(map(str, robot.baud_rates))}, or 0 for its usual {robot.default_baud}")
 
 
 def forward_speed_problem(speed: str | float, names: NamedValues) -> str | None:
@@ -159,6 +176,11 @@ def parse_options(text: str, source: str = "<options>") -> Options:
         reason = forward_speed_problem(speed, names)
         if reason:
             problems.add("motor.forward_speed", reason)
+    baud = sections.get("link", {}).get("baud")
+    if baud is not None:
+        reason = baud_problem(baud, sections.get("robot", {}).get("model", DEFAULT_ROBOT))
+        if reason:
+            problems.add("link.baud", reason)
     problems.raise_if_any(OptionsError)
     assert names is not None
     parts = {table: cls(**sections.get(table, {})) for table, cls in SECTIONS.items()}

@@ -85,7 +85,7 @@ def test_every_table_of_the_options_file_has_a_tab(dialog):
     assert titles == ["Named values", "Motor", "Goal", "Robot", "Link", "Control loop",
                       "Calibration", "Map", "Exploration"]
     assert dialog.field("sensors.profile").text() == "darkness"
-    assert dialog.field("link.baud").value() == 9600
+    assert dialog.field("link.baud").value() == 0  # the robot model's usual rate
 
 
 def test_the_sensors_panel_shows_the_eight_sensors(qtbot, window, host):

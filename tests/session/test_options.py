@@ -43,6 +43,19 @@ def test_a_robot_model_brings_its_body_and_units_unless_the_file_sets_them():
         RobotOptions(model="epuk")
 
 
+def test_a_rate_the_robot_does_not_speak_is_refused_at_its_position():
+    text = '[robot]\nmodel = "khepera1"\n[link]\nbaud = 57600\n'
+    with pytest.raises(OptionsError) as err:
+        parse_options(text, "opts.toml")
+    assert list(err.value.problems) == [
+        "opts.toml:4:8: link.baud: 57600 is not a rate Khepera I speaks; allowed: 9600, 19200, "
+        "38400, or 0 for its usual 9600"]
+    k2 = parse_options(text.replace("khepera1", "khepera2"), "opts.toml")
+    assert k2.baud() == 57600
+    epuck = parse_options('[robot]\nmodel = "epuck"\n', "opts.toml")
+    assert epuck.baud() == 115200
+
+
 def test_the_defaults():
     o = Options()
     assert o.names == DEFAULT_NAMES
@@ -52,7 +65,8 @@ def test_the_defaults():
     body = o.robot.body()  # 0 means the model's own
     assert (body.wheel_base, body.radius) == (53.0, 27.5)
     assert (o.link.baud, o.link.timeout, o.link.retries, o.link.terminator) == (
-        9600, 0.5, 2, "LF")
+        0, 0.5, 2, "LF")
+    assert o.baud() == 9600  # 0 means the model's usual rate
     assert (o.loop.period, o.loop.ambient_every, o.loop.watchdog) == (0.0, 10, 1.0)
     assert o.sensors.profile == "darkness"
     assert o.forward_speed_mm_s() == 40.0
@@ -83,7 +97,7 @@ def test_a_dumped_file_reads_back_equal():
         names=DEFAULT_NAMES.with_value("v", "cruise", 75).with_value("ir", "close", 45),
         motor=MotorOptions(speed_limit=40, forward_speed="cruise"),
         goal=GoalOptions(distance_tolerance=2.5, heading_tolerance=180),
-        robot=RobotOptions(wheel_base=52, body_radius=30.25),
+        robot=RobotOptions(model="khepera2", wheel_base=52, body_radius=30.25),
         link=LinkOptions(baud=115200, timeout=0.05, retries=0, terminator="CRLF"),
         loop=LoopOptions(period=0.01, ambient_every=0, watchdog=60),
         sensors=SensorOptions(profile="C:\\profiles\\lab \"A\".toml"))
@@ -93,7 +107,7 @@ def test_a_dumped_file_reads_back_equal():
 def test_the_dumped_file_explains_each_key():
     text = dump_options(Options())
     assert "# allowed: 1..127 (pulses per 10 ms); default 20\nspeed_limit = 20\n" in text
-    assert "# allowed: 9600, 19200, 38400, 57600, 115200 (baud); default 9600\n" in text
+    assert "# allowed: 0, 9600, 19200, 38400, 57600, 115200 (baud); default 0\n" in text
     assert "# allowed: 0, or 0.01..5 (s); default 0.0\nperiod = 0.0\n" in text
     assert '# allowed: a name from [names.v], or 0..1000 (mm/s); default "slow"\n' in text
     assert "[names.v]  # speeds, mm/s\nstop = 0\nslow = 40\nfast = 100\n" in text
@@ -111,7 +125,7 @@ options_strategy = st.builds(
     goal=st.builds(GoalOptions, distance_tolerance=st.floats(0.001, 1e6, **finite),
                    heading_tolerance=st.floats(0.001, 180, **finite)),
     robot=st.builds(RobotOptions, wheel_base=st.floats(40, 70), body_radius=st.floats(25, 40)),
-    link=st.builds(LinkOptions, baud=st.sampled_from([9600, 19200, 38400, 57600, 115200]),
+    link=st.builds(LinkOptions, baud=st.sampled_from([0, 9600, 19200, 38400]),
                    timeout=st.floats(0.05, 10), retries=st.integers(0, 10),
                    terminator=st.sampled_from(["LF", "CR", "CRLF"])),
     loop=st.builds(LoopOptions, period=st.one_of(st.just(0.0), st.floats(0.01, 5)),
@@ -154,10 +168,10 @@ RANGE_ERRORS = [
     ("robot", "body_radius", '"big"',
      'robot.body_radius: expected a number 0, or 25..40 (mm), got "big"'),
     ("link", "baud", "9601",
-     "link.baud: 9601 is not an allowed value (did you mean 9600?); allowed: 9600, 19200, "
+     "link.baud: 9601 is not an allowed value (did you mean 9600?); allowed: 0, 9600, 19200, "
      "38400, 57600, 115200 (baud)"),
     ("link", "baud", "14400",
-     "link.baud: 14400 is not an allowed value; allowed: 9600, 19200, 38400, 57600, 115200 "
+     "link.baud: 14400 is not an allowed value; allowed: 0, 9600, 19200, 38400, 57600, 115200 "
      "(baud)"),
     ("link", "timeout", "nan",
      "link.timeout: expected a number 0.05..10 (s), got nan"),
@@ -241,7 +255,7 @@ def test_every_problem_is_reported_at_once_in_file_order():
             "[motor]\nspeed_limit = 0\n")
     assert problems(text) == [
         "opts.toml:2:9: names.ir.close: the value must be a number (in mm)",
-        "opts.toml:4:8: link.baud: 1 is not an allowed value; allowed: 9600, 19200, 38400, "
+        "opts.toml:4:8: link.baud: 1 is not an allowed value; allowed: 0, 9600, 19200, 38400, "
         "57600, 115200 (baud)",
         "opts.toml:5:11: link.retries: 99 is outside the allowed range 0..10",
         "opts.toml:7:15: motor.speed_limit: 0 is outside the allowed range 1..127 "
