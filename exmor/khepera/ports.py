@@ -12,6 +12,7 @@ import serial.tools.list_ports
 
 from exmor.khepera.driver import Khepera
 from exmor.khepera.errors import KheperaError
+from exmor.khepera.profiles import KHEPERA_1, RobotProfile
 
 HANDLER_PACKAGE = "exmor.khepera.urlhandler"
 if HANDLER_PACKAGE not in serial.protocol_handler_packages:
@@ -99,11 +100,19 @@ def connect(
     timeout: float = 0.5,
     retries: int = 2,
     terminator: bytes = b"\n",
+    profile: RobotProfile | None = None,
     **options: Any,
 ) -> Khepera:
-    """Open `target` and wrap it in a driver; use as `with connect(...) as robot:`."""
-    port = open_port(target, baud=baud, timeout=timeout, **options)
-    return Khepera(port, timeout=timeout, retries=retries, terminator=terminator)
+    """Open `target` and wrap it in a driver; use as `with connect(...) as robot:`.
+
+    `profile` is the robot's (default: a twin's own model, else a Khepera I).
+    """
+    stop_bits = 2 if profile is None else profile.stop_bits
+    port = open_port(target, baud=baud, timeout=timeout, stop_bits=stop_bits, **options)
+    if profile is None:
+        profile = getattr(getattr(port, "robot", None), "profile", KHEPERA_1)
+    return Khepera(port, timeout=timeout, retries=retries, terminator=terminator,
+                   profile=profile)
 
 
 @dataclass(frozen=True)
