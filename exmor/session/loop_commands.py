@@ -142,6 +142,7 @@ class SetOptions(Command):
         # the loop reads the motor limits from here every tick
         session.options = session.options.replace(motor=options.motor, names=options.names,
                                                   goal=options.goal)
+        session.limits = session.options.output_limits()
         return problems
 
 

@@ -90,8 +90,7 @@ class Session:
         self._pose_fixers: list[CorrectsPose] = every(self.levels, CorrectsPose)
         self.pictured: Pictured | None = first(self.levels, Pictured)  # the exploration
         robot_options = options.robot
-        self._limits_of: Options | None = None
-        self._limits_now = options.output_limits()
+        self.limits: OutputLimits = options.output_limits()  # SetOptions renews it
         self.odometry = Odometry(robot_options.body().wheel_base,
                                  robot_options.profile.units.mm_per_pulse)
         self.state = State.IDLE
@@ -116,13 +115,6 @@ class Session:
         self.stalls = StallRecorder(world=link.world)  # every level's stalls, in words
         self.loop = RunLoop(self)  # the one loop; it serves commands between ticks
         self.board: SnapshotBoard | None = None  # what a window draws (loop.publish())
-
-    @property
-    def _limits(self) -> OutputLimits:
-        """What the wheels drive with the options in force (they may change mid-run)."""
-        if self._limits_of is not self.options:
-            self._limits_of, self._limits_now = self.options, self.options.output_limits()
-        return self._limits_now
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
@@ -291,7 +283,7 @@ class Session:
         return self.arbiter.tick(percept), False
 
     def _act(self, percept: Percept, decision: TickResult, arrived: bool) -> TickRecord:
-        limits = self._limits
+        limits = self.limits
         wheels = wheel_speeds(decision.command, limits.wheel_base, limits.speed_limit,
                               limits.wheel_units)
         self.robot.set_speed(*wheels)
