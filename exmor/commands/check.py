@@ -23,6 +23,7 @@ from exmor.language.names_file import NamesFileError, load_names_with_warnings
 from exmor.language.text import read_controller_text, split_lines
 from exmor.language.vocabulary import LEVELS_WITH_GOAL
 from exmor.language_registry import language_of
+from exmor.session.options import OptionsError, load_options
 from exmor.toml_reader import TomlError, read_toml
 
 _LEVEL_HELP = ("check for this level: " + ", ".join(
@@ -97,9 +98,13 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
 
 
 def _limits_of(options_path: str) -> OutputLimits:
-    """What the wheels drive by the options file's [motor] speed_limit and [robot]
-    wheel_base (the defaults for what it does not set or sets wrongly: the options loader
-    reports those)."""
+    """What the wheels drive by the options file (its robot model, [motor] speed_limit and
+    [robot] wheel_base); a file with problems gives what it sets right, the defaults for
+    the rest (the options loader reports the problems)."""
+    try:
+        return load_options(options_path).output_limits()
+    except OptionsError:
+        pass
     try:
         data = read_toml(Path(options_path).read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError, TomlError):

@@ -26,6 +26,8 @@ class OutputLimits:
     speed_limit: int = 20  # speed units, as the options' motor.speed_limit
     wheel_base: float = 53.0  # mm, as the options' robot.wheel_base
     wheel_units: units.WheelUnits = units.KHEPERA_I_UNITS  # the robot model's
+    limit_note: str = ""  # how the limit came about, when it is not the option as written
+    sensor_max: int = 1023  # the robot's largest proximity or ambient reading
 
     @property
     def max_speed(self) -> float:

@@ -234,7 +234,7 @@ class _Checker:
         if share is None:
             return
         limits = self.limits
-        unit = f"motor.speed_limit is {limits.speed_limit} units in the options"
+        unit = limits.limit_note or f"motor.speed_limit is {limits.speed_limit} units in the options"
         if phi == 0.0 and "v" in spans:
             self.problem(spans["v"], "beyond-limit",
                          f"the wheels drive at most {limits.max_speed:.0f} mm/s, not {v:g}",
@@ -301,7 +301,7 @@ class _Checker:
     def check_paths(self, rules: dict[int, Rule]) -> None:
         """Tests that can never hold on any path to their rule, and the rules only such
         tests lead to (those no jump leads to at all are reported already)."""
-        facts = follow_paths(rules, self.names)
+        facts = follow_paths(rules, self.names, self.limits.sensor_max)
         if not facts.complete:
             return
         for never in facts.never:

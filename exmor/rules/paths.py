@@ -126,14 +126,28 @@ def _constrain(interval: _Interval, op: str, limit: float, why: _Because
     return None, interval.high if high is interval.high else interval.low
 
 
-def follow_paths(rules: Mapping[int, Rule], names: NamedValues) -> PathFacts:
-    """Walk every path from the lowest rule; `rules` have no errors (all names bound)."""
+def _sensor_ranges(sensor_max: float) -> dict[str, _Interval]:
+    """The raw and light variables' ranges on a robot whose readings go up to
+    `sensor_max` (none when it is a Khepera's 1023: `_RANGES` says that already)."""
+    if sensor_max == _RANGES["raw"][1]:
+        return {}
+    words = {"raw": "raw proximity values", "light": "ambient light values"}
+    return {name: _Interval(_Bound(0.0, False, f"{words[v.category]} are 0..{sensor_max:g}"),
+                            _Bound(float(sensor_max), False,
+                                   f"{words[v.category]} are 0..{sensor_max:g}"))
+            for name, v in VARIABLES.items() if v.category in words}
+
+
+def follow_paths(rules: Mapping[int, Rule], names: NamedValues, sensor_max: float = 1023.0
+                 ) -> PathFacts:
+    """Walk every path from the lowest rule; `rules` have no errors (all names bound).
+    `sensor_max` is the robot's largest reading (1023 on a Khepera, 4095 on an e-puck)."""
     start = min(rules)
     reached: set[int] = set()
     then_ok: set[int] = set()
     first_failure: dict[int, tuple[Test, str]] = {}
     seen: set[tuple[int, tuple[tuple[str, _Interval], ...]]] = set()
-    todo: list[tuple[int, dict[str, _Interval]]] = [(start, {})]
+    todo: list[tuple[int, dict[str, _Interval]]] = [(start, _sensor_ranges(sensor_max))]
     while todo:
         number, known = todo.pop()
         key = (number, tuple(sorted(known.items())))

@@ -77,8 +77,13 @@ class Options:
     def output_limits(self) -> OutputLimits:
         """What the wheels drive with these options, for the checker's beyond-limit
         warnings (the window checks with the options it runs, not the defaults)."""
-        return OutputLimits(self.wheel_limit(), self.robot.body().wheel_base,
-                            self.robot.profile.units)
+        model = self.robot.profile
+        limit = self.wheel_limit()
+        note = "" if model.units == KHEPERA_I_UNITS else (
+            f"motor.speed_limit is {self.motor.speed_limit} Khepera I units in the options, "
+            f"{limit} of {model.title}'s speed units")
+        return OutputLimits(limit, self.robot.body().wheel_base, model.units, note,
+                            max(model.proximity_max, model.ambient_max))
 
     def wheel_limit(self) -> int:
         """motor.speed_limit in the robot's own speed units.

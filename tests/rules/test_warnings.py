@@ -9,6 +9,7 @@ from exmor.language import DEFAULT_NAMES, WARNING
 from exmor.language.limits import OutputLimits
 from exmor.language.name_order import name_contradictions
 from exmor.rules import compile_rules
+from exmor.session.options import Options, RobotOptions
 
 from .golden import EXAMPLES
 from .test_check_command import rules, run  # noqa: F401  (the fixture)
@@ -130,3 +131,27 @@ def test_a_header_naming_no_level_warns_and_checks_for_every_variable(rules):
 def test_the_examples_give_no_warning(path):
     code, out, _ = run([str(path)])
     assert code == 0 and "warning" not in out and "from its header" in out
+
+
+def test_an_epucks_limits_and_readings_shape_the_warnings():
+    epuck = Options(robot=RobotOptions(model="epuck")).output_limits()
+    # the e-puck's top speed, 1000 steps/s, is 129 mm/s; its readings go up to 4095
+    assert _warnings("0: ir0<far; v=120\n", limits=epuck) == []
+    assert _warnings("0: ir0<far; v=200\n", limits=epuck) == [
+        "t.rules:1:13: warning: the wheels drive at most 129 mm/s, not 200 (motor.speed_limit"
+        " is 20 Khepera I units in the options, 1000 of e-puck's speed units; the robot drives"
+        " at 129 mm/s)"]
+    assert _warnings("0: raw0>2000; v=0\n", limits=epuck) == []
+    assert _warnings("0: raw0>5000; v=0\n", limits=epuck) == [
+        "t.rules:1:4: warning: `raw0>5000` can never hold here, so rule 0's third part is "
+        "never taken (raw proximity values are 0..4095)"]
+    assert _warnings("0: raw0>2000; v=0\n")[0].endswith("(raw proximity values are 0..1023)")
+
+
+def test_check_warns_with_the_robot_the_options_file_names(rules, tmp_path):
+    options = tmp_path / "options.toml"
+    options.write_text('[robot]\nmodel = "epuck"\n')
+    path = rules("a.rules", "0: ir0<far; v=200\n")
+    code, out, _ = run(["--names", str(options), path])
+    assert code == 0
+    assert "the wheels drive at most 129 mm/s, not 200" in out
