@@ -21,6 +21,7 @@ from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.records import Outcome, RunResult, pose_json
+from exmor.session.robot_choice import add_robot_option, choose_robot
 from exmor.session.runlog import sectors_path, write_problem
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -44,6 +45,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                        "(default: the built-in open arena for the goal level, the built-in "
                        "empty box for the others)")
     where.add_argument("--port", help="a robot's serial device, or a ksim:// URL")
+    add_robot_option(p, "driven, on the twin or on the port")
     p.add_argument("--seed", type=int, default=0, help="seed of the twin's noise (default 0)")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
@@ -114,6 +116,7 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     if args.max_time is not None and args.max_time <= 0:
         raise ExperimentError("--max-time must be a positive number of seconds")
     options, options_path = read_options(args.options)
+    options = choose_robot(options, getattr(args, "robot", None))
     if getattr(args, "no_escape", False):
         options = options.replace(goal=options.goal.replace(escape=False))
     map_settings = None

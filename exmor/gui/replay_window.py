@@ -142,14 +142,15 @@ class ReplayWindow(QMainWindow):
         recording = self.recording
         settings = recording.settings
         result = recording.result or {}
+        robot = recording.options.robot.profile.title  # an older log: a Khepera I
         if recording.world is not None:
-            where = f"the twin in {recording.world.name}"
+            where = f"the {robot} twin in {recording.world.name}"
         elif recording.world_problem:
-            where = f"the twin (no arena: {recording.world_problem})"
+            where = f"the {robot} twin (no arena: {recording.world_problem})"
         elif settings.get("port"):
-            where = f"a robot at {settings['port']}"
+            where = f"a {robot} at {settings['port']}"
         else:
-            where = "a robot" if settings else "an unknown link (the log has no sidecar)"
+            where = f"a {robot}" if settings else "an unknown link (the log has no sidecar)"
         ended = f"; it ended: {result.get('message')}" if result.get("message") else ""
         missing = f"; {recording.options_problem}" if recording.options_problem else ""
         return (f"{len(recording.records)} ticks, level {settings.get('level', '?')}, "

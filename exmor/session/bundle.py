@@ -30,6 +30,7 @@ from exmor.session.mapping import MapSettings
 from exmor.session.options import (SensorOptions, dump_options, load_options,
                                    resolve_profile)
 from exmor.session.records import RunResult
+from exmor.session.robot_choice import robot_json
 from exmor.session.runlog import sectors_path
 
 FORMAT = 1
@@ -46,6 +47,7 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
     files: dict[str, bytes] = {}
     described: dict[str, Any] = {"format": FORMAT, "level": exp.level, "seed": exp.seed,
                                  "ideal": exp.ideal, "port": exp.port,
+                                 "robot": robot_json(exp.options.robot.profile),
                                  "plugin_levels": list(exp.plugin_levels),
                                  "goal": None if exp.goal is None else
                                  [exp.goal.x, exp.goal.y, exp.goal.heading_deg],
@@ -153,8 +155,10 @@ def _read(path: Path) -> bytes:
 
 
 def _summary(exp: Experiment, result: RunResult, bundle_name: str) -> str:
-    where = f"port {exp.port}" if exp.port else ("the twin in world.toml" if exp.world
-                                                else "the twin in the built-in empty box")
+    robot = exp.options.robot.profile.title
+    where = f"a {robot} at port {exp.port}" if exp.port else (
+        f"the {robot} twin in world.toml" if exp.world
+        else f"the {robot} twin in the built-in empty box")
     lines = [f"ExmoR experiment: level {exp.level} on {where}, seed {exp.seed}"
              + (", ideal sensors" if exp.ideal else ""),
              f"outcome: {result.outcome.value}: {result.message}",

@@ -23,6 +23,7 @@ from exmor.language_registry import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, resolve_profile
+from exmor.session.robot_choice import robot_json
 from exmor.session.runlog import RunLog, carried_settings
 from exmor.session.session import Session
 
@@ -127,6 +128,7 @@ class Experiment:
                       else str(self.world) if self.world
                       else (None if self.port else builtin_name(self.level))),
             "port": self.port,
+            "robot": robot_json(self.options.robot.profile),
             "seed": self.seed,
             "ideal": self.ideal,
             "avoid": str(files["avoid"]),

@@ -18,6 +18,7 @@ from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world import World
 from exmor.khepera.twin.world_file import load_world, parse_world
 from exmor.session.options import Options
+from exmor.session.robot_choice import twin_url
 
 TERMINATORS = {"LF": b"\n", "CR": b"\r", "CRLF": b"\r\n"}
 
@@ -86,12 +87,17 @@ def open_twin(world: World | Path | None = None, *, seed: int = 0, ideal: bool =
     clock = clock or SimClock()
     port = open_twin_port(twin, clock=clock, baudrate=options.link.baud,
                           timeout=options.link.timeout)
-    return Link(_driver(port, options), clock, twin, f"twin: {world.name} (seed {seed})")
+    title = options.robot.profile.title
+    return Link(_driver(port, options), clock, twin, f"{title} twin: {world.name} (seed {seed})")
 
 
 def open_target(target: str, *, options: Options) -> Link:
-    """A real robot on a device path, or any URL (a `ksim://` URL gives the twin)."""
-    port = open_port(target, baud=options.link.baud, timeout=options.link.timeout)
+    """A real robot on a device path, or any URL (a `ksim://` URL gives the twin of the
+    options' robot; CannotOpen when it names another)."""
+    title = options.robot.profile.title
+    port = open_port(twin_url(target, options.robot.profile), baud=options.link.baud,
+                     timeout=options.link.timeout)
     if isinstance(port, TwinPort):
-        return Link(_driver(port, options), port.clock, port.robot, f"twin: {target}")
-    return Link(_driver(port, options), WallClock(), None, f"{target} at {options.link.baud} baud")
+        return Link(_driver(port, options), port.clock, port.robot, f"{title} twin: {target}")
+    return Link(_driver(port, options), WallClock(), None,
+                f"{title} on {target} at {options.link.baud} baud")

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 from exmor.behaviours.abilities import Explores, Reports, every
 from exmor.behaviours.percept import goal_geometry
 from exmor.session.records import Outcome, RunResult
+from exmor.session.robot_choice import robot_field
 from exmor.session.runlog import write_problem
 
 if TYPE_CHECKING:
@@ -41,6 +42,7 @@ def end_of_run(session: Session, outcome: Outcome, message: str) -> RunResult:
     if session.map_sink is not None:
         _finish_map(session, result)
     _level_reports(session, result)
+    result.extra.update(robot_field(session.options.robot.profile))
     return result
 
 

@@ -35,7 +35,7 @@ def test_connecting_to_a_world_and_to_a_url(qtbot, window, host):
     assert "seed 3" in window.status.link.text()
     assert window.controls.speed.isEnabled()
     assert window.connect_to(LinkChoice(False, port="ksim://?seed=2", baud=9600))
-    assert host.session.link.description == "twin: ksim://?seed=2"
+    assert host.session.link.description == "Khepera I twin: ksim://?seed=2"
     window.frame()
     assert not window.controls.speed.isEnabled()  # the URL's twin keeps its own clock
     run_until(qtbot, host, 5)
@@ -144,7 +144,7 @@ def test_a_lost_link_says_so_in_plain_words_and_reconnects(qtbot, window, host):
     banner = window.link_banner
     assert banner.isVisible()
     text = banner.text.text()
-    assert "link to twin: ksim://?disconnect=120 failed" in text and "motors" in text
+    assert "link to Khepera I twin: ksim://?disconnect=120 failed" in text and "motors" in text
     assert "Traceback" not in text
     first = host.session
     qtbot.mouseClick(banner.reconnect, Qt.MouseButton.LeftButton)

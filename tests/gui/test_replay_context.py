@@ -71,7 +71,7 @@ def test_a_relative_world_opened_from_elsewhere_shows_its_arena(replay):
     assert window.map_view.world is not None
     assert window.map_view.world.name == "one obstacle"
     status = window.status.currentMessage()
-    assert "on the twin in one obstacle" in status and "robot" not in status
+    assert "on the Khepera I twin in one obstacle" in status and "robot" not in status
 
 
 def test_an_old_log_whose_world_is_gone_says_so_instead_of_a_robot(replay, goal_log,

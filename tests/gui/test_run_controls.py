@@ -35,7 +35,7 @@ def test_start_moves_the_robot_and_the_status_bar_follows(qtbot, window, host):
     record = host.session.last
     assert record.pose.x > 5  # it drove ahead
     assert "Hz run" in window.status.rate.text()
-    assert window.status.link.text().startswith("twin: empty box")
+    assert window.status.link.text().startswith("Khepera I twin: empty box")
     assert not window.controls.start.isEnabled() and window.controls.pause.isEnabled()
 
 

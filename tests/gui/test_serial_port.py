@@ -22,7 +22,7 @@ def device():
 def test_the_window_drives_a_robot_on_a_serial_device_and_stop_leaves_its_wheels_still(
         qtbot, window, host, device):
     assert host.connect_port(device, 38400)
-    assert window.status.link.text().startswith(device)  # the port, not a twin
+    assert window.status.link.text().startswith(f"Khepera I on {device}")  # not a twin
     assert host.session.link.twin is None and window.map_view.world is None
     run_until(qtbot, host, 20)
     with qtbot.waitSignal(host.commanded, timeout=WAIT_MS):
