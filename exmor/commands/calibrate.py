@@ -8,19 +8,27 @@ sensors through the same driver either way.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from pathlib import Path
 from typing import TextIO
 
+from exmor.body import Body
 from exmor.calibration.guide import CalibrationAborted, GuidedPositioner
 from exmor.calibration.measure import calibrate, check_distances
 from exmor.calibration.profile import BUILTIN_LIGHTS
 from exmor.calibration.profile_file import save_profile
-from exmor.calibration.twin import DEFAULT_DISTANCES, FAR_AWAY, twin_driver, twin_placer
+from exmor.calibration.twin import DEFAULT_DISTANCES, FAR_AWAY, calibration_world, twin_placer
+from exmor.khepera import ports
+from exmor.khepera.driver import Khepera
 from exmor.khepera.errors import KheperaError
-from exmor.khepera.ports import connect
+from exmor.khepera.profiles import DEFAULT_ROBOT, RobotProfile, robot_profile
+from exmor.khepera.twin.factory import make_twin
+from exmor.khepera.twin.port import open_twin_port
+from exmor.khepera.twin.robot import SimRobot
 from exmor.khepera.twin.world_file import WorldError, load_world
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places
+from exmor.session.robot_choice import add_robot_option, twin_url
 from exmor.session.runlog import write_problem
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
@@ -36,23 +44,29 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     where = p.add_mutually_exclusive_group()
     where.add_argument("--world", type=Path, help="on the twin, with the light of this world")
     where.add_argument("--port", help="a real robot's serial device (or a ksim:// URL)")
+    add_robot_option(p, "measured, on the twin or on the port")
     p.add_argument("--out", type=Path, required=True, help="the profile to write (TOML)")
     p.add_argument("--light", choices=BUILTIN_LIGHTS,
                    help="light condition (default: the world's, else darkness)")
-    p.add_argument("--distances", default=",".join(f"{d:g}" for d in DEFAULT_DISTANCES),
-                   help="mm, increasing, comma-separated (default 5..70 in steps of 5)")
+    p.add_argument("--distances",
+                   help="mm, increasing, comma-separated (default 5..70 in steps of 5, from "
+                        "the first the robot's body allows: 10 on a Khepera II)")
     p.add_argument("--samples", type=int, default=20, help="readings averaged per point")
     p.add_argument("--seed", type=int, default=0, help="the twin's noise seed")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
-    p.add_argument("--baud", type=int, default=9600, help="a real robot's baud rate")
+    p.add_argument("--baud", type=int, default=None,
+                   help="a real robot's baud rate (default: the robot's usual one, 9600 on a "
+                        "Khepera)")
     p.set_defaults(func=calibrate_command)
 
 
 def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
                       err: TextIO | None = None, answers: TextIO | None = None) -> int:
     out, err, answers = out or sys.stdout, err or sys.stderr, answers or sys.stdin
+    robot_model = robot_profile(getattr(args, "robot", None) or DEFAULT_ROBOT)
     try:
-        distances = check_distances([float(d) for d in args.distances.split(",")])
+        distances = (default_distances(robot_model.body) if args.distances is None else
+                     check_distances([float(d) for d in args.distances.split(",")]))
     except ValueError as exc:
         print(f"exmor calibrate: --distances: {exc}", file=err)
         return EXIT_BAD_INPUT
@@ -69,15 +83,19 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
         if args.port is None:
             if light is None:
                 light = load_world(args.world).light if args.world else "darkness"
-            driver, robot = twin_driver(light, seed=args.seed, noise=not args.ideal)
-            place, clear = twin_placer(robot), (lambda: robot.place(*FAR_AWAY))
-            how = "on the twin"
+            driver, robot = calibration_driver(robot_model, light, seed=args.seed,
+                                               noise=not args.ideal)
+            place = twin_placer(robot, robot_model.body)
+            clear = (lambda: robot.place(*FAR_AWAY))
+            how = f"on the {robot_model.title} twin"
         else:
             light = light or "darkness"
-            driver = connect(args.port, baud=args.baud, timeout=1.0)
+            port = ports.open_port(twin_url(args.port, robot_model),
+                                   baud=args.baud or robot_model.default_baud, timeout=1.0)
+            driver = Khepera(port, timeout=1.0, profile=robot_model)
             guide = GuidedPositioner(out, answers)
             place, clear = guide.place, guide.clear
-            how = f"on {args.port}"
+            how = f"on {args.port} (a {robot_model.title})"
     except (WorldError, KheperaError, OSError, ValueError) as exc:
         print(f"exmor calibrate: {exc}", file=err)
         return EXIT_BAD_INPUT
@@ -100,3 +118,22 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
     print(f"wrote {args.out}: {len(distances)} distances x 8 sensors, {light}, "
           f"detection threshold {profile.detection_threshold}", file=out)
     return EXIT_DONE
+
+
+def default_distances(body: Body) -> tuple[float, ...]:
+    """The usual distances from the first at which every sensor can face the wall with the
+    body clear of it: a sensor's mount lies `radius - (its reach along its axis)` behind
+    the body's edge (about 4.3 mm on a Khepera I, 8.5 mm on a Khepera II)."""
+    behind = max(body.radius - (s.x * math.cos(s.direction) + s.y * math.sin(s.direction))
+                 for s in body.sensors)
+    return tuple(d for d in DEFAULT_DISTANCES if d > behind)
+
+
+def calibration_driver(profile: RobotProfile, light: str, *, seed: int = 0,
+                       noise: bool = True) -> tuple[Khepera, SimRobot]:
+    """The calibration twin (calibration.twin's wall, only its IR noise) of `profile`'s
+    robot, and the driver on it, which measures through the link as on a robot."""
+    robot = make_twin(calibration_world(light), seed=seed, noise=noise, wheel_noise=0.0,
+                      ambient_noise=0.0, profile=profile)
+    baud = 38400 if 38400 in profile.baud_rates else profile.default_baud
+    return Khepera(open_twin_port(robot, baudrate=baud, timeout=0.5), profile=profile), robot

@@ -38,7 +38,9 @@ from exmor.session.compare_trials import Interrupted, Trial, TrialResult, run_tr
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
                                       goal_text, twin_goal_problem)
 from exmor.session import stalls
+from exmor.khepera.profiles import DEFAULT_ROBOT
 from exmor.session.options import OptionsError
+from exmor.session.robot_choice import add_robot_option, choose_robot
 from exmor.commands.run import (EXIT_BAD_INPUT, EXIT_DONE, EXIT_FAILED, EXIT_INTERRUPTED,
                                 read_options)
 
@@ -78,6 +80,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--goals", nargs="+", type=number_list, metavar="X,Y[,H]",
                    default=list(DEFAULT_GOALS),
                    help=f"goals relative to the start (default: {' '.join(DEFAULT_GOALS)})")
+    add_robot_option(p, "every trial drives, on the twin")
     p.add_argument("--seeds", type=int, default=3, help="seeds 0..N-1 per goal (default 3)")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--max-time", type=finite_number, default=None,
@@ -138,6 +141,7 @@ def _compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return EXIT_BAD_INPUT
     try:
         options, options_path = read_options(args.options)
+        options = choose_robot(options, getattr(args, "robot", None))
     except OptionsError as exc:
         print(f"exmor compare: {exc}", file=err)
         return EXIT_BAD_INPUT
@@ -196,17 +200,20 @@ def _compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
                 print(f"exmor compare: interrupted (Ctrl-C) after {len(results)} of "
                       f"{len(trials)} trials; ranking those", file=err)
         entries = standings(checks, names, results, exercise)
+        robot = options.robot.profile
         print(format_table(entries, exercise), file=out)
+        if robot.name != DEFAULT_ROBOT:  # a Khepera I's table stays as it always was
+            print(f"\non the {robot.title} twin ({robot.name})", file=out)
         if interrupted:
             print(f"\npartial: Ctrl-C after {len(results)} of {len(trials)} trials", file=out)
         try:
             if args.csv:
-                write_csvs(args.csv, results, entries, exercise)
+                write_csvs(args.csv, results, entries, exercise, robot)
             if report is not None:
                 write_report(report, entries, results, ReportSettings(
                     exercise, world, world.name if args.world is None else str(args.world),
                     [(g.x, g.y) for g in goals], list(args.goals), args.seeds, args.ideal,
-                    max_time, len(trials), interrupted))
+                    max_time, len(trials), interrupted, robot))
         except OSError as exc:
             print(f"exmor compare: cannot write {exc.filename}: {exc.strerror or exc}",
                   file=err)

@@ -16,6 +16,7 @@ from html import escape
 from pathlib import Path
 
 from exmor.atomic import write_text_atomically
+from exmor.khepera.profiles import KHEPERA_1, RobotProfile
 from exmor.khepera.twin.world import World
 from exmor.session.compare_exercise import Exercise
 from exmor.session.compare_picture import DrawnTrial, arena_svg
@@ -57,6 +58,7 @@ class ReportSettings:
     max_time: float
     total_trials: int
     interrupted: bool = False
+    robot: RobotProfile = KHEPERA_1  # the robot every trial drove
 
 
 def _e(text: object) -> str:
@@ -188,7 +190,7 @@ def report_html(entries: list[Entry], results: list[TrialResult],
                 settings: ReportSettings) -> str:
     """The whole report as one HTML document."""
     exercise = settings.exercise
-    title = f"exmor compare: the {exercise.name} exercise"
+    title = f"exmor compare: the {exercise.name} exercise on the {settings.robot.title}"
     lines = ["<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
              f"<title>{_e(title)}</title><style>{STYLE}</style></head><body>",
              f"<h1>{_e(title)}</h1>"]
@@ -196,13 +198,15 @@ def report_html(entries: list[Entry], results: list[TrialResult],
         lines.append(f'<p class="partial"><strong>Partial report:</strong> the comparison '
                      f"was interrupted (Ctrl-C) after {len(results)} of "
                      f"{settings.total_trials} trials; only those are counted.</p>")
-    described = [f"{len(entries)} files", f"world: {settings.world_name}",
+    described = [f"{len(entries)} files",
+                 f"robot: {settings.robot.title} ({settings.robot.name})",
+                 f"world: {settings.world_name}",
                  f"{settings.seeds} seed{'s' if settings.seeds != 1 else ''} per "
                  + ("goal" if exercise.has_goals else "file"),
                  "noise off" if settings.ideal else "noise on",
                  f"at most {settings.max_time:g} s per trial"]
     if exercise.has_goals:
-        described.insert(2, "goals: " + " ".join(settings.goal_texts))
+        described.insert(3, "goals: " + " ".join(settings.goal_texts))
     lines.append(f'<p class="settings">{_e("; ".join(described))}</p>')
     lines.append("<h2>Ranking</h2>")
     lines.append(_ranking_table(entries, results, settings))

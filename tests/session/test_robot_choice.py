@@ -3,12 +3,14 @@ URL that names another robot, and what a run's records say of the robot it drove
 
 from __future__ import annotations
 
+import csv
 import json
 import math
 import zipfile
 
 import pytest
 
+from exmor.calibration import load_profile
 from exmor.cli import main
 from exmor.khepera.ports import CannotOpen
 from exmor.khepera.profiles import KHEPERA_1, KHEPERA_2
@@ -133,6 +135,63 @@ def test_a_bundle_names_its_robot_and_runs_again_on_it(capsys, tmp_path):
     code, again, err = run_json(capsys, "--from", str(bundle))
     assert code == 0, err
     assert again["robot"] == K2 and again["pose"] == first["pose"]
+
+
+def _csv_rows(path):
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def test_compare_on_the_khepera_ii_says_so_in_its_table_csv_and_report(capsys, tmp_path):
+    files = [str(ROOT / "examples" / "rules" / name)
+             for name in ("fig7a_turn_then_go.rules", "fig8a_move_while_turning.rules")]
+    runs = {}
+    for robot in ("khepera1", "khepera2"):
+        out = tmp_path / robot
+        code = main(["compare", *files, "--robot", robot, "--goals", "0,-450", "350,350",
+                     "--seeds", "1", "--jobs", "2", "--csv", str(out / "trials.csv"),
+                     "--report", str(out / "report.html")])
+        runs[robot] = (code, capsys.readouterr().out, out)
+    code, table, out = runs["khepera2"]
+    assert code == 0
+    assert "on the Khepera II twin (khepera2)" in table
+    trials, summary = _csv_rows(out / "trials.csv"), _csv_rows(out / "trials.summary.csv")
+    assert len(trials) == 4 and len(summary) == 2
+    assert {(r["robot"], r["robot_title"]) for r in trials + summary} == \
+        {("khepera2", "Khepera II")}
+    report = (out / "report.html").read_text()
+    assert "<h1>exmor compare: the goal exercise on the Khepera II</h1>" in report
+    assert "robot: Khepera II (khepera2)" in report
+    code, table, out = runs["khepera1"]
+    assert code == 0 and table.splitlines()[-1].startswith(" 2  ")  # as it always was
+    k1_trials = _csv_rows(out / "trials.csv")
+    assert "robot" not in k1_trials[0]  # the Khepera I's CSV keeps its columns
+    # the trials (run in other processes) drove the robot asked for: other times
+    assert [r["time"] for r in k1_trials] != [r["time"] for r in trials]
+
+
+def test_calibrate_measures_the_robot_asked_for(capsys, tmp_path):
+    out = {}
+    for robot in ("khepera1", "khepera2"):
+        out[robot] = tmp_path / f"{robot}.toml"
+        assert main(["calibrate", "--robot", robot, "--ideal", "--out",
+                     str(out[robot])]) == 0
+        assert f"wrote {out[robot]}" in capsys.readouterr().out
+    k1, k2 = load_profile(out["khepera1"]), load_profile(out["khepera2"])
+    assert k1.name == "on the Khepera I twin, darkness"
+    assert k2.name == "on the Khepera II twin, darkness"
+    # a Khepera II's sensors sit 8.5 mm inside its body's edge: 5 mm cannot be measured
+    assert k1.sensors[0].distances[0] == 5 and k2.sensors[0].distances[0] == 10
+    assert k1.sensors[0].distances[-1] == k2.sensors[0].distances[-1] == 70
+
+
+def test_calibrate_refuses_a_url_of_another_robot(capsys, tmp_path):
+    code = main(["calibrate", "--robot", "khepera2", "--port", "ksim://?robot=khepera1",
+                 "--out", str(tmp_path / "x.toml")])
+    assert code == 2
+    assert "is a Khepera I twin, but the robot chosen is the Khepera II" in \
+        capsys.readouterr().err
+    assert not (tmp_path / "x.toml").exists()
 
 
 def test_a_log_older_than_robot_models_replays_as_a_khepera_i(capsys, tmp_path):
