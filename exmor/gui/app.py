@@ -54,10 +54,12 @@ def make_window(args: argparse.Namespace) -> MainWindow:
         host.set_rate(None)  # a picture for the docs need not wait for real time
     errors: list[str] = []
     host.error.connect(errors.append)
+    robot = getattr(args, "robot", None)
     if args.port:
-        connected = host.connect_port(args.port, args.baud or host.options.link.baud)
+        connected = host.connect_port(args.port, args.baud or host.options.link.baud,
+                                      robot=robot)
     else:
-        connected = host.connect_twin(args.world)
+        connected = host.connect_twin(args.world, robot=robot)
     host.error.disconnect(errors.append)
     if not connected and args.screenshot is not None:  # a picture of an error is no picture
         give_up(window, errors[-1] if errors else "no session could be made")

@@ -7,16 +7,20 @@ import argparse
 from pathlib import Path
 
 from exmor.coordinate_options import finite_number
+from exmor.session.robot_choice import add_robot_option
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """--world | --port, --baud, --options, and the presets (level, rules, goal, start)."""
+    """--world | --port, --robot, --baud, --options, and the presets (level, rules, goal,
+    start)."""
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--world", type=Path, help="world TOML file for the twin "
                        "(default: the built-in open arena for the goal level, the built-in "
                        "empty box for the others)")
     where.add_argument("--port", metavar="DEVICE",
                        help="a robot's serial device (or a ksim:// URL) instead of the twin")
+    add_robot_option(parser, "driven, on the twin or on the port (the connect dialog "
+                     "changes it)")
     parser.add_argument("--baud", type=int, default=None,
                         help="the robot's baud rate (default: the options file's)")
     parser.add_argument("--options", type=Path, default=None,
@@ -40,8 +44,8 @@ def to_argv(args: argparse.Namespace) -> list[str]:
     Each as one `--flag=value` word: a value that starts with "-" (the goal -300,350, a
     file named -x.toml) stays that option's value when the words are parsed again."""
     argv: list[str] = []
-    for flag in ("world", "port", "baud", "options", "level", "rules", "goal", "run_for",
-                 "screenshot"):
+    for flag in ("world", "port", "robot", "baud", "options", "level", "rules", "goal",
+                 "run_for", "screenshot"):
         value = getattr(args, flag, None)
         if value is not None:
             argv.append(f"--{flag.replace('_', '-')}={value}")

@@ -1,4 +1,5 @@
-"""The connect dialog: the twin in a world, or a robot on a serial port at a baud rate."""
+"""The connect dialog: which robot, then its twin in a world or the robot itself on a
+serial port at a baud rate (one the robot speaks)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from PySide6.QtWidgets import (QButtonGroup, QCheckBox, QComboBox, QDialog, QDia
                                QRadioButton, QSpinBox, QVBoxLayout, QWidget)
 
 from exmor.khepera.ports import list_ports
+from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 from exmor.session.options import LinkOptions
 from exmor.gui.resources import example_files, examples_dir
 
@@ -26,7 +28,8 @@ def baud_choices() -> tuple[int, ...]:
 
 @dataclass(frozen=True)
 class LinkChoice:
-    """What the user picked: a world for the twin (None: the built-in box) or a port."""
+    """What the user picked: the robot (a profile's name), and a world for its twin (None:
+    the built-in box) or a port."""
 
     twin: bool
     world: Path | None = None
@@ -34,14 +37,22 @@ class LinkChoice:
     ideal: bool = False
     port: str = ""
     baud: int = 9600
+    robot: str = DEFAULT_ROBOT
 
 
 class ConnectDialog(QDialog):
     def __init__(self, current: LinkChoice, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.setWindowTitle("Connect")
-        self.twin_button = QRadioButton("The twin (simulated Khepera)")
-        self.port_button = QRadioButton("A robot on a serial port")
+        self.robot = QComboBox()
+        for profile in PROFILES.values():
+            self.robot.addItem(profile.title, profile.name)
+        self.robot.setToolTip("the robot driven: its protocol, units and body; its twin "
+                              "behaves as it does (docs/robots.md)")
+        robot_row = QFormLayout()
+        robot_row.addRow("robot", self.robot)
+        self.twin_button = QRadioButton("Its twin (simulated)")
+        self.port_button = QRadioButton("The robot itself, on a serial port")
         group = QButtonGroup(self)
         group.addButton(self.twin_button)
         group.addButton(self.port_button)
@@ -71,8 +82,6 @@ class ConnectDialog(QDialog):
         refresh = QPushButton("Refresh")
         refresh.clicked.connect(self.refresh_ports)
         self.baud = QComboBox()
-        for baud in baud_choices():
-            self.baud.addItem(str(baud), baud)
         port_box = QGroupBox()
         port_form = QFormLayout(port_box)
         row = QHBoxLayout()
@@ -86,6 +95,7 @@ class ConnectDialog(QDialog):
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
         layout = QVBoxLayout(self)
+        layout.addLayout(robot_row)
         layout.addWidget(self.twin_button)
         layout.addWidget(twin_box)
         layout.addWidget(self.port_button)
@@ -95,6 +105,7 @@ class ConnectDialog(QDialog):
         self.port_button.toggled.connect(port_box.setEnabled)
         self.refresh_ports()
         self._show(current)
+        self.robot.currentIndexChanged.connect(lambda _: self._offer_bauds())
 
     def _show(self, current: LinkChoice) -> None:
         (self.twin_button if current.twin else self.port_button).setChecked(True)
@@ -106,8 +117,21 @@ class ConnectDialog(QDialog):
         self.ideal.setChecked(current.ideal)
         if current.port:
             self.port.setEditText(current.port)
-        index = self.baud.findData(current.baud)
-        self.baud.setCurrentIndex(max(index, 0))
+        self.robot.setCurrentIndex(max(self.robot.findData(current.robot), 0))
+        self._offer_bauds(current.baud)
+
+    def _offer_bauds(self, wanted: int | None = None) -> None:
+        """The rates the chosen robot speaks (and the options allow): the one shown stays
+        when the robot speaks it, else the robot's usual one is chosen."""
+        profile = PROFILES[self.robot.currentData()]
+        wanted = wanted if wanted is not None else self.baud.currentData()
+        self.baud.clear()
+        for baud in baud_choices():
+            if baud in profile.baud_rates:
+                self.baud.addItem(str(baud), baud)
+        index = self.baud.findData(wanted)
+        self.baud.setCurrentIndex(index if index >= 0 else
+                                  self.baud.findData(profile.default_baud))
 
     def refresh_ports(self) -> None:
         """The serial ports pyserial finds now, then the twin's URL."""
@@ -136,8 +160,9 @@ class ConnectDialog(QDialog):
             self._select_world(Path(name))
 
     def choice(self) -> LinkChoice:
+        robot = self.robot.currentData()
         if self.twin_button.isChecked():
             return LinkChoice(True, self.world.currentData(), self.seed.value(),
-                              self.ideal.isChecked())
+                              self.ideal.isChecked(), robot=robot)
         return LinkChoice(False, port=self.port.currentText().strip(),
-                          baud=int(self.baud.currentData()))
+                          baud=int(self.baud.currentData()), robot=robot)

@@ -24,6 +24,7 @@ from exmor.session.loop_commands import Command, NotServed, SetMaxTime, SetOptio
 from exmor.session.experiment import Experiment, ExperimentError, build_session
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
+from exmor.session.robot_choice import choose_robot
 from exmor.session.run_folder import KEEP, new_log_path, prune
 from exmor.session.session import Session, State
 from exmor.gui.host_controllers import HostControllers
@@ -132,17 +133,20 @@ class SessionHost(HostControllers, HostGoal, QObject):
     # -- connecting and resetting ---------------------------------------------------
 
     def connect_twin(self, world: Path | None = None, *, seed: int | None = None,
-                     ideal: bool | None = None) -> bool:
-        """The twin in `world` (None: the built-in box); True when the session was made."""
+                     ideal: bool | None = None, robot: str | None = None) -> bool:
+        """The twin of `robot` (None: the options' robot.model) in `world` (None: the
+        built-in box); True when the session was made."""
         exp = self.experiment
         self._set_experiment(world=world, port=None,
                              seed=exp.seed if seed is None else seed,
-                             ideal=exp.ideal if ideal is None else ideal)
+                             ideal=exp.ideal if ideal is None else ideal,
+                             options=choose_robot(self.options, robot))
         return self.reset(REPLACED_BY_CONNECT)
 
-    def connect_port(self, device: str, baud: int) -> bool:
-        """A robot (or any URL) on `device` at `baud`; True when the session was made."""
-        options = self.options
+    def connect_port(self, device: str, baud: int, *, robot: str | None = None) -> bool:
+        """`robot` (None: the options' robot.model) on `device` (or any URL) at `baud`;
+        True when the session was made."""
+        options = choose_robot(self.options, robot)
         try:
             options = options.replace(link=options.link.replace(baud=baud))
         except OptionsError as exc:

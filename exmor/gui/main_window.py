@@ -281,9 +281,10 @@ class MainWindow(QMainWindow):
 
     def link_choice(self) -> LinkChoice:
         exp = self.host.experiment
+        link, robot = exp.options.link, exp.options.robot.model
         if exp.port is not None:
-            return LinkChoice(False, port=exp.port, baud=exp.options.link.baud)
-        return LinkChoice(True, exp.world, exp.seed, exp.ideal, baud=exp.options.link.baud)
+            return LinkChoice(False, port=exp.port, baud=link.baud, robot=robot)
+        return LinkChoice(True, exp.world, exp.seed, exp.ideal, baud=link.baud, robot=robot)
 
     def ask_connect(self) -> None:
         dialog = ConnectDialog(self.link_choice(), self)
@@ -297,11 +298,12 @@ class MainWindow(QMainWindow):
 
     def connect_to(self, choice: LinkChoice) -> bool:
         if choice.twin:
-            return self.host.connect_twin(choice.world, seed=choice.seed, ideal=choice.ideal)
+            return self.host.connect_twin(choice.world, seed=choice.seed, ideal=choice.ideal,
+                                          robot=choice.robot)
         if not choice.port:
             QMessageBox.warning(self, "Connect", "Name a serial port (or a ksim:// URL).")
             return False
-        return self.host.connect_port(choice.port, choice.baud)
+        return self.host.connect_port(choice.port, choice.baud, robot=choice.robot)
 
     def ask_options(self) -> None:
         dialog = OptionsDialog(self.host, self)

@@ -10,6 +10,7 @@ apply what the core allows live; the rest takes effect at the next reset.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,10 +19,19 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, 
                                QTabWidget, QVBoxLayout, QWidget)
 
 from exmor.calibration import BUILTIN_LIGHTS
+from exmor.body import Body
+from exmor.khepera.profiles import PROFILES, RobotProfile
 from exmor.session.options import (SECTIONS, Options, OptionsError, SensorOptions, Setting,
                                    forward_speed_problem, resolve_profile)
 from exmor.gui.host import SessionHost
 from exmor.gui.names_table import NamesEditor
+
+CHOICE_TEXTS = {"robot.model": lambda name: f"{PROFILES[name].title} ({name})"}
+"""How a choice is shown where its value alone says little (the value is what is saved)."""
+
+MODEL_FIGURES = {"robot.wheel_base": lambda body: body.wheel_base,
+                 "robot.body_radius": lambda body: body.radius}
+"""Settings where 0 means the chosen model's figure: the dialog shows that figure."""
 
 TAB_TITLES = {"motor": "Motor", "goal": "Goal", "robot": "Robot", "link": "Link",
               "loop": "Control loop", "sensors": "Calibration", "map": "Map",
@@ -66,6 +76,12 @@ def _shown(value: Any) -> str:
     return str(value)
 
 
+def _figure_text(profile: RobotProfile, figure: Callable[[Body], float], *,
+                 taken: bool) -> str:
+    own = f"the {profile.title}'s own, {figure(profile.body):g} mm"
+    return f"0: {own}" if taken else f"0 would be {own}"
+
+
 class SettingField:
     """One setting: its editor, its unit and the problem with what was typed."""
 
@@ -81,8 +97,9 @@ class SettingField:
             self.editor.toggled.connect(lambda _: dialog.revalidate())
         elif setting.kind == "choice":
             self.editor = QComboBox()
+            shown = CHOICE_TEXTS.get(f"{table}.{setting.key}", str)
             for choice in setting.choices:
-                self.editor.addItem(str(choice), choice)
+                self.editor.addItem(shown(choice), choice)
             self.editor.setCurrentIndex(max(self.editor.findData(value), 0))
             self.editor.currentIndexChanged.connect(lambda _: dialog.revalidate())
         elif setting.kind in ("speed", "profile"):
@@ -95,6 +112,7 @@ class SettingField:
             self.editor.textEdited.connect(lambda _: dialog.revalidate())
         self.editor.setToolTip(f"{setting.help}; allowed: {setting.described()}")
         self.editor.setObjectName(f"{table}.{setting.key}")
+        self.model_figure = QLabel()  # for MODEL_FIGURES: the model's figure that 0 takes
 
     def text(self) -> str:
         if isinstance(self.editor, QCheckBox):
@@ -113,7 +131,8 @@ class SettingField:
             self.editor.setText(text)
             self.dialog.revalidate()
         elif self.setting.kind == "choice":
-            index = self.editor.findText(text)
+            index = self.editor.findData(text)
+            index = index if index >= 0 else self.editor.findText(text)
             if index >= 0:
                 self.editor.setCurrentIndex(index)
         else:
@@ -196,6 +215,12 @@ class OptionsDialog(QDialog):
             unit = QLabel(setting.unit or "")
             unit.setMinimumWidth(110)
             row.addWidget(unit)
+            if f"{table}.{setting.key}" in MODEL_FIGURES:
+                widest = max(field.model_figure.fontMetrics().horizontalAdvance(
+                    _figure_text(p, figure, taken=False)) for p in PROFILES.values()
+                    for figure in MODEL_FIGURES.values())
+                field.model_figure.setMinimumWidth(widest + 8)  # the fields stay aligned
+                row.addWidget(field.model_figure)
             if setting.kind == "profile":
                 field.editor.addItems(list(BUILTIN_LIGHTS))
                 field.editor.setEditText(_shown(getattr(section, setting.key)))
@@ -238,6 +263,7 @@ class OptionsDialog(QDialog):
         """Check every field; OK and Apply only while all are right. Returns the problems."""
         if not hasattr(self, "buttons"):
             return []  # still being built
+        self._show_model_figures()
         problems = list(self.names.problems())
         try:
             names = self.names.names()
@@ -253,6 +279,17 @@ class OptionsDialog(QDialog):
         self.ok_button.setEnabled(not problems)
         self.apply_button.setEnabled(not problems)
         return problems
+
+    def _show_model_figures(self) -> None:
+        """Beside each setting where 0 means the model's: that figure, for the model chosen
+        now, and whether 0 takes it."""
+        profile = PROFILES[self.fields["robot.model"].value()]
+        for key, figure in MODEL_FIGURES.items():
+            field = self.fields[key]
+            taken = field.value() == 0
+            field.model_figure.setText(_figure_text(profile, figure, taken=taken))
+            field.model_figure.setToolTip("0 takes the robot model's own figure"
+                                          + (" (as now)" if taken else ""))
 
     def options(self) -> Options:
         """The options the dialog shows; OptionsError (or ValueError) while one is wrong."""

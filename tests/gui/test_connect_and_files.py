@@ -13,7 +13,7 @@ from tests.gui.conftest import RULES, WAIT_MS, WORLDS, run_until
 pytestmark = pytest.mark.gui
 
 
-def test_the_connect_dialog_offers_worlds_ports_and_bauds(qtbot):
+def test_the_connect_dialog_offers_worlds_ports_and_the_robots_bauds(qtbot):
     dialog = ConnectDialog(LinkChoice(True))
     qtbot.addWidget(dialog)
     worlds = [dialog.world.itemData(i) for i in range(dialog.world.count())]
@@ -21,7 +21,9 @@ def test_the_connect_dialog_offers_worlds_ports_and_bauds(qtbot):
     dialog.world.setCurrentIndex(worlds.index(WORLDS / "one_obstacle.toml"))
     dialog.seed.setValue(7)
     assert dialog.choice() == LinkChoice(True, WORLDS / "one_obstacle.toml", 7, False)
-    assert [dialog.baud.itemData(i) for i in range(dialog.baud.count())] == list(baud_choices())
+    # a Khepera I is jumpered to one of three rates (the options allow two more, for others)
+    assert [dialog.baud.itemData(i) for i in range(dialog.baud.count())] == [9600, 19200, 38400]
+    assert set(baud_choices()) > {9600, 19200, 38400}
     assert dialog.port.findText("ksim://") >= 0  # after the ports list_ports() found
     dialog.port_button.setChecked(True)
     dialog.port.setEditText("/dev/ttyUSB0")
