@@ -300,3 +300,6 @@ def _open_link(exp: Experiment, clock: Clock | None) -> Link:
                          clock=clock, level=exp.level)
     except (WorldError, KheperaError, OSError) as exc:
         raise ExperimentError(str(exc)) from None
+    except ValueError as exc:  # e.g. a robot whose twin cannot be made (yet)
+        what = exp.port or f"the {exp.options.robot.profile.title} twin"
+        raise ExperimentError(f"{what} cannot be opened: {exc}") from None
