@@ -97,9 +97,12 @@ def monotone_non_increasing(values: Sequence[float]) -> list[float]:
 
 
 def calibrate(driver: ProximityDriver, place: Place, clear: Clear, *, light: str,
-              distances: Sequence[float], samples: int, how: str) -> CalibrationProfile:
-    """Measure through the driver (the same code path for the twin and the robot)."""
+              distances: Sequence[float], samples: int, how: str, robot: str = DEFAULT_ROBOT,
+              max_raw: int = MAX_RAW) -> CalibrationProfile:
+    """Measure through the driver (the same code path for the twin and the robot) of the
+    robot model `robot`, whose readings go up to `max_raw`."""
     driver.stop()
     return measure_profile(driver.proximity, place, clear, light=light, distances=distances,
                            samples=samples, name=f"{how}, {light}",
-                           how=f"exmor calibrate {how}, {datetime.date.today().isoformat()}")
+                           how=f"exmor calibrate {how}, {datetime.date.today().isoformat()}",
+                           robot=robot, max_raw=max_raw)

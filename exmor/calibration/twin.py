@@ -30,14 +30,14 @@ the centre, body radius 27.5 mm), and the twin's IR reaches about 75 mm."""
 
 
 
-def distances_for(robot: RobotProfile) -> tuple[float, ...]:
-    """The distances a robot's twin is measured at: from the nearest 5 mm step its every
-    sensor can reach (the mount points sit 2.5 mm inside a Khepera I's rim, 5 mm inside a
-    Khepera II's, up to 4.5 mm inside an e-puck's), to 70 mm."""
-    body = robot.body
-    inside = max(body.radius - math.hypot(s.x, s.y) for s in body.sensors)
-    first = 5 * math.ceil((inside + 2.5) / 5 - 1e-9)
-    return tuple(float(d) for d in range(max(5, first), 75, 5))
+def distances_for(robot: RobotProfile | Body) -> tuple[float, ...]:
+    """The usual distances (5..70 mm) from the first at which every sensor can face the
+    wall with the body clear of it: a sensor's mount lies `radius - (its reach along its
+    axis)` behind the body's edge (about 4.3 mm on a Khepera I, 8.5 mm on a Khepera II)."""
+    body = robot if isinstance(robot, Body) else robot.body
+    behind = max(body.radius - (s.x * math.cos(s.direction) + s.y * math.sin(s.direction))
+                 for s in body.sensors)
+    return tuple(d for d in DEFAULT_DISTANCES if d > behind)
 
 
 SHIPPED_SAMPLES = 100

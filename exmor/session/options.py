@@ -34,7 +34,8 @@ from exmor.units import KHEPERA_I_UNITS
 
 __all__ = ["MAX_FORWARD_SPEED_MM_S", "SECTIONS", "ExploreOptions", "GoalOptions", "LinkOptions",
            "LoopOptions", "MapOptions", "MotorOptions", "Options", "OptionsError",
-           "RobotOptions", "SensorOptions", "Setting", "default_options_path", "dump_options",
+           "RobotOptions", "SensorOptions", "Setting", "baud_problem", "default_options_path",
+           "dump_options",
            "forward_speed_problem", "load_options", "parse_options", "resolve_profile",
            "save_options"]
 
