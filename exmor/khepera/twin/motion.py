@@ -119,6 +119,9 @@ class DifferentialDrive:
         left.speed, left._arrives = left.commanded_speed, False
         right.speed, right._arrives = right.commanded_speed, False
         speed_left, speed_right = left.speed, right.speed
+        # Encoder pulses per tick: the speeds themselves on a Khepera (a factor of 1.0).
+        step_left = speed_left * left.pulses_per_tick
+        step_right = speed_right * right.pulses_per_tick
         position_left, position_right = left.position, right.position
         unit, base, noisy = self._speed_unit, self.body.wheel_base, self._noise > 0
         tick, at, entered, factors = self._tick, self._offset, self._entered, self._factors
@@ -138,8 +141,8 @@ class DifferentialDrive:
             duration = offset - at
             if duration > 0:
                 ticks = duration / TICK_S
-                position_left += speed_left * ticks
-                position_right += speed_right * ticks
+                position_left += step_left * ticks
+                position_right += step_right * ticks
                 v_left = speed_left * factors[0] * unit
                 v_right = speed_right * factors[1] * unit
                 v = (v_left + v_right) / 2.0

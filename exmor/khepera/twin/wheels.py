@@ -1,5 +1,10 @@
 """One wheel of the twin: an ideal speed loop or a trapezoidal position profile, and its
-encoder, in the robot's units (pulses, 10 ms ticks, pulses per tick)."""
+encoder, in the robot's units (encoder pulses or motor steps, 10 ms ticks).
+
+A speed unit is the robot's own (`WheelUnits.pulses_per_second_per_unit`): a Khepera's is
+one pulse per tick, an e-puck's one step per second. The position profile (the Khepera's
+`C` and `J`) works in pulses per tick, which only a robot whose speed unit is one pulse
+per tick has."""
 
 from __future__ import annotations
 
@@ -27,8 +32,8 @@ def round_half_up(value: float) -> int:
 class WheelController:
     """One wheel: an ideal speed loop, or a trapezoidal position profile; its encoder.
 
-    Units are the robot's: pulses, ticks, pulses per tick. `position` is the encoder's
-    exact (float) count.
+    Units are the robot's: pulses, ticks, its speed unit (in position mode, pulses per
+    tick). `position` is the encoder's exact (float) count.
     """
 
     mode: int = SPEED_MODE
@@ -40,9 +45,18 @@ class WheelController:
     units: WheelUnits = KHEPERA_I_UNITS  # the robot model's (speed limit, J's unit)
     acceleration: float = field(init=False)  # pulses per tick per tick; J's default first
     _arrives: bool = False  # this tick ends exactly on the target
+    pulses_per_tick: float = field(init=False)  # per speed unit: exactly 1.0 on a Khepera
 
     def __post_init__(self) -> None:
-        self.acceleration = _per_tick2(DEFAULT_PROFILE[1], self.units)
+        self.pulses_per_tick = self.units.pulses_per_second_per_unit * TICK_S
+        # A robot without position mode (no J unit) never uses an acceleration.
+        self.acceleration = (_per_tick2(DEFAULT_PROFILE[1], self.units)
+                             if self.has_position_mode else 0.0)
+
+    @property
+    def has_position_mode(self) -> bool:
+        """Whether this robot has the Khepera's position mode (`C`, `J`)."""
+        return self.units.accel_unit_mm_s2 is not None and self.pulses_per_tick == 1.0
 
     def set_speed(self, speed: int) -> None:
         self.mode = SPEED_MODE
@@ -53,14 +67,20 @@ class WheelController:
 
     def set_target(self, target: int) -> None:
         """Position mode: the profile takes over when the next tick starts."""
+        self._need_position_mode()
         self.mode = POSITION_MODE
         self.target = float(target)
         self._arrives = False
 
     def set_profile(self, max_speed: int, acceleration: int) -> None:
         """J values; values below 1 are taken as 1 so that a wheel can always stop."""
+        self._need_position_mode()
         self.max_speed = float(max(1, max_speed))
         self.acceleration = _per_tick2(max(1, acceleration), self.units)
+
+    def _need_position_mode(self) -> None:
+        if not self.has_position_mode:
+            raise ValueError("this robot has no position mode (no C or J command)")
 
     def set_position(self, position: int) -> None:
         self.position = float(position)
@@ -80,7 +100,8 @@ class WheelController:
         self._arrives = remaining != 0.0 and self.speed == wanted == remaining
 
     def run(self, ticks: float) -> None:
-        self.position += self.speed * ticks
+        # In position mode pulses_per_tick is 1.0: the profile's speed is pulses per tick.
+        self.position += self.speed * self.pulses_per_tick * ticks
 
     def end_tick(self) -> None:
         if self._arrives:
@@ -102,10 +123,7 @@ class WheelController:
 
 def _per_tick2(acceleration: int, units: WheelUnits) -> float:
     """A J acceleration in pulses per tick per tick."""
-    accel_unit = units.accel_unit_mm_s2
-    if accel_unit is None:
-        raise ValueError("this robot has no position mode (no J profile)")
-    return acceleration * accel_unit / units.mm_per_pulse * TICK_S**2
+    return acceleration * units.accel_unit_mm_s2 / units.mm_per_pulse * TICK_S**2
 
 
 def _braking_speed(distance: float, a: float) -> float:
