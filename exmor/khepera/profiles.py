@@ -2,7 +2,8 @@
 
 A profile holds what differs between models and nothing else: the serial settings, the
 wheel units (encoder step, speed unit, speed limit), the body (size, wheel base, where the
-eight IR sensors sit) and the range of its sensor values. The twin builds its physics from
+eight IR sensors sit), the range of its sensor values and the IR response the twin's
+sensors follow. The twin builds its physics from
 a profile; everything above the link sees a robot only through these numbers (mm, mm/s,
 radians). Where each figure comes from is in docs/robots.md.
 
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 
 from exmor.body import KHEPERA_I, SENSOR_COUNT, Body, SensorPose
 from exmor.khepera import epuck_protocol
+from exmor.khepera.infrared_response import EPUCK_IR, KHEPERA_I_IR, InfraredResponse
 from exmor.khepera.protocol import KHEPERA, CommandTable
 from exmor.units import ACCEL_UNIT_MM_S2, KHEPERA_BAUD_RATES, KHEPERA_I_UNITS, WheelUnits
 
@@ -67,6 +69,9 @@ class RobotProfile:
     banner_marker: bytes = b"BIOS"  # in a line in place of a reply: the robot restarted
     sensor_order: tuple[int, ...] = tuple(range(SENSOR_COUNT))  # reply field of each sensor
     counter_modulus: int | None = None  # the counters wrap at this (None: they never do)
+    infrared: InfraredResponse = KHEPERA_I_IR  # how the twin's IR sensors answer
+    host_baud_matters: bool = True  # False: Bluetooth or USB, whatever rate the host sets
+    leds: tuple[str, ...] = ("LED 0", "LED 1")  # the LEDs a program can switch, by number
 
     def __post_init__(self) -> None:
         if self.default_baud not in self.baud_rates:
@@ -137,7 +142,8 @@ EPUCK = RobotProfile(
     baud_rates=(115200,), default_baud=115200, stop_bits=1,
     proximity_max=4095, ambient_max=4095, commands=epuck_protocol.EPUCK, verbs=EPUCK_VERBS,
     banner_marker=epuck_protocol.BANNER_MARKER, sensor_order=(5, 6, 7, 0, 1, 2, 3, 4),
-    counter_modulus=2**16)
+    counter_modulus=2**16, infrared=EPUCK_IR, host_baud_matters=False,
+    leds=(*(f"ring LED {i}" for i in range(8)), "body LED", "front LED"))
 
 PROFILES: dict[str, RobotProfile] = {p.name: p for p in (KHEPERA_1, KHEPERA_2, EPUCK)}
 """Every profile, by name."""

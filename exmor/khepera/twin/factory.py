@@ -49,7 +49,6 @@ def make_twin(world: World, body: Body | None = None, *, seed: int = 0, noise: b
     else:
         wheel = WHEEL_NOISE if wheel_noise is None else wheel_noise
         ambient = AMBIENT_NOISE if ambient_noise is None else ambient_noise
-    return SimRobot(world, profile.body if body is None else body, seed=seed,
-                    wheel_noise=wheel, ir_noise=noise, ambient_noise=ambient,
-                    units=profile.units)
+    return SimRobot(world, body, seed=seed, wheel_noise=wheel, ir_noise=noise,
+                    ambient_noise=ambient, profile=profile)
 

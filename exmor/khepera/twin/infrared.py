@@ -4,8 +4,10 @@ Each sensor sees a cone, sampled by a few rays weighted toward its axis. A ray t
 a surface at distance d contributes curve(d) x reflectance x cos(incidence); the weighted
 sum is scaled by a per-sensor gain. The gains are not tuned by hand: they are computed
 once from the cone's response to a white wall 40 mm away, head-on, so that this setup
-reproduces the paper's Table 1 exactly (weak sensor 4 included) for either light
-condition. docs/twin.md explains the curve and what is not modelled.
+reproduces the robot's 40 mm readings exactly (for the Khepera I the paper's Table 1, weak
+sensor 4 included) for either light condition. The numbers are the robot profile's
+(exmor/khepera/infrared_response.py); docs/twin.md explains the curves and what is not
+modelled.
 """
 
 from __future__ import annotations
@@ -18,16 +20,13 @@ import numpy as np
 
 from exmor.body import SENSOR_COUNT, Body
 from exmor.geometry import LocalView, Scene, box_polygon, from_frame, rotate
+# TABLE_1 (the paper's 40 mm readings) is named from here too, by the IR model's tests.
+from exmor.khepera.infrared_response import KHEPERA_I_IR, TABLE_1, InfraredResponse
 from exmor.khepera.twin.world import World
-
-TABLE_1: dict[str, tuple[int, ...]] = {
-    "darkness": (232, 579, 437, 250, 2, 748, 692, 705),
-    "daylight": (352, 689, 534, 352, 13, 848, 795, 799),
-}
-"""The paper's Table 1: sensors 0..7 at 40 mm from a white wall, head-on."""
 
 CALIBRATION_DISTANCE_MM = 40.0
 MAX_READING = 1023
+"""The Khepera's largest reading (10 bits); a profile brings its own."""
 
 
 @dataclass(frozen=True)
@@ -66,10 +65,7 @@ class ResponseCurve:
         return np.exp(np.interp(d, self._knots, self._logs)) * tail  # type: ignore[attr-defined]
 
 
-KHEPERA_I_CURVE = ResponseCurve(
-    (0, 5, 10, 20, 30, 40, 50, 60, 70, 80),
-    (3.0, 1.9, 1.25, 1.15, 1.07, 1.0, 0.5, 0.13, 0.015, 0.0),
-)
+KHEPERA_I_CURVE = ResponseCurve(KHEPERA_I_IR.curve_mm, KHEPERA_I_IR.curve)
 """Default curve: fits the facts sheet together with Table 1's high 40 mm values.
 
 With 748 at 40 mm (sensor 5, darkness), a curve that rises steeply toward the robot would
@@ -94,13 +90,14 @@ class InfraredSettings:
     rays_per_sensor: int = 7
     cone_half_angle_deg: float = 30.0
     cone_sigma_deg: float = 15.0  # Gaussian weight of a ray by its angle off the axis
-    relative_noise: float = 0.10  # proximity: uniform multiplicative, +-10 % (Michel)
-    noise_floor: int = 7  # with noise, values below this become random 0..floor-1
-    ambient_levels: tuple[tuple[str, float], ...] = (("darkness", 500.0), ("daylight", 200.0))
-    ambient_offsets: tuple[float, ...] = (6, -4, 3, -7, 9, -2, 4, -5)
-    ambient_floor: float = 50.0
-    table: tuple[tuple[str, tuple[int, ...]], ...] = field(
-        default=tuple(TABLE_1.items()))
+    relative_noise: float = KHEPERA_I_IR.relative_noise  # proximity: uniform, +-10 % (Michel)
+    noise_floor: int = KHEPERA_I_IR.noise_floor  # with noise, lower values: random 0..floor-1
+    ambient_levels: tuple[tuple[str, float], ...] = KHEPERA_I_IR.ambient_levels
+    ambient_offsets: tuple[float, ...] = KHEPERA_I_IR.ambient_offsets
+    ambient_floor: float = KHEPERA_I_IR.ambient_floor
+    table: tuple[tuple[str, tuple[int, ...]], ...] = field(default=KHEPERA_I_IR.at_40mm)
+    max_reading: int = MAX_READING  # the largest `N` value
+    ambient_max: int = MAX_READING  # the largest `O` value
 
     def __post_init__(self) -> None:
         if self.rays_per_sensor < 1:
@@ -120,6 +117,18 @@ class InfraredSettings:
         sigma = math.radians(self.cone_sigma_deg)
         w = np.exp(-0.5 * (self.ray_offsets() / sigma) ** 2)
         return w / w.sum()
+
+
+def settings_for(response: InfraredResponse, max_reading: int, ambient_max: int
+                 ) -> InfraredSettings:
+    """The settings of a robot whose sensors answer as `response` says (the cone stays
+    the twin's); the Khepera I's equal `InfraredSettings()`."""
+    return InfraredSettings(
+        curve=ResponseCurve(response.curve_mm, response.curve),
+        relative_noise=response.relative_noise, noise_floor=response.noise_floor,
+        ambient_levels=response.ambient_levels, ambient_offsets=response.ambient_offsets,
+        ambient_floor=response.ambient_floor, table=response.at_40mm,
+        max_reading=max_reading, ambient_max=ambient_max)
 
 
 def cone_response(settings: InfraredSettings, distances: np.ndarray, cosines: np.ndarray,
@@ -162,7 +171,7 @@ class InfraredModel:
         table = dict(settings.table)
         light = world.light
         if light not in table:
-            raise ValueError(f"no Table 1 row for light {light!r}; known: {', '.join(table)}")
+            raise ValueError(f"no 40 mm readings for light {light!r}; known: {', '.join(table)}")
         self.body = body
         self.world = world
         self.light = light
@@ -208,8 +217,9 @@ class InfraredModel:
         # Eight values are too few for numpy to pay: the rest is plain Python floats, the
         # same IEEE operations in the same order as array arithmetic would do.
         values = self.reflected(pose).tolist()
+        high = self.settings.max_reading
         if rng is None:
-            return tuple(_count(v, 0, MAX_READING) for v in values)
+            return tuple(_count(v, 0, high) for v in values)
         # One draw for both: the first eight scale the values, the last eight pick the
         # random value (0..floor-1) that replaces a reading below the noise floor.
         u = rng.random(2 * SENSOR_COUNT).tolist()
@@ -217,18 +227,18 @@ class InfraredModel:
         floor = self.settings.noise_floor
         counts = []
         for k, v in enumerate(values):
-            c = _count(v * (1.0 + noise * (2.0 * u[k] - 1.0)), 0, MAX_READING)
+            c = _count(v * (1.0 + noise * (2.0 * u[k] - 1.0)), 0, high)
             counts.append(c if c >= floor else math.floor(u[SENSOR_COUNT + k] * floor))
         return tuple(counts)
 
     def ambient(self, rng: np.random.Generator | None = None,
                 relative_noise: float = 0.0) -> tuple[int, ...]:
         """What `O` answers: a level per light condition plus small per-sensor offsets."""
-        low = self.settings.ambient_floor
+        low, high = self.settings.ambient_floor, self.settings.ambient_max
         if rng is None or relative_noise <= 0:
-            return tuple(_count(v, low, MAX_READING) for v in self._ambient.tolist())
+            return tuple(_count(v, low, high) for v in self._ambient.tolist())
         u = rng.random(SENSOR_COUNT).tolist()
-        return tuple(_count(v * (1.0 + relative_noise * (2.0 * r - 1.0)), low, MAX_READING)
+        return tuple(_count(v * (1.0 + relative_noise * (2.0 * r - 1.0)), low, high)
                      for v, r in zip(self._ambient.tolist(), u))
 
 

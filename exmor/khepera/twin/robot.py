@@ -1,20 +1,23 @@
-"""`SimRobot`: the twin's physics behind the Khepera's own command set.
+"""`SimRobot`: the twin's physics, in the robot's own units.
 
-The device side (bytes in, bytes out) calls these methods one per command letter, so
-this class speaks the robot's units: pulses, pulses per 10 ms, 10-bit readings. All
-randomness comes from one seeded generator; nothing is drawn when noise is switched off.
+The device side (bytes in, bytes out) calls these methods for the commands it receives,
+so this class speaks the units of the robot its profile describes: encoder pulses or
+motor steps, the robot's speed unit, its sensors' range. All randomness comes from one
+seeded generator; nothing is drawn when noise is switched off.
 """
 
 from __future__ import annotations
 
+from functools import lru_cache
 
 import numpy as np
 
-from exmor.body import KHEPERA_I, Body
-from exmor.khepera.twin.infrared import InfraredModel, InfraredSettings
+from exmor.body import Body
+from exmor.khepera.profiles import KHEPERA_1, RobotProfile
+from exmor.khepera.twin.infrared import InfraredModel, InfraredSettings, settings_for
 from exmor.khepera.twin.motion import DifferentialDrive
 from exmor.khepera.twin.world import World
-from exmor.units import KHEPERA_I_UNITS, WheelUnits
+from exmor.units import WheelUnits
 
 DEFAULT_SPEED_PID = (3800, 800, 100)
 DEFAULT_POSITION_PID = (3000, 20, 4000)
@@ -24,21 +27,33 @@ ANALOG_DEFAULT = 512
 battery or extension sensors, so a steady mid-scale value stands in for them."""
 
 
+@lru_cache(maxsize=None)
+def profile_ir_settings(profile: RobotProfile) -> InfraredSettings:
+    """The IR settings of a robot model (built once: the gains are cached per settings)."""
+    return settings_for(profile.infrared, profile.proximity_max, profile.ambient_max)
+
+
 class SimRobot:
-    """A Khepera in a World: motors, encoders, IR sensors, LEDs, in physics time (a Khepera
-    I unless a robot profile's body and wheel units are given).
+    """A robot in a World: motors, encoders, IR sensors, LEDs, in physics time. Its profile
+    (a Khepera I by default) gives the body, the wheel units, the IR response and the LEDs;
+    `body`, `units` and `ir_settings` replace the profile's.
 
     The generator seeded by `seed` is split into two streams, one for the wheels and one
     for the sensors, so the true path for a seed does not depend on how often a program
     reads its sensors.
     """
 
-    def __init__(self, world: World, body: Body = KHEPERA_I, *, seed: int | None = 0,
+    def __init__(self, world: World, body: Body | None = None, *, seed: int | None = 0,
                  wheel_noise: float = 0.05, ir_noise: bool = True, ambient_noise: float = 0.05,
-                 ir_settings: InfraredSettings = InfraredSettings(),
-                 units: WheelUnits = KHEPERA_I_UNITS) -> None:
+                 ir_settings: InfraredSettings | None = None, units: WheelUnits | None = None,
+                 profile: RobotProfile = KHEPERA_1) -> None:
         if ambient_noise < 0:
             raise ValueError(f"ambient_noise must be >= 0, got {ambient_noise}")
+        body = profile.body if body is None else body
+        units = profile.units if units is None else units
+        if ir_settings is None:
+            ir_settings = profile_ir_settings(profile)
+        self.profile = profile
         self.world = world
         self.body = body
         self.rng = np.random.default_rng(seed)
@@ -57,7 +72,7 @@ class SimRobot:
         self.speed_pid = DEFAULT_SPEED_PID
         self.position_pid = DEFAULT_POSITION_PID
         self.analog_values: dict[int, int] = {}
-        self._leds = [False, False]
+        self._leds = [False] * len(profile.leds)
 
     # --- time ---------------------------------------------------------------------------
 
@@ -73,11 +88,13 @@ class SimRobot:
     # --- motors -------------------------------------------------------------------------
 
     def set_speed(self, left: int, right: int) -> None:
-        """D: speed mode, pulses per 10 ms, clamped to +-127, reached at once."""
+        """Speed mode in the robot's speed units (a Khepera's pulses per 10 ms, an e-puck's
+        steps per second), clamped to its limit, reached at once."""
         self._drive.set_speed(left, right)
 
     def set_position_target(self, left: int, right: int) -> None:
-        """C: position mode to absolute counter values, following the J profile."""
+        """C: position mode to absolute counter values, following the J profile
+        (ValueError on a robot without position mode)."""
         self._drive.set_position_target(left, right)
 
     def set_profile(self, max_left: int, acc_left: int, max_right: int, acc_right: int) -> None:
@@ -93,15 +110,15 @@ class SimRobot:
         self.position_pid = (kp, ki, kd)
 
     def set_counters(self, left: int, right: int) -> None:
-        """G: preset the counters (a position-mode target stays in counter coordinates)."""
+        """Preset the counters (a position-mode target stays in counter coordinates)."""
         self._drive.set_counters(left, right)
 
     def counters(self) -> tuple[int, int]:
-        """H: the wheels' own rotation in whole pulses (nearest, halves upward)."""
+        """The wheels' own rotation in whole pulses or steps (nearest, halves upward)."""
         return self._drive.counters()
 
     def speeds(self) -> tuple[int, int]:
-        """E: the wheels' current (commanded, noise-free) speeds, pulses per 10 ms."""
+        """The wheels' current (commanded, clamped, noise-free) speeds, in speed units."""
         return self._drive.speeds()
 
     def motion_status(self) -> tuple[int, int, int, int, int, int]:
@@ -115,12 +132,14 @@ class SimRobot:
     # --- sensors ------------------------------------------------------------------------
 
     def proximity(self) -> tuple[int, ...]:
-        """N: eight reflected-light values 0..1023 at the current pose."""
+        """N: eight reflected-light values (0..the profile's proximity_max) at the current
+        pose, in ExmoR's sensor order."""
         return self._infrared.proximity(self._drive.pose,
                                         self._sensor_rng if self.ir_noise else None)
 
     def ambient(self) -> tuple[int, ...]:
-        """O: eight ambient light values 0..1023 (about 500 in darkness)."""
+        """O: eight ambient light values (a Khepera's about 500 in darkness), in ExmoR's
+        sensor order."""
         rng = self._sensor_rng if self.ambient_noise > 0 else None
         return self._infrared.ambient(rng, self.ambient_noise)
 
@@ -133,16 +152,18 @@ class SimRobot:
     # --- LEDs ---------------------------------------------------------------------------
 
     def set_led(self, led: int, action: int) -> None:
-        """L: LED 0 or 1; action 0 off, 1 on, 2 toggle."""
-        if led not in (0, 1):
-            raise ValueError(f"LED must be 0 or 1, got {led}")
+        """An LED (`profile.leds` names them: a Khepera's 0 and 1); action 0 off, 1 on,
+        2 toggle."""
+        if not 0 <= led < len(self._leds):
+            raise ValueError(f"LED must be 0..{len(self._leds) - 1}, got {led}")
         if action not in (0, 1, 2):
             raise ValueError(f"LED action must be 0 (off), 1 (on) or 2 (toggle), got {action}")
         self._leds[led] = (not self._leds[led]) if action == 2 else bool(action)
 
     @property
-    def leds(self) -> tuple[bool, bool]:
-        return self._leds[0], self._leds[1]
+    def leds(self) -> tuple[bool, ...]:
+        """Each LED's state, in the order `profile.leds` names them."""
+        return tuple(self._leds)
 
     # --- ground truth -------------------------------------------------------------------
 
