@@ -43,11 +43,12 @@ def mm_s_to_speed_units(mm_s: float) -> float:
     return mm_s / SPEED_UNIT_MM_S
 
 
-def wire_seconds(n_chars: int, baud: int) -> float:
-    """Time that `n_chars` characters take on the cable at `baud` (8N2 framing)."""
+def wire_seconds(n_chars: int, baud: int, bits_per_char: int = BITS_PER_CHAR) -> float:
+    """Time that `n_chars` characters take on the cable at `baud` (8N2 framing unless
+    `bits_per_char` says otherwise: 10 for 8N1)."""
     if baud <= 0:
         return 0.0
-    return n_chars * BITS_PER_CHAR / baud
+    return n_chars * bits_per_char / baud
 
 
 @dataclass(frozen=True)

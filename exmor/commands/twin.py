@@ -13,16 +13,17 @@ from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("twin", help="serve the Khepera twin on a pseudo-terminal")
+    p = subparsers.add_parser("twin", help="serve the robot's twin on a pseudo-terminal")
     p.add_argument("--pty", action="store_true", required=True,
                    help="serve on a new pseudo-terminal; its path is printed first")
     p.add_argument("--world", type=Path, help="world TOML file (default: an empty box)")
     p.add_argument("--robot", choices=tuple(PROFILES), default=DEFAULT_ROBOT,
-                   help="the robot the twin is: khepera1 (default) or khepera2; its units, "
-                        "body and sensors (docs/robots.md)")
+                   help="the robot the twin is: khepera1 (default), khepera2 or epuck; its "
+                        "commands, units, body and sensors (docs/robots.md)")
     p.add_argument("--seed", type=int, default=0, help="seed of all randomness (default 0)")
-    p.add_argument("--baud", type=int, default=9600,
-                   help="emulated cable rate for reply timing; 0 answers at once (default 9600)")
+    p.add_argument("--baud", type=int, default=None,
+                   help="emulated cable rate for reply timing; 0 answers at once (default: "
+                        "the robot's, 9600 on a Khepera, 115200 on an e-puck)")
     p.add_argument("--no-noise", action="store_true", help="switch wheel and sensor noise off")
     p.add_argument("--banner", action="store_true", help="print the reset banner at start")
     p.set_defaults(func=twin_command)
@@ -40,16 +41,16 @@ def twin_command(args: argparse.Namespace) -> int:
     except (WorldError, OSError) as exc:
         print(f"exmor twin: {exc}", file=sys.stderr)
         return 2
-    robot = make_twin(world, seed=args.seed, noise=not args.no_noise,
-                      profile=PROFILES[args.robot])
-    device = TwinDevice(robot, baud=args.baud, seed=args.seed)
+    profile = PROFILES[args.robot]
+    robot = make_twin(world, seed=args.seed, noise=not args.no_noise, profile=profile)
+    device = TwinDevice(robot, baud=args.baud, seed=args.seed)  # None: the robot's rate
     server = PtyTwinServer(device, WallClock())
     for sig in (signal.SIGINT, signal.SIGTERM):
         signal.signal(sig, lambda *_: server.stop())
     print(server.path, flush=True)
     logging.getLogger(__name__).info(
         "serving the %s twin of world %r on %s at %d baud; stop with Ctrl-C",
-        PROFILES[args.robot].title, world.name, server.path, args.baud)
+        profile.title, world.name, server.path, device.baud)
     if args.banner:
         server.send_banner()
     try:

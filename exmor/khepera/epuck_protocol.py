@@ -37,12 +37,13 @@ EPUCK = CommandTable("e-puck", {
         spec("B", "switch the body LED (0 off, 1 on, 2 toggle)", "state", (LED_STATE,),
              toggle=(0, 2)),
         spec("C", "read the selector position (0..15)", reply=((0, 15),)),
-        spec("D", "set the wheel speeds (steps per second)", "left,right", (STEPS_PER_S,) * 2),
+        spec("D", "set the wheel speeds (steps per second)", "left,right", (STEPS_PER_S,) * 2,
+             accepts=(INT16,) * 2),  # the firmware takes any and clamps
         spec("E", "read the speeds last set (steps per second)", reply=(INT16,) * 2),
         spec("F", "switch the front LED (0 off, 1 on, 2 toggle)", "state", (LED_STATE,),
              toggle=(0, 2)),
         spec("L", "switch a ring LED (0..7; 8 all) off, on or toggle", "led,state",
-             ((0, 8), LED_STATE), toggle=(1, 2)),
+             ((0, 8), LED_STATE), toggle=(1, 2), accepts=(INT16, LED_STATE)),  # any other: all
         spec("N", "read the eight proximity values (0..4095)", reply=(TWELVE_BIT,) * 8),
         spec("O", "read the eight ambient light values (0..4095)", reply=(TWELVE_BIT,) * 8),
         spec("P", "preset the step counters", "left,right", (INT16,) * 2),

@@ -44,15 +44,19 @@ class CommandSpec:
     text_pattern: re.Pattern[str] = VERSION  # what each text field must match
     extra_lines: int = 0  # lines that follow the reply and belong to it (the e-puck's V)
     toggle: tuple[int, int] | None = None  # (argument, lowest value) that toggles: never resent
+    accepts: tuple[tuple[int, int], ...] | None = None  # what the robot itself takes, where
+    # wider than what ExmoR sends (`ranges`): the twin answers by this (an e-puck clamps D)
 
-    def check_args(self, values: tuple[int, ...]) -> None:
-        """Raise ValueError unless `values` fit this command's arguments."""
+    def check_args(self, values: tuple[int, ...],
+                   ranges: tuple[tuple[int, int], ...] | None = None) -> None:
+        """Raise ValueError unless `values` fit this command's arguments (within `ranges`,
+        by default those ExmoR sends)."""
         if len(values) != len(self.args):
             raise ValueError(
                 f"{self.letter} takes {len(self.args)} argument(s) "
                 f"({', '.join(self.args) or 'none'}), got {len(values)}"
             )
-        for name, (lo, hi), v in zip(self.args, self.ranges, values):
+        for name, (lo, hi), v in zip(self.args, ranges or self.ranges, values):
             if isinstance(v, bool) or not isinstance(v, int):
                 raise ValueError(f"{self.letter}: {name} must be an integer, got {v!r}")
             if not lo <= v <= hi:
@@ -255,7 +259,7 @@ class CommandTable:
         except ValueError:
             raise CommandError(f"{letter}: arguments must be decimal integers") from None
         try:
-            command.check_args(args)
+            command.check_args(args, command.accepts)
         except ValueError as exc:
             raise CommandError(str(exc)) from None
         return letter, args

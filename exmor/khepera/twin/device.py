@@ -1,11 +1,13 @@
 """The twin's device side: bytes in, bytes out, as the robot's serial interface behaves.
 
 The device frames incoming bytes into command lines (CR, LF or CRLF; empty lines ignored;
-NUL bytes skipped), executes each on the `SimRobot`, and answers exactly one reply line
-per command. It also keeps the link's timing: every exchange costs the time its bytes take
-on the wire at the robot's baud rate (11 bits a character) plus a processing delay, so a
-control cycle costs the same time on the twin as on the cable. Replies carry the time at
-which their last byte has arrived; the port or the pty server delivers them then.
+NUL bytes skipped), has the robot's firmware (firmware.py: the profile's command set)
+execute each on the `SimRobot`, and sends its reply. It also keeps the link's timing:
+every exchange costs the time its bytes take on the wire at the robot's baud rate (a
+start bit, 8 data bits and the profile's stop bits a character: 11 on a Khepera, 10 on an
+e-puck) plus a processing delay, so a control cycle costs the same time on the twin as
+on the cable. Replies carry the time at which their last byte has arrived; the port or
+the pty server delivers them then.
 """
 
 from __future__ import annotations
@@ -18,10 +20,8 @@ import numpy as np
 
 from exmor.khepera import protocol
 from exmor.khepera.twin.faults import FaultKind, FaultPlan
+from exmor.khepera.twin.firmware import firmware_for
 from exmor.units import wire_seconds
-
-DEFAULT_ERROR_REPLY = b"z,Protocol error"
-DEFAULT_BANNER = b"\r\nExmoR Khepera twin\r\nBIOS version 5.02, protocol 5.01\r\n"
 _GARBLE_BYTES = b"!#$%&*+/:;<=>?@[]^_{|}~"
 MAX_LINE = 128  # a longer line without terminator is refused and dropped
 _ONE_LINE = re.compile(rb"[^\r\n\0]+\n\Z").match
@@ -44,23 +44,33 @@ class TwinDevice:
         self,
         robot,
         *,
-        baud: int = 9600,
+        baud: int | None = None,
         processing_delay: float = 0.001,
-        error_reply: bytes = DEFAULT_ERROR_REPLY,
-        banner: bytes = DEFAULT_BANNER,
-        versions: tuple[str, str] = ("5.02", "5.01"),
+        error_reply: bytes | None = None,
+        banner: bytes | None = None,
+        versions: tuple[str, str] | None = None,
         faults: FaultPlan | None = None,
         seed: int | None = 0,
         transcript_size: int = 1000,
     ) -> None:
+        """`baud` None is the robot's default rate; `error_reply`, `banner` and (a
+        Khepera's) `versions` None are its firmware's."""
+        profile = robot.profile
+        baud = profile.default_baud if baud is None else baud
         if baud < 0 or processing_delay < 0:
             raise ValueError("baud and processing delay must not be negative")
+        firmware = firmware_for(robot, versions)
         self.robot = robot
+        self.firmware = firmware
         self.baud = baud  # 0: no wire time at all (an instant link)
+        self.bits_per_char = 1 + 8 + profile.stop_bits
+        self.host_baud_matters = profile.host_baud_matters
         self.processing_delay = processing_delay
+        error_reply = firmware.error_reply if error_reply is None else error_reply
         self.error_reply = error_reply.rstrip(b"\r\n") + protocol.REPLY_TERMINATOR
-        self.banner = banner
-        self.versions = versions
+        self.banner = firmware.banner if banner is None else banner
+        self._parse = firmware.parse
+        self._handlers = firmware.handlers
         self.faults = faults if faults is not None else FaultPlan()
         self.transcript: deque[Exchange] = deque(maxlen=transcript_size)
         self.disconnected = False
@@ -82,13 +92,15 @@ class TwinDevice:
         """Feed bytes written by the host at time `t`; return (ready time, bytes) to send.
 
         `host_baud` is the rate the host's port is set to; when it is not the robot's, the
-        robot understands nothing and what comes back is noise, as on a real cable.
+        robot understands nothing and what comes back is noise, as on a real cable (not
+        over Bluetooth or USB, where the host's rate never reaches the robot).
         """
         if self.disconnected:
             return []
         start = max(t, self._rx_free)
         self._rx_free = start + self._wire(len(data))
-        if host_baud is not None and self.baud and host_baud != self.baud:
+        if (host_baud is not None and self.baud and host_baud != self.baud
+                and self.host_baud_matters):
             noise = self._noise(max(1, len(data) * host_baud // self.baud))
             ready = max(self._rx_free, self._busy_until) + self._wire(len(noise))
             self._busy_until = ready
@@ -127,7 +139,7 @@ class TwinDevice:
             return self._send(t_exec, reply)
         kinds = {f.kind for f in faults}
         if FaultKind.RESET in kinds:
-            self._reset_robot()
+            self.firmware.reset()
             self.transcript.append(Exchange(t_exec, line, None))
             return self._send(t_exec, self.banner)
         reply = self.error_reply if too_long else self._answer(line)
@@ -164,55 +176,12 @@ class TwinDevice:
 
     def _answer(self, line: bytes) -> bytes:
         try:
-            letter, args = protocol.parse_command(line)
+            letter, args = self._parse(line)
         except protocol.CommandError:
             return self.error_reply
-        return protocol.encode_reply(letter, self._dispatch(letter, args))
-
-    def _dispatch(self, letter: str, args: tuple[int, ...]) -> tuple:
-        r = self.robot
-        if letter == "A":
-            r.set_speed_pid(*args)
-        elif letter == "B":
-            return self.versions
-        elif letter == "C":
-            r.set_position_target(*args)
-        elif letter == "D":
-            r.set_speed(*args)
-        elif letter == "E":
-            return r.speeds()
-        elif letter == "F":
-            r.set_position_pid(*args)
-        elif letter == "G":
-            r.set_counters(*args)
-        elif letter == "H":
-            return r.counters()
-        elif letter == "I":
-            return (r.analog(args[0]),)
-        elif letter == "J":
-            r.set_profile(*args)
-        elif letter == "K":
-            return r.motion_status()
-        elif letter == "L":
-            r.set_led(*args)
-        elif letter == "N":
-            return r.proximity()
-        elif letter == "O":
-            return r.ambient()
-        return ()
+        return self._handlers[letter](args)
 
     # -- helpers --------------------------------------------------------------------
-
-    def _reset_robot(self) -> None:
-        """What a reset does to the robot: motors stop, counters and settings to defaults."""
-        r = self.robot
-        r.set_speed(0, 0)
-        r.set_counters(0, 0)
-        r.set_profile(20, 64, 20, 64)
-        r.set_speed_pid(3800, 800, 100)
-        r.set_position_pid(3000, 20, 4000)
-        for led in (0, 1):
-            r.set_led(led, 0)
 
     def _garble(self, reply: bytes) -> bytes:
         """Overwrite some bytes with punctuation the protocol never sends.
@@ -230,4 +199,4 @@ class TwinDevice:
         return self._fault_rng.integers(0, 256, size=size, dtype=np.uint8).tobytes()
 
     def _wire(self, n_chars: int) -> float:
-        return wire_seconds(n_chars, self.baud)
+        return wire_seconds(n_chars, self.baud, self.bits_per_char)

@@ -20,7 +20,7 @@ from urllib.parse import parse_qs, urlsplit
 from serial.serialutil import PortNotOpenError, SerialBase, SerialException
 
 from exmor.clock import Clock, SimClock, WallClock
-from exmor.khepera.twin.device import DEFAULT_ERROR_REPLY, TwinDevice
+from exmor.khepera.twin.device import TwinDevice
 from exmor.khepera.twin.faults import FaultPlan
 from exmor.khepera.twin.outbox import Outbox
 
@@ -29,13 +29,15 @@ if TYPE_CHECKING:
 
 URL_OPTIONS = {
     "world": "path of a world TOML file (default: the empty box)",
-    "robot": "the robot profile: khepera1 (default) or khepera2",
+    "robot": "the robot profile: khepera1 (default), khepera2 or epuck",
     "seed": "integer seed of all randomness (default 0)",
     "noise": "0 turns wheel, IR and ambient noise off (default 1)",
     "wheel_noise": "wheel slip, standard deviation as a fraction (default 0.05)",
-    "robot_baud": "the rate the robot is jumpered to (default: the port's rate)",
+    "robot_baud": "the rate the robot is jumpered to (default: the port's rate; an "
+                  "e-puck's is 115200 whatever the port's)",
     "delay": "processing delay per command, ms (default 1)",
-    "error": "the error reply line (default 'z,Protocol error')",
+    "error": "the error reply line (default: the robot's, 'z,Protocol error' on a "
+             "Khepera)",
     "banner": "1 sends the reset banner on open (default 0)",
     "clock": "'sim' (default) or 'wall' time",
     "rate": "wall clock speed-up, e.g. 2 (default 1)",
@@ -109,8 +111,11 @@ class TwinPort(SerialBase):
             self.robot = make_twin(world, seed=seed, noise=noise, wheel_noise=wheel_noise,
                                    profile=profile)
         self.robot.advance_to(max(self.robot.time, self.clock.now()))
-        robot_baud = int(opts.get("robot_baud", str(self._baudrate)))
-        error = opts.get("error", DEFAULT_ERROR_REPLY.decode()).encode("ascii")
+        profile = self.robot.profile
+        # Over Bluetooth or USB (an e-puck) the robot's rate is its own, not the port's.
+        own_rate = self._baudrate if profile.host_baud_matters else profile.default_baud
+        robot_baud = int(opts.get("robot_baud", str(own_rate)))
+        error = opts["error"].encode("ascii") if "error" in opts else None
         self.device = TwinDevice(
             self.robot,
             baud=robot_baud,
