@@ -4,6 +4,8 @@ it (on simulated time and on a real pseudo-terminal), its units, counters and se
 from __future__ import annotations
 
 import math
+import os
+import select
 import time
 
 import pytest
@@ -212,11 +214,25 @@ def _ask(port: serial.Serial, command: bytes, lines: int = 1) -> bytes:
     return b"".join(port.read_until(b"\r\n") for _ in range(lines))
 
 
+def _read_banner(path: str) -> bytes:
+    """The banner, read the plain way: pyserial empties its input when it opens a port,
+    and the banner may be there already."""
+    fd = os.open(path, os.O_RDWR | os.O_NOCTTY)
+    try:
+        got, deadline = b"", time.monotonic() + 5
+        while not got.endswith(b"help\r\n") and time.monotonic() < deadline:
+            if select.select([fd], [], [], 0.1)[0]:
+                got += os.read(fd, 256)
+        return got
+    finally:
+        os.close(fd)
+
+
 def test_exmor_twin_serves_an_epuck_to_any_serial_client():
     with twin_on_pty("--robot", "epuck", "--world", str(LEFT_WALL), "--baud", "115200",
                      "--banner") as (_, path):
+        assert _read_banner(path) == epuck_protocol.BANNER
         with serial.Serial(path, 115200, timeout=5) as port:
-            assert port.read_until(b"help\r\n") == epuck_protocol.BANNER
             assert _ask(port, b"V\r", lines=2) == (b"v,Version 1.2.2 August 2008 GCtronic\r\n"
                                                   b"HW version: FFF7\r\n")
             assert _ask(port, b"N\r") == LEFT_WALL_N
