@@ -258,3 +258,12 @@ def test_the_driver_drives_the_epuck_twin_on_a_pty():
             assert left == right and left >= 200 * 0.3 * 0.9
             with pytest.raises(UnsupportedCommand):
                 robot.set_profile(20, 64, 20, 64)
+
+
+def test_a_garbled_version_is_seen_and_asked_again(epuck):
+    # Any printable character may stand in V's text: the twin garbles with bytes that are
+    # not ASCII, in the first line (the one a client checks).
+    with epuck() as robot:
+        robot.port.faults.garble_next()
+        assert robot.version() == ("Version 1.2.2 August 2008 GCtronic", "HW version: FFF7")
+        assert robot.retried == 1

@@ -22,7 +22,6 @@ from exmor.khepera import protocol
 from exmor.khepera.twin.faults import FaultKind, FaultPlan
 from exmor.khepera.twin.firmware import firmware_for
 from exmor.units import wire_seconds
-_GARBLE_BYTES = b"!#$%&*+/:;<=>?@[]^_{|}~"
 MAX_LINE = 128  # a longer line without terminator is refused and dropped
 _ONE_LINE = re.compile(rb"[^\r\n\0]+\n\Z").match
 """A write that is exactly one non-empty line ended by LF, nothing else."""
@@ -184,16 +183,23 @@ class TwinDevice:
     # -- helpers --------------------------------------------------------------------
 
     def _garble(self, reply: bytes) -> bytes:
-        """Overwrite some bytes with punctuation the protocol never sends.
+        """Overwrite some bytes of the reply's first line with bytes the robot never sends
+        in a reply (the firmware's `garble_bytes`).
 
         A garble that turns a digit into another digit cannot be detected without a
-        checksum, which the protocol lacks; the twin injects only detectable ones.
+        checksum, which the protocol lacks; the twin injects only detectable ones. Only
+        the first line is touched: it is the one a client checks (the line after an
+        e-puck's `v,...` is text that any bytes could be).
         """
-        body = bytearray(reply[:-2])
+        end = reply.find(protocol.REPLY_TERMINATOR)
+        if end < 1:  # no line to garble: the whole of it
+            end = len(reply)
+        body, rest = bytearray(reply[:end]), reply[end:]
+        alphabet = self.firmware.garble_bytes
         for _ in range(max(1, len(body) // 8)):
             i = int(self._fault_rng.integers(len(body)))
-            body[i] = _GARBLE_BYTES[int(self._fault_rng.integers(len(_GARBLE_BYTES)))]
-        return bytes(body) + protocol.REPLY_TERMINATOR
+            body[i] = alphabet[int(self._fault_rng.integers(len(alphabet)))]
+        return bytes(body) + rest
 
     def _noise(self, size: int) -> bytes:
         return self._fault_rng.integers(0, 256, size=size, dtype=np.uint8).tobytes()

@@ -32,6 +32,12 @@ EPUCK_SELECTOR = 3
 
 _REPLY_END = b"\r\n"
 
+KHEPERA_GARBLE = b"!#$%&*+/:;<=>?@[]^_{|}~"
+"""Punctuation: a Khepera's replies hold letters, digits, commas, dots and minus signs."""
+
+EPUCK_GARBLE = bytes(range(0x80, 0x100))
+"""Not ASCII: an e-puck's version line may hold any printable character."""
+
 
 @dataclass(frozen=True)
 class Firmware:
@@ -44,6 +50,7 @@ class Firmware:
     error_reply: bytes  # without its CR LF
     banner: bytes  # sent on power-up and reset
     reset: Callable[[], None]  # what a reset does to the robot
+    garble_bytes: bytes  # bytes no reply of this robot holds: a garble of them is seen
 
 
 def firmware_for(robot, versions: tuple[str, str] | None = None) -> Firmware:
@@ -115,7 +122,7 @@ def khepera_firmware(robot, versions: tuple[str, str]) -> Firmware:
         "O": _read(r.ambient, "O"),
     }
     return Firmware(KHEPERA, KHEPERA.parse_command, handlers, KHEPERA_ERROR_REPLY,
-                    KHEPERA_BANNER, reset)
+                    KHEPERA_BANNER, reset, KHEPERA_GARBLE)
 
 
 # -- the e-puck (GCtronic's advanced sercom, ASCII) ------------------------------------
@@ -194,4 +201,4 @@ def epuck_firmware(robot) -> Firmware:
         "V": _constant(EPUCK_VERSION_REPLY),
     }
     return Firmware(table, parse, handlers, epuck_protocol.ERROR_REPLY, epuck_protocol.BANNER,
-                    reset)
+                    reset, EPUCK_GARBLE)
