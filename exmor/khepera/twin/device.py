@@ -22,6 +22,7 @@ from exmor.khepera import protocol
 from exmor.khepera.twin.faults import FaultKind, FaultPlan
 from exmor.khepera.twin.firmware import firmware_for
 from exmor.units import wire_seconds
+
 MAX_LINE = 128  # a longer line without terminator is refused and dropped
 _ONE_LINE = re.compile(rb"[^\r\n\0]+\n\Z").match
 """A write that is exactly one non-empty line ended by LF, nothing else."""
