@@ -28,7 +28,11 @@ TEST_WORLDS = Path(__file__).parent / "khepera" / "worlds"
 def pytest_addoption(parser: pytest.Parser) -> None:
     parser.addoption("--robot", metavar="DEVICE", default=None,
                      help="also run the contract suite against a real Khepera on DEVICE")
-    parser.addoption("--robot-baud", type=int, default=9600, help="baud rate of --robot")
+    parser.addoption("--robot-baud", type=int, default=0,
+                     help="baud rate of --robot (default: its model's usual rate)")
+    parser.addoption("--robot-model", default="khepera1",
+                     choices=("khepera1", "khepera2", "epuck"),
+                     help="the model of the robot on --robot (a profile's name)")
 
 
 def pytest_configure(config: pytest.Config) -> None:

@@ -384,7 +384,7 @@ def test_the_shipped_profiles_match_an_ideal_measurement(ideal_profiles, light):
                     f"sensor {sensor} at {distance} mm")
 
 
-@pytest.mark.parametrize("robot", ["khepera1", "khepera2"])
+@pytest.mark.parametrize("robot", ["khepera1", "khepera2", "epuck"])
 @pytest.mark.parametrize("light", ["darkness", "daylight"])
 def test_the_shipped_profiles_are_what_their_documented_call_measures(light, robot):
     shipped = builtin_profile(light, robot)
