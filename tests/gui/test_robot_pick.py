@@ -89,14 +89,19 @@ def test_the_status_bar_names_a_khepera_ii_on_a_serial_device(qtbot, window, hos
         host.close()
 
 
-def test_exmor_gui_robot_opens_the_window_on_that_robots_twin(qtbot, tmp_path, monkeypatch):
+@pytest.mark.parametrize(("robot", "world", "status", "radius"), [
+    ("khepera2", "one_obstacle", "Khepera II twin: one obstacle", 35.0),
+    ("epuck", "empty", "e-puck twin: empty", 35.5)])
+def test_exmor_gui_robot_opens_the_window_on_that_robots_twin(qtbot, tmp_path, monkeypatch,
+                                                             robot, world, status, radius):
     made = []
     real = app.make_window
     monkeypatch.setattr(app, "make_window", lambda args: made.append(real(args)) or made[-1])
     QTimer.singleShot(0, lambda: made[0].close())
-    assert app.main(["--robot", "khepera2", "--world", str(WORLDS / "one_obstacle.toml"),
+    assert app.main(["--robot", robot, "--world", str(WORLDS / f"{world}.toml"),
                      "--options", str(tmp_path / "o.toml")]) == 0
-    assert made[0].status.link.text().startswith("Khepera II twin: one obstacle")
+    assert made[0].status.link.text().startswith(status)
+    assert made[0].map_view.body.radius == radius  # the robot drawn is the robot driven
     assert not (tmp_path / "o.toml").exists()  # --robot is for this window, not saved
     seen = []
     monkeypatch.setattr(app, "main", lambda argv=None: seen.append(argv) or 0)

@@ -35,6 +35,8 @@ CLEAR_MM = 45.0
 """A recovery's move passes the avoid level only while nothing is seen nearer than this in
 its direction: farther than the 1 s of backing off (40 mm) goes."""
 
+REAR_STOP_MM = 15.0
+"""A back-off ends when a rear sensor sees something this near."""
 FRONT_SENSORS = (1, 2, 3, 4)
 REAR_SENSORS = (6, 7)
 
@@ -136,7 +138,8 @@ class Recovery:
         return self._recovery_move(percept)
 
     def _recovery_move(self, percept: Percept) -> Proposal:
-        while self._moves and percept.time >= self._moves[0][0]:
+        while self._moves and (percept.time >= self._moves[0][0]
+                               or backed_against(self._moves[0][1], percept.distances)):
             self._moves.pop(0)
         if not self._moves:
             self.watch.reset()
@@ -157,6 +160,14 @@ def move_is_clear(command: MotionCommand, distances: tuple[float, ...]) -> bool:
         return True
     sensors = REAR_SENSORS if command.v < 0 else FRONT_SENSORS
     return all(distances[k] > CLEAR_MM for k in sensors)
+
+
+def backed_against(command: MotionCommand, distances: tuple[float, ...]) -> bool:
+    """Whether backing off must end now: a rear sensor sees something within
+    `REAR_STOP_MM`. The avoid level guards only the front, so a back-off it is left to
+    (`move_is_clear`) would push the robot into what is behind it (an e-puck, whose rear
+    sensors look 29° off straight back, backed into a wall 222 times in one exploration)."""
+    return command.v < 0 and any(distances[k] <= REAR_STOP_MM for k in REAR_SENSORS)
 
 
 def _until(points: list[tuple[float, float]],

@@ -1,0 +1,68 @@
+"""Runs on the e-puck's twin, from the command line as a student starts them: the same
+levels, rules and maps as on a Khepera, through GCtronic's protocol, its steps and its
+sensors. Each assertion is what a user would check: the goal is reached, the odometry
+follows the true path, the records name the robot, the exploration completes."""
+
+from __future__ import annotations
+
+from exmor.behaviours.command import MotionCommand
+from exmor.behaviours.explore.recovery import backed_against
+from exmor.calibration import load_profile
+from exmor.cli import main
+from exmor.session.experiment import Experiment, build_session
+from exmor.session.options import Options, RobotOptions
+from tests.conftest import ROOT
+from tests.session.test_robot_choice import EMPTY, odometry_error, run_json
+
+EPUCK = {"model": "epuck", "title": "e-puck"}
+WORLDS = ROOT / "examples" / "worlds"
+
+
+def test_an_epuck_goal_run_reaches_its_goal_and_its_odometry_follows_its_path(capsys):
+    code, result, err = run_json(capsys, "--robot", "epuck", "--goal", "300,200,90")
+    assert code == 0, err
+    assert result["outcome"] == "goal_reached" and result["robot"] == EPUCK
+    assert result["goal_error"]["distance"] <= 20.0  # true: 10 mm tolerance, plus slip
+    assert odometry_error(result) < 0.05 * result["path_length"]  # noise on: slip
+
+
+def test_an_epuck_run_through_a_ksim_url_is_the_epuck_twin(capsys):
+    code, result, err = run_json(capsys, "--robot", "epuck", "--port",
+                                 "ksim://?seed=1&noise=0", "--max-time", "5")
+    assert code == 0, err
+    assert result["robot"] == EPUCK and result["path_length"] > 100
+    assert odometry_error(result) < 0.005 * result["path_length"]
+
+
+def test_an_epuck_explores_the_shipped_room_with_four_obstacles_completely():
+    options = Options(robot=RobotOptions(model="epuck"))
+    session = build_session(Experiment(level="explore", world=WORLDS / "several_obstacles.toml",
+                                       ideal=True, seed=1, max_time=400, options=options))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    report = result.extra["exploration"]
+    # it once circled a triangle near the wall until the time limit: the sighting that
+    # started the circle lay in a sector of the outer wall's ring, never explained
+    assert report["complete"], report["reason"]
+    assert report["coverage"] >= 0.95 and report["obstacles"]["found"] == 4
+    assert report["revisits"] <= 2
+
+
+def test_a_back_off_ends_when_the_rear_sees_something_near():
+    back = MotionCommand(-40.0, 0.0)
+    far = (float("inf"),) * 8
+    assert not backed_against(back, far)
+    assert backed_against(back, far[:6] + (10.0, far[7]))
+    assert not backed_against(MotionCommand(40.0, 0.0), far[:6] + (10.0, 10.0))
+
+
+def test_calibrate_measures_the_epucks_twin_on_its_own_scale(capsys, tmp_path):
+    out = tmp_path / "epuck.toml"
+    assert main(["calibrate", "--robot", "epuck", "--ideal", "--out", str(out)]) == 0
+    profile = load_profile(out)
+    assert (profile.robot, profile.max_raw) == ("epuck", 4095)
+    assert profile.name == "on the e-puck twin, darkness"
+    assert max(profile.sensors[0].raw) > 1023  # 12-bit readings near the wall
+    assert profile.sensors[0].distances[0] == 5
