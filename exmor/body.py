@@ -49,6 +49,13 @@ class Body:
         (rounded to 1e-9 degrees, so a Khepera I's are its whole numbers exactly)."""
         return _directions_deg(self.sensors)
 
+    @property
+    def sensor_names(self) -> tuple[str, ...]:
+        """Each sensor named by where it looks, as the paper names the Khepera's ("left
+        90°", "right 170°"): an e-puck's front sensors are "left 17°" and "right 17°"."""
+        return tuple(f"{'left' if d > 0 else 'right'} {abs(round(d)):d}°"
+                     for d in self.directions_deg)
+
     def __post_init__(self) -> None:
         if self.radius <= 0 or self.wheel_base <= 0 or self.sensor_radius < 0:
             raise ValueError("body radius, wheel base and sensor radius must be positive")

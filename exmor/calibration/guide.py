@@ -18,9 +18,11 @@ class CalibrationAborted(Exception):
 class GuidedPositioner:
     """Asks the user to put the robot where the measurement needs it."""
 
-    def __init__(self, ask: TextIO, answers: TextIO) -> None:
+    def __init__(self, ask: TextIO, answers: TextIO,
+                 sensor_names: tuple[str, ...] = SENSOR_NAMES) -> None:
         self.ask = ask
         self.answers = answers
+        self.sensor_names = sensor_names  # the robot's (Body.sensor_names)
         self.steps = 0
 
     def wait_for_user(self, instruction: str) -> None:
@@ -36,5 +38,5 @@ class GuidedPositioner:
                            "(the noise floor is read there).")
 
     def place(self, sensor: int, distance: float) -> None:
-        self.wait_for_user(f"Sensor {sensor} ({SENSOR_NAMES[sensor]}): turn the robot so that "
+        self.wait_for_user(f"Sensor {sensor} ({self.sensor_names[sensor]}): turn the robot so that "
                            f"this sensor faces a white wall squarely, {distance:g} mm from it.")

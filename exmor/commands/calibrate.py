@@ -88,7 +88,7 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
             port = ports.open_port(twin_url(args.port, robot_model),
                                    baud=args.baud or robot_model.default_baud, timeout=1.0)
             driver = Khepera(port, timeout=1.0, profile=robot_model)
-            guide = GuidedPositioner(out, answers)
+            guide = GuidedPositioner(out, answers, robot_model.body.sensor_names)
             place, clear = guide.place, guide.clear
             how = f"on {args.port} (a {robot_model.title})"
     except (WorldError, KheperaError, OSError, ValueError) as exc:

@@ -185,6 +185,7 @@ class MainWindow(QMainWindow):
             self.setWindowTitle("ExmoR — not connected")
         else:
             body = self.host.options.robot.body()
+            self.sensors.set_sensor_names(body.sensor_names)
             self.map_view.set_scene(session.link.world, session.start_world_pose, body)
             self.status.set_link(session.link.description, session.link.twin is not None)
             self.status.set_error(None)

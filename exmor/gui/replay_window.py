@@ -99,6 +99,7 @@ class ReplayWindow(QMainWindow):
         if world is not None:
             start = world.start_pose
         self.map_view.set_scene(world, start, options.robot.body())
+        self.sensors.set_sensor_names(options.robot.body().sensor_names)
         self.status.showMessage(self.describe())
         self.status.setToolTip(self.describe())  # the whole line, when the window cuts it
         self.show_index(0)

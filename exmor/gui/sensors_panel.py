@@ -44,6 +44,11 @@ def named_band(distance: float, table: Mapping[str, float]) -> str:
 class SensorsPanel(QWidget):
     """A table of the eight sensors and the last tick's decision."""
 
+    def set_sensor_names(self, names: tuple[str, ...]) -> None:
+        """Name the rows by where the robot driven has its sensors (`Body.sensor_names`)."""
+        for row, name in enumerate(names):
+            self._set(row, 0, f"{row} {name}", align=Qt.AlignmentFlag.AlignLeft)
+
     def __init__(self, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.names: NamedValues = DEFAULT_NAMES
@@ -58,8 +63,8 @@ class SensorsPanel(QWidget):
         header.setSectionResizeMode(3, QHeaderView.ResizeMode.Stretch)
         self.table.verticalHeader().setDefaultSectionSize(
             self.table.fontMetrics().height() + 6)
+        self.set_sensor_names(SENSOR_NAMES)
         for row in range(SENSOR_COUNT):
-            self._set(row, 0, f"{row} {SENSOR_NAMES[row]}", align=Qt.AlignmentFlag.AlignLeft)
             for col in range(1, len(COLUMNS)):
                 self._set(row, col, "–")
         self.table.setToolTip("ir0..ir7 as the rules see them; 'named': the smallest "

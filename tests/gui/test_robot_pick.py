@@ -89,11 +89,12 @@ def test_the_status_bar_names_a_khepera_ii_on_a_serial_device(qtbot, window, hos
         host.close()
 
 
-@pytest.mark.parametrize(("robot", "world", "status", "radius"), [
-    ("khepera2", "one_obstacle", "Khepera II twin: one obstacle", 35.0),
-    ("epuck", "empty", "e-puck twin: empty", 35.5)])
+@pytest.mark.parametrize(("robot", "world", "status", "radius", "front_left"), [
+    ("khepera2", "one_obstacle", "Khepera II twin: one obstacle", 35.0, "2 left 10°"),
+    ("epuck", "empty", "e-puck twin: empty", 35.5, "2 left 17°")])
 def test_exmor_gui_robot_opens_the_window_on_that_robots_twin(qtbot, tmp_path, monkeypatch,
-                                                             robot, world, status, radius):
+                                                             robot, world, status, radius,
+                                                             front_left):
     made = []
     real = app.make_window
     monkeypatch.setattr(app, "make_window", lambda args: made.append(real(args)) or made[-1])
@@ -102,6 +103,7 @@ def test_exmor_gui_robot_opens_the_window_on_that_robots_twin(qtbot, tmp_path, m
                      "--options", str(tmp_path / "o.toml")]) == 0
     assert made[0].status.link.text().startswith(status)
     assert made[0].map_view.body.radius == radius  # the robot drawn is the robot driven
+    assert made[0].sensors.table.item(2, 0).text() == front_left  # where its sensors look
     assert not (tmp_path / "o.toml").exists()  # --robot is for this window, not saved
     seen = []
     monkeypatch.setattr(app, "main", lambda argv=None: seen.append(argv) or 0)

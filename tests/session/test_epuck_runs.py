@@ -5,10 +5,15 @@ follows the true path, the records name the robot, the exploration completes."""
 
 from __future__ import annotations
 
+import io
+
 from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.explore.recovery import backed_against
+from exmor.body import KHEPERA_I, SENSOR_NAMES
 from exmor.calibration import load_profile
+from exmor.calibration.guide import GuidedPositioner
 from exmor.cli import main
+from exmor.khepera.profiles import PROFILES
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import Options, RobotOptions
 from tests.conftest import ROOT
@@ -66,3 +71,14 @@ def test_calibrate_measures_the_epucks_twin_on_its_own_scale(capsys, tmp_path):
     assert profile.name == "on the e-puck twin, darkness"
     assert max(profile.sensors[0].raw) > 1023  # 12-bit readings near the wall
     assert profile.sensors[0].distances[0] == 5
+
+
+def test_sensors_are_named_where_they_look_on_each_robot():
+    assert KHEPERA_I.sensor_names == SENSOR_NAMES  # the paper's names
+    assert PROFILES["epuck"].body.sensor_names == (
+        "left 90°", "left 46°", "left 17°", "right 17°", "right 46°", "right 90°",
+        "right 152°", "left 151°")
+    asked = io.StringIO()
+    guide = GuidedPositioner(asked, io.StringIO("\n"), PROFILES["epuck"].body.sensor_names)
+    guide.place(3, 20)
+    assert asked.getvalue().startswith("Sensor 3 (right 17°): turn the robot")
