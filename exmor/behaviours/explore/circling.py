@@ -85,10 +85,10 @@ class Circling:
         summary["revisit"] = bool(revisit)
         if tracker.kind == OBSTACLE and not tracker.abandoned:
             summary["unreachable"] = len(grid.enclose_obstacle(loop)["unreachable"])
-            if round_it:
-                # what it set out to circle is this obstacle, also where the sighting lies
-                # in a sector of the outer wall's ring: explained from now on (an e-puck,
-                # ideal, circled a triangle near the wall 10 times in 400 s)
+            if round_it and revisit:
+                # circled again for what it saw: that is this obstacle, also where the
+                # sighting lies in a sector of the outer wall's ring, explained from now on
+                # (an e-puck, ideal, circled a triangle near the wall 10 times in 400 s)
                 self._ring_sectors -= {*loop, grid.sector_of(px, py)}
         else:  # the outer wall again, or a loop that never closed: its sectors are walls,
             grid.mark(loop, SectorState.OBSTACLE)  # and so is what it set out to circle
