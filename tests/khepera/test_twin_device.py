@@ -83,3 +83,23 @@ def test_a_wrong_baud_rate_gives_noise_and_moves_nothing():
     assert out and not out[0][1].startswith(b"d")
     device.robot.advance_to(1.0)
     assert device.robot.counters() == (0, 0)
+
+
+def test_a_khepera_ii_twin_answers_the_khepera_transcript_in_its_own_units():
+    """The same protocol, literally: the Khepera II's twin answers server_basics.txt as the
+    Khepera I's does; what differs is how far a pulse takes it (0.08 mm, not 1/12)."""
+    from exmor.khepera.profiles import KHEPERA_2
+    world = load_world(TEST_WORLDS / "big_empty.toml")
+    robot = SimRobot(world, seed=0, wheel_noise=0.0, ir_noise=False, ambient_noise=0.0,
+                     profile=KHEPERA_2)
+    device = TwinDevice(robot, baud=0, processing_delay=0.0)
+    t = 0.0
+    for step in transcript.load("server_basics.txt"):
+        t += step.wait_before
+        got = [data.decode() for _, data in device.receive(step.command.encode() + b"\n", t)]
+        assert got == [r + "\r\n" for r in step.replies], step.command
+    start = robot.pose
+    device.receive(b"D,10,10\n", t)
+    device.receive(b"D,0,0\n", t + 1.0)
+    moved = ((robot.pose[0] - start[0]) ** 2 + (robot.pose[1] - start[1]) ** 2) ** 0.5
+    assert moved == pytest.approx(80.0, abs=0.01)  # 10 units x 8 mm/s for 1 s
