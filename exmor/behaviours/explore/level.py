@@ -52,10 +52,11 @@ from exmor.body import KHEPERA_I, Body
 
 __all__ = ["ExploreLevel", "ExplorePicture", "ExploreSettings", "Phase", "wall_on_left"]
 
-SIDES_AND_FRONT = (0, 1, 2, 3, 4, 5)
+SIDES_AND_FRONT = (1, 2, 3, 4)
 """Seeking, and getting near an obstacle before circling it, drive straight on a heading no
 wall was made parallel to: any of these seeing something whose reading never changes while
-the odometry runs is being pushed."""
+the odometry runs is being pushed. Not the 90° sensors: alongside a wall met by chance they
+read the same while the robot drives on (room 2259, ideal)."""
 
 
 class ExploreLevel(OuterWall, Navigation, Circling, Recovery,

@@ -12,7 +12,10 @@ it away: something is near the sensors asked about and no reading changes by eve
 `blocked_travel` mm — driving, whatever is near would
 come nearer or pass. Only a wall exactly parallel to the path would not, as a wall follower
 holds it: following, only the front pair (10° left and right, which never see a wall
-alongside) counts; driving straight on a random heading, the side sensors count too. And
+alongside) counts; driving straight on a random heading, the 45° sensors count too, but
+never the 90° ones: driving straight alongside a wall by chance (with ideal sensors, room
+2259) they read the same tick after tick, and the odometry was taken back 61 mm for a
+push that never was (its map then scored a precision of 0.05). And
 pushing into a vertex between the cones shows nothing at all to the sensors; then the
 follower's odometry runs straight on, farther than any wall is long (`straight_limit`);
 then the robot has not moved since its heading last changed at all (a follower along a
