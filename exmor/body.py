@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 SENSOR_COUNT = 8
 
@@ -47,7 +46,7 @@ class Body:
     def directions_deg(self) -> tuple[float, ...]:
         """Where each sensor points, degrees from straight ahead, positive to the left
         (rounded to 1e-9 degrees, so a Khepera I's are its whole numbers exactly)."""
-        return _directions_deg(self.sensors)
+        return tuple(round(math.degrees(s.direction), 9) for s in self.sensors)
 
     @property
     def sensor_names(self) -> tuple[str, ...]:
@@ -71,11 +70,6 @@ class Body:
             object.__setattr__(self, "sensors", poses)
         if len(self.sensors) != SENSOR_COUNT:
             raise ValueError(f"a Khepera has {SENSOR_COUNT} sensors, got {len(self.sensors)}")
-
-
-@lru_cache(maxsize=16)
-def _directions_deg(sensors: tuple[SensorPose, ...]) -> tuple[float, ...]:
-    return tuple(round(math.degrees(s.direction), 9) for s in sensors)
 
 
 KHEPERA_I = Body()

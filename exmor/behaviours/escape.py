@@ -147,6 +147,7 @@ class OutlineEscape:
 
     def __post_init__(self) -> None:
         self._mirrored = MirroredController(self.follower)
+        self._directions = self.body.directions_deg  # asked every tick of an escape
         self._goal: Goal | None = None
         self._best = math.inf
         self._best_time = 0.0
@@ -290,7 +291,7 @@ class OutlineEscape:
         """No sensor within `cone` degrees of the goal's bearing sees anything near that
         is not beyond the goal."""
         bearing = -alpha  # the sensors' directions are positive to the left
-        for direction, distance in zip(self.body.directions_deg, distances):
+        for direction, distance in zip(self._directions, distances):
             off = abs(math.remainder(direction - bearing, 360.0))
             if off <= cone and distance < min(self.settings.near, rho):
                 return False

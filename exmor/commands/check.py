@@ -103,8 +103,13 @@ def _limits_of(options_path: str) -> OutputLimits:
     the rest (the options loader reports the problems)."""
     try:
         return load_options(options_path).output_limits()
-    except OptionsError:
-        pass
+    except OptionsError:  # what the file sets right, below
+        return _partial_limits(options_path)
+
+
+def _partial_limits(options_path: str) -> OutputLimits:
+    """The limits of an options file the loader refuses: its [motor] speed_limit and
+    [robot] wheel_base where they are right, the defaults for the rest."""
     try:
         data = read_toml(Path(options_path).read_text(encoding="utf-8-sig"))
     except (OSError, UnicodeDecodeError, TomlError):

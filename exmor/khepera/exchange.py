@@ -140,10 +140,10 @@ class Exchange:
             got = self._await_reply(letter, data, late_due)
             if not got.answered:
                 late_due += 1
-            unwrapped = None
-            if got.values is not None and reads_counters:
-                unwrapped = got.values = self._unwrap(got.values)
-            if unwrapped is not None and not self.counters.plausible(unwrapped, refused_jump):
+            raw = got.values if reads_counters else None
+            if raw is not None:
+                got.values = self._unwrap(raw)
+            if raw is not None and not self.counters.plausible(got.values, refused_jump):
                 self.stray += 1
                 got.failure = ProtocolError(
                     f"the position counters jumped from {self.counters.reference} to "
@@ -153,8 +153,8 @@ class Exchange:
             if got.values is not None:
                 self._last_letter, self._late_due = letter, late_due
                 self._acknowledged(letter, args)
-                if unwrapped is not None:
-                    self._wrapped = self._unwrapping
+                if raw is not None and self.profile.counter_modulus is not None:
+                    self._wrapped = (raw, got.values)  # the reading taken: the next's reference
                 return got.values
             failure = got.failure
             log.debug("no reply taken for %r (attempt %d): %s", data, attempt + 1, failure)
@@ -174,17 +174,14 @@ class Exchange:
             self._wrapped = (args, args)
 
     def _unwrap(self, raw: tuple[int, ...]) -> tuple[int, ...]:
-        """Counters that wrap (the e-puck1's 16 bits) as counts that run on; the state
-        moves on only when the reading is taken (`_unwrapping` holds it till then)."""
+        """Counters that wrap (the e-puck1's 16 bits) as counts that run on from the last
+        reading taken (`command` keeps it, once this one is taken too)."""
         modulus = self.profile.counter_modulus
         if modulus is None or self._wrapped is None:
-            counts = raw
-        else:
-            (last_raw, last), half = self._wrapped, modulus // 2
-            counts = tuple(c + (r - lr + half) % modulus - half
-                           for r, lr, c in zip(raw, last_raw, last))
-        self._unwrapping = (raw, counts)
-        return counts
+            return raw
+        (last_raw, last), half = self._wrapped, modulus // 2
+        return tuple(c + (r - lr + half) % modulus - half
+                     for r, lr, c in zip(raw, last_raw, last))
 
     def _await_reply(self, letter: str, data: bytes, late_due: int) -> _Attempt:
         """Read until the reply to `letter`: lines that are not it are counted and skipped,
