@@ -42,6 +42,12 @@ CONTACT_TOLERANCE_MM = 0.01
 _NORMAL_STEP_MM = 0.05
 """Half the step over which the clearance's slope gives a contact's surface normal."""
 
+SLIDE_LIFT = 0.01
+"""A slide whose tangent is blocked at once is tried again turned this share of its length
+away from the surface (0.6°): enough to clear the finite difference's error, far too
+little to show in a path. Without it a body could hang on the end of a polygon's edge for
+good, its wheels turning (room 11010)."""
+
 _BOUNDARY_TOLERANCE_TICKS = 1e-9
 _NOISE_BATCH_TICKS = 256
 
@@ -365,7 +371,13 @@ class DifferentialDrive:
         x0, y0 = self._x, self._y
         lo, clearance = self._free_fraction(lambda f: (x0 + tx * f, y0 + ty * f), length)
         if lo <= 0.0:
-            return free_clearance
+            # Where an edge ends in a vertex the normal (a finite difference) is off by a
+            # hair and the tangent grazes micrometres into the outline: lift it off by one.
+            lx, ly = tx + SLIDE_LIFT * length * normal[0], ty + SLIDE_LIFT * length * normal[1]
+            lo, clearance = self._free_fraction(lambda f: (x0 + lx * f, y0 + ly * f), length)
+            if lo <= 0.0:
+                return free_clearance
+            tx, ty = lx, ly
         self._x, self._y = x0 + tx * lo, y0 + ty * lo
         return clearance
 

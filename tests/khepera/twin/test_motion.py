@@ -336,3 +336,19 @@ def test_steps_longer_than_the_local_view_are_split_not_falsely_blocked():
     drive.advance_to(0.05)
     assert drive.collisions == 0
     assert drive.pose[0] == pytest.approx(100 + 5 * 4 * 127 * 100 / 12 * 0.01)
+
+
+def test_a_body_on_the_end_of_a_polygon_edge_slides_past_the_vertex():
+    # Room 11010: driving straight, the body came to rest touching a polygon just where one
+    # edge ends in a vertex, 72° to its right; the surface normal there was off by a hair,
+    # the slide along it was refused, and the twin held the robot for 42 s while its
+    # wheels turned and its odometry ran 1.7 m on.
+    pentagon = ((379.0, 535.0), (340.0, 560.0), (294.0, 520.0), (309.0, 475.0),
+                (348.0, 447.0), (383.0, 485.0))
+    world = World("edge end", 710, 703, start=(267.91221122738057, 511.3007306547428,
+                                               math.degrees(1.5688910502518008)),
+                  obstacles=(Obstacle.polygon(pentagon),))
+    r = robot(world)
+    r.set_speed(5, 5)
+    r.advance_to(1.0)
+    assert r.pose[1] > 511.3 + 30  # 41.7 mm/s for 1 s, some of it lost to the scrape
