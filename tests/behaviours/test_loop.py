@@ -152,3 +152,27 @@ def test_inside_by_needs_the_point_inside_and_clear_of_every_edge():
     assert not inside_by(square, 85, 85, 20)  # near a corner
     assert not inside_by(square, 150, 50, 20)  # outside
     assert inside_by(square, 50, 15, 10)
+
+
+def test_a_twisted_lap_closes_back_at_its_start_going_its_way():
+    # round the room clockwise (-360°), with a whole turn the other way on the way (+360°:
+    # round an obstacle close beside the wall, room 4730): no net turning, and before the
+    # fix the lap never closed and the robot went round and round until the 20 m bound
+    pose = [0.0, 0.0, 0.0]
+    tracker = LoopTracker(tuple(pose))
+    for turn, ahead in ((0, 800), (-90, 400), (-90, 400), (360, 0), (0, 400), (-90, 400)):
+        assert not _drive(tracker, pose, turn_deg=turn, ahead=ahead)
+    assert _drive(tracker, pose, turn_deg=-90, ahead=100)  # at the start, turning east
+    assert tracker.closed and not tracker.overshot and not tracker.abandoned
+    assert abs(math.degrees(tracker.turning)) < 225 and tracker.length > 2300
+
+
+def test_a_short_twisted_path_back_at_its_start_is_not_a_loop():
+    # the same shape 4 times smaller (600 mm): below untwisted_length, so the turning still
+    # has to say it went round something
+    pose = [0.0, 0.0, 0.0]
+    tracker = LoopTracker(tuple(pose))
+    for turn, ahead in ((0, 200), (-90, 100), (-90, 100), (360, 0), (0, 100), (-90, 100),
+                        (-90, 100)):
+        assert not _drive(tracker, pose, turn_deg=turn, ahead=ahead)
+    assert not tracker.closed

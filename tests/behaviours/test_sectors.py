@@ -534,3 +534,40 @@ def test_a_region_cut_off_by_wall_sectors_is_reached_across_them_a_lone_sector_i
     assert sum(grid.state(s) is SectorState.OBSTACLE for s in path) == 1  # one wall crossed
     grid.mark([(3, 0), (3, 1), (4, 0), (4, 1), (4, 2)], SectorState.FREE)  # only (3, 2) left
     assert grid.path_through_walls((0, 1)) is None
+
+
+def test_a_ring_askew_to_the_grid_gives_back_the_sectors_it_only_clipped():
+    # A narrow room turned 30° to the grid: its wall path crosses every sector between the
+    # walls somewhere, so step 5 leaves none unmarked inside. Those whose centre lies well
+    # inside the path (more than 48 mm from it) are unmarked again, to be visited.
+    from exmor.behaviours.explore.loop import inside_by
+
+    c, s = math.cos(math.radians(30)), math.sin(math.radians(30))
+    corners = [(0, 0), (700, 0), (700, 300), (0, 300)]
+    ring = [(100 + c * x - s * y, 100 + s * x + c * y) for x, y in corners]
+    ring = [*ring, ring[0]]
+    grid = SectorGrid.covering(ring, 80.0)
+    loop = grid.sectors_on_path(ring)
+    grid.mark(loop, O)
+    grid.mark_outside_unreachable()
+    reopened = grid.reopen_clipped(loop, lambda x, y: inside_by(ring, x, y, 48.0))
+    assert reopened and reopened < set(loop)
+    for sector in reopened:
+        assert grid.state(sector) is U
+        cx, cy = grid.centre(sector)
+        assert inside_by(ring, cx, cy, 48.0)
+    # every sector left an obstacle is one the path passes near its centre, or outside it
+    for sector in set(loop) - reopened:
+        assert grid.state(sector) is O and not inside_by(ring, *grid.centre(sector), 48.0)
+
+
+def test_a_ring_along_the_grid_gives_nothing_back():
+    from exmor.behaviours.explore.loop import inside_by
+
+    ring = [(40, 40), (640, 40), (640, 440), (40, 440), (40, 40)]
+    grid = SectorGrid.covering(ring, 80.0)
+    loop = grid.sectors_on_path(ring)
+    grid.mark(loop, O)
+    grid.mark_outside_unreachable()
+    assert grid.reopen_clipped(loop, lambda x, y: inside_by(ring, x, y, 48.0)) == set()
+    assert {grid.state(s) for s in loop} == {O}

@@ -8,14 +8,17 @@ from exmor.khepera.twin.rooms import generate_room
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.records import Outcome
 
-ROOMS = (0, 1, 2, 4, 5, 12, 20, 48, 6206, 7033, 8040)
+ROOMS = (0, 1, 2, 4, 5, 12, 20, 48, 4719, 6206, 7033, 8040, 11010)
 """A fixed set: 4 is the issue's livelock (turning away between an obstacle and a wall
 for ever), 12 a wall jutting out of the outer wall, 20 a free region cut off by wall
 sectors, 48 the same obstacle gone round again and again, 7033 a pocket between a
 wall jutting out and the outer wall, once taken for the whole room (coverage 0.25), 6206
 a corner of the outer wall its first loop cut across, circled 56 times as an obstacle,
 8040 a 118 mm gap between a pillar and the wall where the avoid level turned the robot
-left and right for 700 s and vetoed every recovery."""
+left and right for 700 s and vetoed every recovery, 4719 a narrow room askew to the
+sectors where the follower circled at the end of a thin wall (its loops along the outer
+wall were taken for obstacles and the room inside given up: coverage 0.85), 11010 a body
+the twin held on the end of a polygon's edge for 42 s (coverage 0.40)."""
 
 
 def explore_room(seed: int, *, ideal: bool):
@@ -48,3 +51,13 @@ def test_with_noise_a_follower_that_loses_its_wall_does_not_take_its_circles_for
     assert report["coverage"] >= 0.9, report
     outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
     assert outer["kind"] == "outer wall" and outer["contact_mm"] >= 0.5 * outer["length_mm"]
+
+
+def test_a_loop_along_the_outer_wall_taken_for_an_obstacle_gives_up_nothing_inside_it():
+    _, result = explore_room(4719, ideal=True)
+    report = result.extra["exploration"]
+    early = [loop for loop in report["loops"] if "sectors" not in loop]
+    assert early and all(loop["kind"] == "obstacle" for loop in early)  # met "first"
+    assert any(r["why"] == "a loop taken for an obstacle met first spans the room"
+               for r in report["recoveries"])
+    assert report["coverage"] >= 0.9, report

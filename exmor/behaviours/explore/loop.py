@@ -21,6 +21,15 @@ wall turns the loop half a turn more before it is back (along the jut, round its
 along its other side). It gives up when the path gets longer than `max_length` (`abandoned`): either way the run goes on and never loops
 forever. A follower that lost its wall (nothing on the left for `lost_after` mm: it curves
 about in free space) ends the loop as `lost`, which is not a loop round anything.
+
+A lap can also be twisted, turning a whole turn each way: following the outer wall, the
+robot leaves it at an obstacle close beside it, goes round that (+360°) and back onto the
+wall (room 4730 with noise: -5° a lap). So once the path is longer than
+`untwisted_length`, coming back to the start or its first stretch going its way closes the
+loop whatever the turning: no U-turn past the start goes its way, and the only way back
+onto its own path going its way is round a loop. Without that the robot went round that
+room eight times, 117 mm off its start each time, until `max_length` gave up on the whole
+exploration (coverage 0.955 by then).
 """
 
 from __future__ import annotations
@@ -49,6 +58,8 @@ class LoopTracker:
     rejoin_length: float = 300.0  # mm: how much of the path's start counts as its first stretch
     close_turn_deg: float = 225.0  # a loop closes only after turning at least this much
     lost_after: float = 300.0  # mm without a wall on the left: the wall is lost
+    untwisted_length: float = 1500.0  # mm: after this, back at the start closes whatever
+    # the turning (a twisted lap, see the module's docstring)
     points: list[tuple[float, float]] = field(default_factory=list)
     length: float = 0.0  # mm travelled since the start
     turning: float = 0.0  # rad, signed, counter-clockwise positive
@@ -90,7 +101,8 @@ class LoopTracker:
         away = math.hypot(x - self.start[0], y - self.start[1])
         if away >= self.leave_radius:
             self.left_start = True
-        turned_enough = abs(self.turning) >= math.radians(self.close_turn_deg)
+        turned_enough = abs(self.turning) >= math.radians(self.close_turn_deg) \
+            or self.length > self.untwisted_length
         if self.left_start and away <= self.close_radius and turned_enough \
                 and self._going_its_way(x, y, heading):
             self.closed = True
@@ -164,6 +176,11 @@ def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
         if (ay > y) != (by > y) and x < ax + (y - ay) * (bx - ax) / (by - ay):
             inside = not inside
     return inside
+
+
+def path_length(points: list[tuple[float, float]]) -> float:
+    """mm along the polyline `points`, as driven."""
+    return sum(math.dist(a, b) for a, b in zip(points, points[1:]))
 
 
 def inside_by(points: list[tuple[float, float]], x: float, y: float, margin: float) -> bool:

@@ -13,7 +13,8 @@ import math
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.following import WALL_SEEN_MM
 from exmor.behaviours.explore.labels import labelled
-from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses
+from exmor.behaviours.explore.loop import (OBSTACLE, LoopTracker, encloses, inside_by,
+                                          path_length)
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import Proposal
@@ -48,6 +49,15 @@ MAX_EARLY_LOOPS = 4
 many, the longest is taken for the outer wall. With odometry drift and walls jutting out of
 it, a lap of the outer wall can add up to a counter-clockwise turn; going round it again
 and again would never end."""
+
+CLIPPED_SHARE = 0.6
+"""A sector of the outer wall's path whose centre lies inside the ring and farther than
+this share of a sector's side from the path was only clipped at a corner: its far side
+lies beyond what the sensors saw from the path, and it is visited like any other."""
+
+ROOM_SPAN = 0.75
+"""An obstacle met first whose loop spans this share of the room's sector array both
+ways is no obstacle (`spans_room`)."""
 
 SEEK_LIMIT_S = 45.0
 """Seeking straight ahead longer than this finds no wall in any room of a few metres: the
@@ -121,20 +131,31 @@ class OuterWall:
                 "why": f"went round {len(loops)} obstacles and found no outer wall",
                 "plan": "the longest loop is taken for the outer wall"})
             self._early_loops = [t.ring() for t in loops if t is not tracker]
-        self._build_grid(tracker)
+        self._build_grid(tracker, percept.time)
         self.phase = Phase.NAVIGATE
         return Proposal(STOP, fired="explore: outer wall done")
 
-    def _build_grid(self, tracker: LoopTracker) -> None:
+    def _build_grid(self, tracker: LoopTracker, now: float) -> None:
         """Steps 3-6, and the obstacles met before the outer wall."""
         points = tracker.ring()
         grid = SectorGrid.covering(points, self.settings.sector)
         loop = grid.sectors_on_path(points)
         grid.mark(loop, SectorState.OBSTACLE)
-        self._outer_ring, self._ring_sectors = points, set(loop)
         grid.mark_outside_unreachable()
+        margin = CLIPPED_SHARE * self.settings.sector
+        reopened = grid.reopen_clipped(loop, lambda x, y: inside_by(points, x, y, margin))
+        self._outer_ring, self._ring_sectors = points, set(loop) - reopened
         for early in self._early_loops:
-            grid.enclose_obstacle(grid.sectors_on_path(early))
+            sectors = grid.sectors_on_path(early)
+            if not sectors:
+                continue
+            if spans_room(grid, sectors) and path_length(early) >= tracker.length:
+                self.recoveries.append({
+                    "time": round(now, 1), "phase": Phase.SEEK.value,
+                    "why": "a loop taken for an obstacle met first spans the room",
+                    "plan": "it went along the outer wall: nothing inside it is given up"})
+                continue
+            grid.enclose_obstacle(sectors)
         self.grid = grid
         self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
         if tracker.overshot:
@@ -163,6 +184,19 @@ class OuterWall:
         px = pose.x + reach * math.cos(pose.heading)
         py = pose.y + reach * math.sin(pose.heading)
         return any(encloses(loop, px, py) for loop in self._early_loops)
+
+
+def spans_room(grid: SectorGrid, loop: list[tuple[int, int]]) -> bool:
+    """Whether a loop's sectors reach across `ROOM_SPAN` of the grid both ways. A loop
+    taken for an obstacle met first that does so, and is no shorter than the outer wall's
+    loop, went along the outer wall: it turned the obstacle's way only because the follower
+    circled in free space somewhere on it (room 4719: at the end of a thin wall it circled
+    four times, +720° in all, and the whole room inside that loop was given up as the
+    obstacle's inside, coverage 0.85). A real obstacle's loop lies inside the outer wall's
+    and is shorter, however tight the room."""
+    columns = max(i for i, _ in loop) - min(i for i, _ in loop) + 1
+    rows = max(j for _, j in loop) - min(j for _, j in loop) + 1
+    return columns >= ROOM_SPAN * grid.columns and rows >= ROOM_SPAN * grid.rows
 
 
 def wall_on_left(distances: tuple[float, ...], front_clear: float) -> bool:

@@ -206,6 +206,18 @@ class SectorGrid:
         self.mark(reached, SectorState.UNREACHABLE)
         return reached
 
+    def reopen_clipped(self, loop: Iterable[Sector],
+                       clipped: Callable[[float, float], bool]) -> set[Sector]:
+        """After step 6: the loop's obstacle sectors whose centre the path only `clipped` at
+        a corner (says the caller: the centre lies well inside the path) are unmarked again.
+        In a narrow room askew to the grid every sector between the walls may be clipped so,
+        and none would be left to visit (room 4719: coverage 0.85). The ring has done its
+        work by then: step 6's flood fill needed it whole."""
+        reopened = {sector for sector in set(loop)
+                    if self.state(sector) is SectorState.OBSTACLE and clipped(*self.centre(sector))}
+        self.mark(reopened, SectorState.UNMARKED)
+        return reopened
+
     def obstacle_box(self, loop: Iterable[Sector]) -> Box:
         """Step 9: the loop's extension grown by one sector each side (so the outside of the
         loop surrounds it), clipped to the grid; (i_min, j_min, i_max, j_max) inclusive."""
