@@ -169,6 +169,22 @@ def test_getting_near_an_obstacle_that_only_a_side_sensor_sees_and_not_moving_is
     assert level.recoveries[0]["phase"] == Phase.CIRCLE.value
 
 
+def test_driving_straight_alongside_a_wall_met_by_chance_is_not_pushing():
+    # rooms 2253 and 2237: seeking straight on, parallel to a wall on the left 43 mm off;
+    # the 45° sensor reads it 64 mm off, as steadily as if the robot pushed, but the 90°
+    # sensor beside it sees it nearer: a wall alongside, not something ahead
+    from exmor.behaviours.explore.level import SIDES_AND_FRONT
+
+    watch = ProgressWatch()
+    alongside = (43.0, 64.0) + (math.inf,) * 6
+    assert not any(watch.update(4.0 * k, 0.0, 0.0, 0.1 * k, alongside, SIDES_AND_FRONT)
+                   for k in range(100))
+    # the same 45° reading with nothing beside it at 90° is something ahead: pushing
+    ahead = (math.inf, 64.0) + (math.inf,) * 6
+    assert any(watch.update(400.0 + 4.0 * k, 0.0, 0.0, 10.0 + 0.1 * k, ahead, SIDES_AND_FRONT)
+               for k in range(100))
+
+
 def test_driving_straight_on_too_far_says_where_the_heading_was_last_changed():
     # a follower turns at a corner (to heading 0 at x = 100), then its heading stays exactly
     # as it is while the odometry runs on: it has pushed at x = 100 all the while

@@ -15,7 +15,11 @@ holds it: following, only the front pair (10° left and right, which never see a
 alongside) counts; driving straight on a random heading, the 45° sensors count too, but
 never the 90° ones: driving straight alongside a wall by chance (with ideal sensors, room
 2259) they read the same tick after tick, and the odometry was taken back 61 mm for a
-push that never was (its map then scored a precision of 0.05). And
+push that never was (its map then scored a precision of 0.05). A 45° sensor counts only
+when the 90° sensor beside it sees nothing nearer: a wall alongside shows nearer at 90°
+than at 45°, and the 45° reading of a wall passed parallel by is as steady as a push's
+(rooms 2253 ideal and 2237 with noise: 43 mm at 90°, 64 mm at 45°, the front clear; the
+odometry taken back 62 mm for nothing, coverage 0.89 and 0.87). And
 pushing into a vertex between the cones shows nothing at all to the sensors; then the
 follower's odometry runs straight on, farther than any wall is long (`straight_limit`);
 then the robot has not moved since its heading last changed at all (a follower along a
@@ -35,6 +39,9 @@ from dataclasses import dataclass
 FRONT_PAIR = (2, 3)
 """The sensors 10° left and right of straight ahead."""
 
+BESIDE = {1: 0, 4: 5}
+"""The 90° sensor beside each 45° one, on the same side."""
+
 HELD_DEG = 1.5
 """A heading that stays within this of where it was is held exactly: pushing, the heading
 does not change at all; the shipped follower along a real wall corrected it by more than
@@ -49,7 +56,7 @@ class ProgressWatch:
     window: float = 20.0  # s without progress: stuck
     max_turn_deg: float = 400.0  # turning this much on the spot (near the anchor): stuck
     blocked_travel: float = 60.0  # mm of odometry with the readings frozen: pushing
-    blocked_near: float = 80.0  # mm: something this near a front or side sensor is "near"
+    blocked_near: float = 80.0  # mm: something this near a front or 45° sensor is "near"
     frozen_mm: float = 0.5  # readings that change less than this have not changed
     frozen_share: float = 0.08  # ... nor those that change less than this share of them
 
@@ -111,9 +118,9 @@ class ProgressWatch:
 
     def _pushing(self, x: float, y: float, readings: tuple[float, ...],
                  near_sensors: tuple[int, ...]) -> bool:
-        near = min(readings[k] for k in near_sensors)
         frozen = self._frozen
-        if not near <= self.blocked_near:
+        if not any(readings[k] <= self.blocked_near and readings[BESIDE.get(k, k)] >= readings[k]
+                   for k in near_sensors):
             self._frozen = None
             return False
         if frozen is None or any(not self._same(a, b) for a, b in zip(frozen[0], readings)):
