@@ -536,38 +536,34 @@ def test_a_region_cut_off_by_wall_sectors_is_reached_across_them_a_lone_sector_i
     assert grid.path_through_walls((0, 1)) is None
 
 
-def test_a_ring_askew_to_the_grid_gives_back_the_sectors_it_only_clipped():
-    # A narrow room turned 30° to the grid: its wall path crosses every sector between the
-    # walls somewhere, so step 5 leaves none unmarked inside. Those whose centre lies well
-    # inside the path (more than 48 mm from it) are unmarked again, to be visited.
-    from exmor.behaviours.explore.loop import inside_by
 
-    c, s = math.cos(math.radians(30)), math.sin(math.radians(30))
-    corners = [(0, 0), (700, 0), (700, 300), (0, 300)]
-    ring = [(100 + c * x - s * y, 100 + s * x + c * y) for x, y in corners]
-    ring = [*ring, ring[0]]
-    grid = SectorGrid.covering(ring, 80.0)
-    loop = grid.sectors_on_path(ring)
-    grid.mark(loop, O)
+def test_a_blocked_step_is_planned_round_across_walls_and_through_passable_sectors():
+    # column 2 is wall sectors; crossing it from (1, 1) to (2, 1) failed (a thin wall lay
+    # there): the next way across takes another step, and so does a passable way
+    grid = SectorGrid(0.0, 0.0, 80.0, 5, 3)
+    grid.mark([(2, 0), (2, 1), (2, 2)], SectorState.OBSTACLE)
+    grid.mark([(0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (1, 2)], SectorState.FREE)
+    first = grid.path_through_walls((1, 1))
+    assert first[:2] == [(1, 1), (2, 1)]  # straight across
+    grid.block_step((2, 1), (1, 1))  # either way round
+    assert grid.step_blocked((1, 1), (2, 1)) and grid.step_blocked((2, 1), (1, 1))
+    second = grid.path_through_walls((1, 1))
+    assert second is not None and grid.state(second[-1]) is SectorState.UNMARKED
+    assert all({a, b} != {(1, 1), (2, 1)} for a, b in zip(second, second[1:]))
+    assert grid.state((2, 1)) is SectorState.OBSTACLE  # the marks stay as they were
+    grid.set_state((2, 1), SectorState.FREE)  # now passable, the step still is not taken
+    assert grid.path_to_nearest_unmarked((1, 1)) is None
+    grid.set_state((2, 0), SectorState.FREE)  # a way round below
+    way = grid.path_to_nearest_unmarked((1, 1))
+    assert way is not None and way[:3] == [(1, 1), (1, 0), (2, 0)]
+    with pytest.raises(ValueError, match="not neighbours"):
+        grid.block_step((0, 0), (1, 1))
+
+
+def test_a_blocked_step_leaves_the_marks_of_the_papers_steps_alone():
+    # step 6's flood fill is about where the ring is, not about where the robot got stuck
+    grid = SectorGrid(0, 0, 100, 7, 6)
+    grid.block_step((0, 0), (1, 0))
+    grid.mark(grid.sectors_on_path(centres(grid, (1, 1), (5, 1), (5, 4), (1, 4), (1, 1))), O)
     grid.mark_outside_unreachable()
-    reopened = grid.reopen_clipped(loop, lambda x, y: inside_by(ring, x, y, 48.0))
-    assert reopened and reopened < set(loop)
-    for sector in reopened:
-        assert grid.state(sector) is U
-        cx, cy = grid.centre(sector)
-        assert inside_by(ring, cx, cy, 48.0)
-    # every sector left an obstacle is one the path passes near its centre, or outside it
-    for sector in set(loop) - reopened:
-        assert grid.state(sector) is O and not inside_by(ring, *grid.centre(sector), 48.0)
-
-
-def test_a_ring_along_the_grid_gives_nothing_back():
-    from exmor.behaviours.explore.loop import inside_by
-
-    ring = [(40, 40), (640, 40), (640, 440), (40, 440), (40, 40)]
-    grid = SectorGrid.covering(ring, 80.0)
-    loop = grid.sectors_on_path(ring)
-    grid.mark(loop, O)
-    grid.mark_outside_unreachable()
-    assert grid.reopen_clipped(loop, lambda x, y: inside_by(ring, x, y, 48.0)) == set()
-    assert {grid.state(s) for s in loop} == {O}
+    assert grid.state((0, 0)) is X and grid.state((1, 0)) is X

@@ -61,3 +61,16 @@ def test_a_loop_along_the_outer_wall_taken_for_an_obstacle_gives_up_nothing_insi
     assert any(r["why"] == "a loop taken for an obstacle met first spans the room"
                for r in report["recoveries"])
     assert report["coverage"] >= 0.9, report
+
+
+def test_a_target_behind_a_thin_wall_is_reached_round_its_tip():
+    # room 12003 with noise: after the outer wall the robot stood among wall sectors below
+    # a thin wall jutting out, and drove straight at the nearest free sector, which lay
+    # behind it; target after target was given up there (40 of them, coverage 0.82). Now a
+    # failed straight drive is not tried again, and a wrong step across wall sectors is
+    # blocked: the way goes round the wall's tip.
+    _, result = explore_room(12003, ideal=False)
+    report = result.extra["exploration"]
+    plans = [r["plan"] for r in report["recoveries"]]
+    assert any(p.startswith("no straight drive out") for p in plans), plans
+    assert report["targets_given_up"] <= 2 and report["coverage"] >= 0.9, report

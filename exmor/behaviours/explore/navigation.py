@@ -128,7 +128,14 @@ class Navigation:
     def _plan(self, here: tuple[int, int], now: float) -> bool:
         grid = self.grid
         assert grid is not None
-        path = grid.path_to_nearest_unmarked(self._way_in(here))
+        way_in = self._way_in(here)
+        path = None
+        if way_in != here and here in self._jumps_failed:
+            # driving straight out of these wall sectors to the nearest passable one failed
+            # once: across them sector by sector instead, so a wrong step can be blocked
+            path = grid.path_through_walls(here)
+        if path is None:
+            path = grid.path_to_nearest_unmarked(way_in)
         if path is None:  # cut off by wall sectors: across them, where the robot has been
             path = grid.path_through_walls(here)
         if path is None:

@@ -13,8 +13,7 @@ import math
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.following import WALL_SEEN_MM
 from exmor.behaviours.explore.labels import labelled
-from exmor.behaviours.explore.loop import (OBSTACLE, LoopTracker, encloses, inside_by,
-                                          path_length)
+from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses, path_length
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import Proposal
@@ -49,11 +48,6 @@ MAX_EARLY_LOOPS = 4
 many, the longest is taken for the outer wall. With odometry drift and walls jutting out of
 it, a lap of the outer wall can add up to a counter-clockwise turn; going round it again
 and again would never end."""
-
-CLIPPED_SHARE = 0.6
-"""A sector of the outer wall's path whose centre lies inside the ring and farther than
-this share of a sector's side from the path was only clipped at a corner: its far side
-lies beyond what the sensors saw from the path, and it is visited like any other."""
 
 ROOM_SPAN = 0.75
 """An obstacle met first whose loop spans this share of the room's sector array both
@@ -141,10 +135,8 @@ class OuterWall:
         grid = SectorGrid.covering(points, self.settings.sector)
         loop = grid.sectors_on_path(points)
         grid.mark(loop, SectorState.OBSTACLE)
+        self._outer_ring, self._ring_sectors = points, set(loop)
         grid.mark_outside_unreachable()
-        margin = CLIPPED_SHARE * self.settings.sector
-        reopened = grid.reopen_clipped(loop, lambda x, y: inside_by(points, x, y, margin))
-        self._outer_ring, self._ring_sectors = points, set(loop) - reopened
         for early in self._early_loops:
             sectors = grid.sectors_on_path(early)
             if not sectors:

@@ -56,6 +56,7 @@ class SectorGrid:
         self._columns, self._rows = int(columns), int(rows)
         self._codes = np.full((self._rows, self._columns), _CODE[SectorState.UNMARKED], np.int8)
         self._temporary: set[Sector] = set()
+        self._blocked: set[frozenset[Sector]] = set()  # steps no plan takes (block_step)
         self.version = 0  # grows whenever a state or a temporary mark changes
 
     @classmethod
@@ -149,10 +150,26 @@ class SectorGrid:
         """Whether the robot may plan through a sector: free, or not yet known."""
         return self.state(sector) in (SectorState.FREE, SectorState.UNMARKED)
 
-    def _flood(self, seeds: Iterable[Sector],
-               allowed: Callable[[Sector], bool]) -> dict[Sector, Sector | None]:
+    def block_step(self, a: Sector, b: Sector) -> None:
+        """The robot could not get from sector `a` into its neighbour `b`: something the
+        sectors do not show lies between them (a thin wall jutting out, whose sectors the
+        planner crossed at a wall cost, while the way round its tip costs the same). No
+        plan takes that step again, either way; the marks stay as they are."""
+        a, b = self._check(a), self._check(b)
+        if abs(a[0] - b[0]) + abs(a[1] - b[1]) != 1:
+            raise ValueError(f"sectors {a} and {b} are not neighbours")
+        self._blocked.add(frozenset((a, b)))
+        self.version += 1
+
+    def step_blocked(self, a: Sector, b: Sector) -> bool:
+        """Whether `block_step` closed the step between `a` and `b`."""
+        return frozenset((a, b)) in self._blocked
+
+    def _flood(self, seeds: Iterable[Sector], allowed: Callable[[Sector], bool],
+               planning: bool = False) -> dict[Sector, Sector | None]:
         """Breadth-first from seeds through sectors `allowed` says yes to; seeds are always in.
-        Maps each reached sector to the one it was reached from (None for seeds)."""
+        Maps each reached sector to the one it was reached from (None for seeds). A plan
+        (`planning`) takes no blocked step; the marks of steps 6 and 9-13 ignore them."""
         came: dict[Sector, Sector | None] = {}
         queue: deque[Sector] = deque()
         for seed in seeds:
@@ -162,7 +179,8 @@ class SectorGrid:
         while queue:
             here = queue.popleft()
             for n in ((here[0] + di, here[1] + dj) for di, dj in _NEIGHBOURS):
-                if n not in came and self.contains(n) and allowed(n):
+                if n not in came and self.contains(n) and allowed(n) and not (
+                        planning and self._blocked and frozenset((here, n)) in self._blocked):
                     came[n] = here
                     queue.append(n)
         return came
@@ -205,18 +223,6 @@ class SectorGrid:
         reached = set(self._flood(seeds, unmarked))
         self.mark(reached, SectorState.UNREACHABLE)
         return reached
-
-    def reopen_clipped(self, loop: Iterable[Sector],
-                       clipped: Callable[[float, float], bool]) -> set[Sector]:
-        """After step 6: the loop's obstacle sectors whose centre the path only `clipped` at
-        a corner (says the caller: the centre lies well inside the path) are unmarked again.
-        In a narrow room askew to the grid every sector between the walls may be clipped so,
-        and none would be left to visit (room 4719: coverage 0.85). The ring has done its
-        work by then: step 6's flood fill needed it whole."""
-        reopened = {sector for sector in set(loop)
-                    if self.state(sector) is SectorState.OBSTACLE and clipped(*self.centre(sector))}
-        self.mark(reopened, SectorState.UNMARKED)
-        return reopened
 
     def obstacle_box(self, loop: Iterable[Sector]) -> Box:
         """Step 9: the loop's extension grown by one sector each side (so the outside of the
@@ -280,7 +286,7 @@ class SectorGrid:
         unmarked one, start..target inclusive; None when none can be reached. The start may
         be in any state (the robot may stand in an obstacle sector beside a wall); an unmarked
         start is its own target."""
-        came = self._flood([self._check(start)], self.passable)  # in breadth-first order
+        came = self._flood([self._check(start)], self.passable, planning=True)  # breadth-first
         target = next((s for s in came if self.state(s) is SectorState.UNMARKED), None)
         if target is None:
             return None
@@ -318,7 +324,8 @@ class SectorGrid:
                     return path[::-1]
                 small |= region  # too small to be a region: only a way through
             for n in ((here[0] + di, here[1] + dj) for di, dj in _NEIGHBOURS):
-                if not self.contains(n) or self.state(n) is SectorState.UNREACHABLE:
+                if not self.contains(n) or self.state(n) is SectorState.UNREACHABLE \
+                        or frozenset((here, n)) in self._blocked:
                     continue
                 step = wall_cost if self.state(n) is SectorState.OBSTACLE else 1.0
                 if cost + step < best.get(n, math.inf):
@@ -330,7 +337,7 @@ class SectorGrid:
     def mark_unreachable_from(self, start: Sector) -> set[Sector]:
         """Unmarked sectors no passable way from `start` reaches are unreachable, so the
         exploration can end with every sector marked."""
-        reached = self._flood([self._check(start)], self.passable)
+        reached = self._flood([self._check(start)], self.passable, planning=True)
         lost = {(i, j) for j in range(self._rows) for i in range(self._columns)
                 if (i, j) not in reached and self.state((i, j)) is SectorState.UNMARKED}
         self.mark(lost, SectorState.UNREACHABLE)
