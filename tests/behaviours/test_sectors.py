@@ -567,3 +567,13 @@ def test_a_blocked_step_leaves_the_marks_of_the_papers_steps_alone():
     grid.mark(grid.sectors_on_path(centres(grid, (1, 1), (5, 1), (5, 4), (1, 4), (1, 1))), O)
     grid.mark_outside_unreachable()
     assert grid.state((0, 0)) is X and grid.state((1, 0)) is X
+
+
+def test_blocked_steps_open_again_all_at_once():
+    grid = SectorGrid(0.0, 0.0, 80.0, 3, 1)
+    grid.block_step((0, 0), (1, 0))
+    assert grid.path_to_nearest_unmarked((0, 0)) == [(0, 0)]  # its own target
+    grid.set_state((0, 0), SectorState.FREE)
+    assert grid.path_to_nearest_unmarked((0, 0)) is None
+    assert grid.unblock_steps() == 1 and grid.unblock_steps() == 0
+    assert grid.path_to_nearest_unmarked((0, 0)) == [(0, 0), (1, 0)]

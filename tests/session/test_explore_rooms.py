@@ -74,3 +74,13 @@ def test_a_target_behind_a_thin_wall_is_reached_round_its_tip():
     plans = [r["plan"] for r in report["recoveries"]]
     assert any(p.startswith("no straight drive out") for p in plans), plans
     assert report["targets_given_up"] <= 2 and report["coverage"] >= 0.9, report
+
+
+def test_steps_blocked_on_the_way_get_one_more_try_before_the_end():
+    # room 8011 with noise: three steps blocked while the robot slid along a wall left the
+    # last free region without a way in, and "every sector is marked" came at 108 s with
+    # coverage 0.87; the blocked steps are opened once more, as targets given up are
+    _, result = explore_room(8011, ideal=False)
+    report = result.extra["exploration"]
+    assert any("step into the waypoint" in r["plan"] for r in report["recoveries"])
+    assert report["complete"] and report["coverage"] >= 0.9, report

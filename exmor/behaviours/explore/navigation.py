@@ -150,11 +150,17 @@ class Navigation:
     def _retry(self, here: tuple[int, int], now: float) -> bool:
         """Nothing left to plan for: the targets given up once get one more try, from
         wherever the robot is now (a target given up from one side, as the robot stuck at a
-        vertex on the way, can often be reached from another). True when one was planned."""
+        vertex on the way, can often be reached from another), and so do the steps blocked
+        on the way (`SectorGrid.block_step`), once. True when one was planned."""
         grid = self.grid
         assert grid is not None
         again = [s for s, n in self._tried.items()
                  if n == 1 and grid.state(s) is SectorState.UNREACHABLE]
+        if not self._steps_retried and grid.unblock_steps():
+            # the steps blocked on the way were guesses too: they get one more try as well
+            self._steps_retried = True
+            if not again:
+                return self._plan(here, now)
         if not again:
             return False
         for sector in again:

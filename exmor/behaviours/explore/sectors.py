@@ -161,6 +161,14 @@ class SectorGrid:
         self._blocked.add(frozenset((a, b)))
         self.version += 1
 
+    def unblock_steps(self) -> int:
+        """Open every blocked step again (how many there were)."""
+        count = len(self._blocked)
+        if count:
+            self._blocked.clear()
+            self.version += 1
+        return count
+
     def step_blocked(self, a: Sector, b: Sector) -> bool:
         """Whether `block_step` closed the step between `a` and `b`."""
         return frozenset((a, b)) in self._blocked
