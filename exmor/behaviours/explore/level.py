@@ -113,6 +113,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._dithered: set[tuple[int, int]] = set()  # targets backed off from once
         self._jumps_failed: set[tuple[int, int]] = set()  # no straight way out of these
         self._steps_retried = False  # the blocked steps were opened again once
+        self._rerouted: set[tuple[int, int]] = set()  # targets kept once for a new way
         self._proposed: MotionCommand | None = None  # navigating: the goal level's, last tick
         self._dither: tuple[tuple[int, int], float, float, list[float], bool] | None = None
 

@@ -113,19 +113,25 @@ class Recovery:
             # A way across wall sectors is a guess (the target may lie round the tip of a
             # thin wall, room 12003): a wrong step is not taken again, and a straight drive
             # out of wall sectors that failed is not tried again from there. The target is
-            # kept; the way to it is planned afresh.
+            # kept, once, and the way to it planned afresh: a robot too large for the way
+            # (an e-puck among 80 mm sectors) would otherwise try way after way to it.
             here = self._sector_here(pose.x, pose.y)
             crossing = SectorState.OBSTACLE in (grid.state(here), grid.state(blocked))
             next_to = abs(here[0] - blocked[0]) + abs(here[1] - blocked[1]) == 1
+            keep = self._target not in self._rerouted
             if crossing and next_to and not grid.step_blocked(here, blocked):
                 grid.block_step(here, blocked)
-                event["plan"] = "the step into the waypoint's sector is blocked, the way " \
-                                "to the target planned afresh"
-                self._target = None
+                event["plan"] = "the step into the waypoint's sector is blocked, " + (
+                    "the way to the target planned afresh" if keep else "the target is given up")
             elif not next_to and self._way_in(here) != here and here not in self._jumps_failed:
                 self._jumps_failed.add(here)
-                event["plan"] = "no straight drive out of these wall sectors again, the way " \
-                                "to the target planned across them"
+                event["plan"] = "no straight drive out of these wall sectors again, " + (
+                    "the way to the target planned across them" if keep
+                    else "the target is given up")
+            else:
+                keep = False
+            if keep:
+                self._rerouted.add(self._target)
                 self._target = None
         self._start_moves(percept, "stuck navigating", back_only=dither)
         if self._target is None:
