@@ -372,7 +372,7 @@ class DifferentialDrive:
         lo, clearance = self._free_fraction(lambda f: (x0 + tx * f, y0 + ty * f), length)
         if lo <= 0.0:
             # Where an edge ends in a vertex the normal (a finite difference) is off by a
-            # hair and the tangent grazes micrometres into the outline: lift it off by one.
+            # hair and the tangent grazes nanometres into the outline: lift it off a little.
             lx, ly = tx + SLIDE_LIFT * length * normal[0], ty + SLIDE_LIFT * length * normal[1]
             lo, clearance = self._free_fraction(lambda f: (x0 + lx * f, y0 + ly * f), length)
             if lo <= 0.0:
