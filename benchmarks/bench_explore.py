@@ -41,17 +41,17 @@ def row(name: str, report: dict, wall: float) -> str:
 
 def main() -> None:
     print(f"{'world (mode)':24s} {'done':4s} {'sim':>9s} {'wall':>8s} {'ratio':>7s}  "
-          f"{'cover':5s}  obst  revisits")
+          f"{'cover':5s}  obst  revisits", flush=True)
     for world in sorted(WORLDS.glob("*.toml")):
         report, wall = explore(world, ideal=True, seed=1)
-        print(row(f"{world.stem} (ideal)", report, wall))
+        print(row(f"{world.stem} (ideal)", report, wall), flush=True)
         noisy = [explore(world, ideal=False, seed=seed) for seed in (1, 2, 3)]
         for seed, (report, wall) in zip((1, 2, 3), noisy):
-            print(row(f"{world.stem} (noise {seed})", report, wall))
+            print(row(f"{world.stem} (noise {seed})", report, wall), flush=True)
         done = sum(r["complete"] for r, _ in noisy)
         print(f"{'':24s} noise: {done}/3 complete, median sim time "
               f"{statistics.median(r['time'] or 0 for r, _ in noisy):.0f} s, median coverage "
-              f"{statistics.median(r['coverage'] for r, _ in noisy):.3f}")
+              f"{statistics.median(r['coverage'] for r, _ in noisy):.3f}", flush=True)
 
 
 if __name__ == "__main__":
