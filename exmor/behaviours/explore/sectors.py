@@ -187,8 +187,8 @@ class SectorGrid:
         while queue:
             here = queue.popleft()
             for n in ((here[0] + di, here[1] + dj) for di, dj in _NEIGHBOURS):
-                if n not in came and self.contains(n) and allowed(n) and not (
-                        planning and self._blocked and frozenset((here, n)) in self._blocked):
+                if n not in came and self.contains(n) and allowed(n) \
+                        and not (planning and self.step_blocked(here, n)):
                     came[n] = here
                     queue.append(n)
         return came
@@ -333,7 +333,7 @@ class SectorGrid:
                 small |= region  # too small to be a region: only a way through
             for n in ((here[0] + di, here[1] + dj) for di, dj in _NEIGHBOURS):
                 if not self.contains(n) or self.state(n) is SectorState.UNREACHABLE \
-                        or frozenset((here, n)) in self._blocked:
+                        or self.step_blocked(here, n):
                     continue
                 step = wall_cost if self.state(n) is SectorState.OBSTACLE else 1.0
                 if cost + step < best.get(n, math.inf):
