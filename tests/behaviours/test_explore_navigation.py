@@ -46,6 +46,19 @@ def test_a_target_given_up_gets_one_more_try_when_nothing_else_is_left():
     assert level.finished is not None and "every sector is marked" in level.finished
 
 
+def test_a_step_blocked_on_the_way_opens_again_when_nothing_else_is_left():
+    # the robot got stuck stepping from its sector into the next one (a thin wall the
+    # sectors do not show, it was thought); with no other way to the unmarked sectors left,
+    # the step is a guess that gets one more try, as a target given up does, rather than
+    # the end of the exploration with three sectors never seen
+    level = navigating()
+    level.grid.block_step((0, 0), (1, 0))
+    drive(level, [Pose(40.0, 40.0, 0.0)])
+    assert level.finished is None
+    assert not level.grid.step_blocked((0, 0), (1, 0))
+    assert (level.goal_level.goal.x, level.goal_level.goal.y) == level.grid.centre((1, 0))
+
+
 def test_a_robot_that_keeps_getting_nearer_is_not_stalled():
     level = navigating(ExploreSettings(stall_timeout=5.0))
     slow = [Pose(40.0 + 0.8 * k, 40.0, 0.0) for k in range(200)]  # 8 mm/s: 30 mm in 3.75 s
