@@ -104,12 +104,13 @@ def test_navigating_on_the_spot_gives_the_target_up_and_blocks_the_waypoint():
     assert level.stalled >= 1 and level.recoveries[0]["phase"] == Phase.NAVIGATE.value
 
 
-def closed_ccw_loop(radius: float) -> LoopTracker:
+def closed_ccw_loop(radius: float, cx: float = 0.0, cy: float = 0.0) -> LoopTracker:
     """A loop gone round counter-clockwise (the obstacle's way) of the given radius."""
-    tracker = LoopTracker((radius, 0.0, math.pi / 2))
+    tracker = LoopTracker((cx + radius, cy, math.pi / 2))
     for k in range(1, 361):
         a = math.radians(k)
-        if tracker.update(radius * math.cos(a), radius * math.sin(a), a + math.pi / 2):
+        if tracker.update(cx + radius * math.cos(a), cy + radius * math.sin(a),
+                          a + math.pi / 2):
             break
     assert tracker.closed and tracker.kind == "obstacle"
     return tracker
@@ -118,15 +119,33 @@ def closed_ccw_loop(radius: float) -> LoopTracker:
 def test_after_four_loops_the_obstacles_way_the_longest_is_taken_for_the_outer_wall():
     level = level_in(Phase.OUTER)
     level.grid = None
-    for radius in (100.0, 300.0, 150.0):
-        loop = closed_ccw_loop(radius)
+    for radius, cx, cy in ((100.0, 0, 0), (300.0, 1000, 0), (150.0, 0, 1000)):
+        loop = closed_ccw_loop(radius, cx, cy)
         level._early_trackers.append(loop)
         level._early_loops.append(loop.ring())
-    level.follower.tracker = closed_ccw_loop(120.0)
-    level.propose(percept(pose=Pose(120.0, 0.0, math.pi / 2), time=100.0))
+    level.follower.tracker = closed_ccw_loop(120.0, 1000, 1000)
+    level.propose(percept(pose=Pose(1120.0, 1000.0, math.pi / 2), time=100.0))
     assert level.phase is Phase.NAVIGATE and level.grid is not None
     assert level.grid.columns * level.grid.size >= 600  # built from the 300 mm loop
     assert "longest" in level.recoveries[-1]["plan"]
+
+
+def test_a_loop_round_an_obstacle_gone_round_before_does_not_count_towards_the_four():
+    # met again from a cul-de-sac, one obstacle gone round four times is one obstacle: the
+    # robot seeks on (room 8046 ideal took its third loop round a hexagon for the room's
+    # outer wall); at eight loops in all the longest is taken anyway, so seeking ends
+    level = level_in(Phase.OUTER)
+    level.grid = None
+    loops = [closed_ccw_loop(radius) for radius in (100.0, 105.0, 110.0, 115.0, 120.0,
+                                                       125.0, 130.0, 135.0)]
+    for k, loop in enumerate(loops):
+        level.follower.tracker = loop
+        level.propose(percept(pose=Pose(loop.start[0], 0.0, math.pi / 2), time=1.0 * k))
+        if k < 7:
+            assert level.phase is Phase.SEEK and level.grid is None, k
+        level.phase = Phase.OUTER if k < 7 else level.phase
+    assert level.phase is Phase.NAVIGATE
+    assert any("longest" in r["plan"] for r in level.recoveries) and level.revisits == 7
 
 
 def test_readings_that_only_jitter_with_the_sensor_noise_while_the_wheels_turn_are_pushing():

@@ -95,6 +95,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._outer_ring: list[tuple[float, float]] = []  # the path round the outer wall
         self._ring_sectors: set[tuple[int, int]] = set()  # the sectors it crossed
         self._early_trackers: list[LoopTracker] = []
+        self._early_again = 0  # of those, loops round an obstacle gone round before
         self._escaping = False
         self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
         self._circle_point = (0.0, 0.0)  # where the obstacle being circled was seen

@@ -47,7 +47,9 @@ MAX_EARLY_LOOPS = 4
 """Loops gone round the obstacle's way before any went round the outer wall's: at this
 many, the longest is taken for the outer wall. With odometry drift and walls jutting out of
 it, a lap of the outer wall can add up to a counter-clockwise turn; going round it again
-and again would never end."""
+and again would never end. A loop round an obstacle gone round before
+(`gone_round_before`) does not count, but at twice this many loops in all the longest is
+taken as well."""
 
 ROOM_SPAN = 0.75
 """An obstacle met first whose loop spans this share of the room's sector array both
@@ -107,8 +109,14 @@ class OuterWall:
             self.loops.append(tracker.summary())
             self.phase = Phase.SEEK
             return Proposal(STOP, fired="explore: wall lost")
-        if tracker.kind == OBSTACLE and len(self._early_trackers) + 1 < MAX_EARLY_LOOPS:
-            # an inner obstacle was the first wall met
+        again = tracker.kind == OBSTACLE and gone_round_before(tracker.ring(), self._early_loops)
+        if again:
+            self._early_again += 1
+            self.revisits += 1
+        loops_so_far = len(self._early_trackers) + 1
+        if tracker.kind == OBSTACLE and loops_so_far - self._early_again < MAX_EARLY_LOOPS \
+                and loops_so_far < 2 * MAX_EARLY_LOOPS:
+            # an inner obstacle was the first wall met (or one met before, met again)
             self._early_loops.append(tracker.ring())
             self._early_trackers.append(tracker)
             self.loops.append(tracker.summary())
@@ -176,6 +184,20 @@ class OuterWall:
         px = pose.x + reach * math.cos(pose.heading)
         py = pose.y + reach * math.sin(pose.heading)
         return any(encloses(loop, px, py) for loop in self._early_loops)
+
+
+def gone_round_before(ring: list[tuple[float, float]],
+                      earlier: list[list[tuple[float, float]]]) -> bool:
+    """Whether a loop went round an obstacle met first again: its middle lies inside an
+    earlier loop, or an earlier loop's middle inside it. Met again from a cul-de-sac
+    between it, another obstacle and the wall, the same obstacle can be gone round two
+    or three times (room 8046 ideal: a hexagon three times); counted each time, four such
+    loops made the longest of them the "outer wall" (coverage 0.46)."""
+    def middle(points: list[tuple[float, float]]) -> tuple[float, float]:
+        return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
+
+    here = middle(ring)
+    return any(encloses(loop, *here) or encloses(ring, *middle(loop)) for loop in earlier)
 
 
 def spans_room(grid: SectorGrid, loop: list[tuple[int, int]]) -> bool:
