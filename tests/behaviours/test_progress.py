@@ -132,8 +132,9 @@ def test_after_four_loops_the_obstacles_way_the_longest_is_taken_for_the_outer_w
 
 def test_a_loop_round_an_obstacle_gone_round_before_does_not_count_towards_the_four():
     # met again from a cul-de-sac, one obstacle gone round four times is one obstacle: the
-    # robot seeks on (room 8046 ideal took its third loop round a hexagon for the room's
-    # outer wall); at eight loops in all the longest is taken anyway, so seeking ends
+    # robot seeks on (room 12053 with noise went round a small dark pillar twice, and the
+    # longest of four loops, 614 mm, was taken for the room); at eight loops in all the
+    # longest is taken anyway, so seeking ends
     level = level_in(Phase.OUTER)
     level.grid = None
     loops = [closed_ccw_loop(radius) for radius in (100.0, 105.0, 110.0, 115.0, 120.0,

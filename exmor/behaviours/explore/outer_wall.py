@@ -191,8 +191,9 @@ def gone_round_before(ring: list[tuple[float, float]],
     """Whether a loop went round an obstacle met first again: its middle lies inside an
     earlier loop, or an earlier loop's middle inside it. Met again from a cul-de-sac
     between it, another obstacle and the wall, the same obstacle can be gone round two
-    or three times (room 8046 ideal: a hexagon three times); counted each time, four such
-    loops made the longest of them the "outer wall" (coverage 0.46)."""
+    or three times; counted each time, four such loops made the longest of them the
+    "outer wall" (room 12053 with noise: a small dark pillar twice, a 614 mm loop taken for
+    the room, coverage 0.70)."""
     def middle(points: list[tuple[float, float]]) -> tuple[float, float]:
         return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
 
