@@ -140,11 +140,9 @@ def test_a_loop_round_an_obstacle_gone_round_before_does_not_count_towards_the_f
     loops = [closed_ccw_loop(radius) for radius in (100.0, 105.0, 110.0, 115.0, 120.0,
                                                        125.0, 130.0, 135.0)]
     for k, loop in enumerate(loops):
-        level.follower.tracker = loop
+        level.phase, level.follower.tracker = Phase.OUTER, loop  # following, this loop closed
         level.propose(percept(pose=Pose(loop.start[0], 0.0, math.pi / 2), time=1.0 * k))
-        if k < 7:
-            assert level.phase is Phase.SEEK and level.grid is None, k
-        level.phase = Phase.OUTER if k < 7 else level.phase
+        assert (level.phase is Phase.SEEK and level.grid is None) == (k < 7), k
     assert level.phase is Phase.NAVIGATE
     assert any("longest" in r["plan"] for r in level.recoveries) and level.revisits == 7
 

@@ -178,6 +178,12 @@ def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
     return inside
 
 
+def middle(points: list[tuple[float, float]]) -> tuple[float, float]:
+    """The mean of a loop's points: where the robot turns away from, and what tells one
+    obstacle's loops from another's."""
+    return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
+
+
 def path_length(points: list[tuple[float, float]]) -> float:
     """mm along the polyline `points`, as driven."""
     return sum(math.dist(a, b) for a, b in zip(points, points[1:]))

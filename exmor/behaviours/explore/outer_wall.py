@@ -13,7 +13,7 @@ import math
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.following import WALL_SEEN_MM
 from exmor.behaviours.explore.labels import labelled
-from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses, path_length
+from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses, middle, path_length
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import Proposal
@@ -169,8 +169,7 @@ class OuterWall:
         self._escaping = True
         self._escape_since = percept.time
         if loop:
-            cx = sum(p[0] for p in loop) / len(loop)
-            cy = sum(p[1] for p in loop) / len(loop)
+            cx, cy = middle(loop)
             self._escape_heading = math.atan2(pose.y - cy, pose.x - cx)
         else:
             self._escape_heading = pose.heading + math.pi
@@ -194,9 +193,6 @@ def gone_round_before(ring: list[tuple[float, float]],
     or three times; counted each time, four such loops made the longest of them the
     "outer wall" (room 12053 with noise: a small dark pillar twice, a 614 mm loop taken for
     the room, coverage 0.70)."""
-    def middle(points: list[tuple[float, float]]) -> tuple[float, float]:
-        return (sum(p[0] for p in points) / len(points), sum(p[1] for p in points) / len(points))
-
     here = middle(ring)
     return any(encloses(loop, *here) or encloses(ring, *middle(loop)) for loop in earlier)
 
