@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
 import select
 import subprocess
 import sys
+import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
@@ -35,7 +37,19 @@ def pytest_addoption(parser: pytest.Parser) -> None:
                      help="the model of the robot on --robot (a profile's name)")
 
 
+def _cache_bytecode_for_children() -> None:
+    """Let the hundreds of `exmor` processes the tests start share compiled bytecode.
+
+    With PYTHONDONTWRITEBYTECODE set (as on our CI machines) every child compiled all of
+    ExmoR's modules afresh, about 0.3 s each. The cache lives outside the tree
+    (PYTHONPYCACHEPREFIX), so the checkout stays as clean as that setting keeps it."""
+    if os.environ.pop("PYTHONDONTWRITEBYTECODE", None) is not None:
+        os.environ.setdefault("PYTHONPYCACHEPREFIX",
+                              os.path.join(tempfile.gettempdir(), "exmor-tests-pycache"))
+
+
 def pytest_configure(config: pytest.Config) -> None:
+    _cache_bytecode_for_children()
     # One robot, one serial cable: its tests cannot share it between xdist workers.
     if config.getoption("robot") and (getattr(config.option, "numprocesses", None) or 0):
         raise pytest.UsageError("--robot runs on one robot: leave out -n (or give -n 0)")
