@@ -20,6 +20,9 @@ from exmor.behaviours.command import MotionCommand
 from exmor.body import SENSOR_COUNT
 from exmor.geometry import Pose, wrap_degrees, wrap_radians
 
+_SENSOR_NAMES = tuple(f"{kind}{i}" for kind in ("ir", "amb", "raw") for i in range(SENSOR_COUNT))
+"""The rule variables of one percept's sensors, in the order `Percept._inputs` fills them."""
+
 __all__ = ["Goal", "GoalGeometry", "Percept", "Pose", "goal_geometry", "wrap_degrees",
            "wrap_radians"]
 
@@ -136,13 +139,8 @@ class Percept:
 
     @cached_property
     def _inputs(self) -> Mapping[str, float]:
-        values: dict[str, float] = {}
-        for i in range(SENSOR_COUNT):
-            values[f"ir{i}"] = float(self.distances[i])
-        for i in range(SENSOR_COUNT):
-            values[f"amb{i}"] = float(self.ambient[i])
-        for i in range(SENSOR_COUNT):
-            values[f"raw{i}"] = float(self.raw[i])
+        values: dict[str, float] = dict(zip(_SENSOR_NAMES, map(
+            float, self.distances + self.ambient + self.raw)))
         values["v"] = float(self.command.v)
         values["phi"] = float(self.command.phi)
         geometry = self.geometry

@@ -276,6 +276,11 @@ class DifferentialDrive:
             for _ in range(pieces):
                 self._move_body(duration / pieces)
             return
+        if path > self._margin:
+            # The local view knows, once per rebuild, how far the nearest solid is at
+            # least: far from everything that clears the move without sampling its arc.
+            self._margin = max(self._margin,
+                               self._view.free_distance(self._x, self._y) - self.body.radius)
         if path <= self._margin:
             self._x, self._y, self._heading = arc_end(self._x, self._y, self._heading,
                                                       v * duration, turn)
