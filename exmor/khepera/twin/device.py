@@ -108,7 +108,7 @@ class TwinDevice:
         if (not self._line and not self._line_too_long and data[-1:] == b"\n"
                 and len(data) <= MAX_LINE + 1 and _ONE_LINE(data) is not None):
             # The usual write: one whole command and LF; its bytes need no framing one by one.
-            return self._execute(data[:-1], False, start + self._wire(len(data)))
+            return self._execute(data[:-1], False, self._rx_free)
         out: list[tuple[float, bytes]] = []
         for i, byte in enumerate(data):
             if byte in (0x0A, 0x0D):

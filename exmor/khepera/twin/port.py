@@ -150,8 +150,9 @@ class TwinPort(SerialBase):
 
     def _deliver(self) -> None:
         pending = self._pending
-        if pending.first <= self.clock.now():  # else nothing is due: no heap work
-            self._rx += pending.take_ready(self.clock.now())
+        now = self.clock.now()
+        if pending.first <= now:  # else nothing is due: no heap work
+            self._rx += pending.take_ready(now)
 
     def _wait(self, expected: bytes | None, size: int | None) -> None:
         """Let time pass until `expected` has arrived (or `size` bytes have) or the timeout
