@@ -55,79 +55,93 @@ def truth_image(grid: GridLike,
     return truth
 
 
-_SHORT_CELLS = 4
-"""Segments spanning at most this many cells either way share one window shape in
-`observable_mask`; longer ones (rare: the path is sampled every tick) go one by one."""
-
-_BATCH_CELLS = 400_000
-"""Distances computed in one numpy batch of `observable_mask`."""
-
-
 def observable_mask(grid: GridLike, path_xy: np.ndarray, reach_mm: float) -> np.ndarray:
     """The cells whose centres lie within `reach_mm` of the true path (a polyline of
     (n, 2) points in the map frame).
 
-    A segment can only be near the cells of its box grown by the reach. The path's
-    segments are short (one tick each), so their boxes fit one window of cells placed at
-    each segment's first cell, and all of them are tested in a few numpy batches; a
-    longer segment is tested over its own box."""
+    The cells near one segment form a capsule: a disc round each end and the band between.
+    Along a row of cell centres that is one run of cells, whose ends follow from the
+    row's height in closed form; so the work grows with segments x rows, not with
+    segments x cells, and the runs are filled at once, each as +1 where it starts and -1
+    after it ends, summed along the rows."""
     if not (math.isfinite(reach_mm) and reach_mm >= 0):
         raise ValueError(f"the reach must be a number of mm >= 0, got {reach_mm}")
     ny, nx = np.shape(grid.prob)
     mask = np.zeros((ny, nx), dtype=bool)
     path = np.asarray(path_xy, dtype=float).reshape(-1, 2)
-    if not len(path):
+    if not len(path) or not mask.size:
         return mask
     a = path[:-1] if len(path) > 1 else path
     b = path[1:] if len(path) > 1 else path
-    cell = grid.cell
-    c0 = np.floor((np.minimum(a[:, 0], b[:, 0]) - reach_mm - grid.x0) / cell)
-    c1 = np.ceil((np.maximum(a[:, 0], b[:, 0]) + reach_mm - grid.x0) / cell)
-    r0 = np.floor((np.minimum(a[:, 1], b[:, 1]) - reach_mm - grid.y0) / cell)
-    r1 = np.ceil((np.maximum(a[:, 1], b[:, 1]) + reach_mm - grid.y0) / cell)
-    width = int(math.ceil(2 * reach_mm / cell)) + _SHORT_CELLS + 2
-    short = ((c1 - c0) <= width) & ((r1 - r0) <= width)
-    for k in np.flatnonzero(~short).tolist():
-        _near_box(mask, grid, a[k], b[k], reach_mm, int(c0[k]), int(c1[k]), int(r0[k]),
-                  int(r1[k]))
-    index = np.flatnonzero(short)
-    steps = np.arange(width)
-    per_batch = max(1, _BATCH_CELLS // (width * width))
-    for lo in range(0, len(index), per_batch):
-        k = index[lo:lo + per_batch]
-        cols = c0[k, None].astype(np.int64) + steps[None, :]  # (S, W)
-        rows = r0[k, None].astype(np.int64) + steps[None, :]
-        px = (grid.x0 + (cols + 0.5) * cell)[:, None, :]  # (S, 1, W)
-        py = (grid.y0 + (rows + 0.5) * cell)[:, :, None]  # (S, W, 1)
-        ax, ay = a[k, 0, None, None], a[k, 1, None, None]
-        ex, ey = b[k, 0, None, None] - ax, b[k, 1, None, None] - ay
-        length2 = ex * ex + ey * ey
-        safe = np.where(length2 == 0, 1.0, length2)
-        u = np.where(length2 == 0, 0.0,
-                     np.clip(((px - ax) * ex + (py - ay) * ey) / safe, 0.0, 1.0))
-        near = np.hypot(px - ax - u * ex, py - ay - u * ey) <= reach_mm
-        near &= ((cols >= 0) & (cols < nx))[:, None, :]
-        near &= ((rows >= 0) & (rows < ny))[:, :, None]
-        s, r, c = near.nonzero()
-        mask[rows[s, r], cols[s, c]] = True
+    cell, reach = grid.cell, float(reach_mm)
+    # Per segment, the rows of centres its capsule can reach; then one entry per (segment, row).
+    low = np.minimum(a[:, 1], b[:, 1]) - reach - grid.y0
+    high = np.maximum(a[:, 1], b[:, 1]) + reach - grid.y0
+    first = np.maximum(np.ceil(low / cell - 0.5), 0).astype(np.int64)
+    last = np.minimum(np.floor(high / cell - 0.5), ny - 1).astype(np.int64)
+    counts = np.maximum(last - first + 1, 0)
+    total = int(counts.sum())
+    if not total:
+        return mask
+    seg = np.repeat(np.arange(len(a)), counts)
+    row = first[seg] + np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+    y = grid.y0 + (row + 0.5) * cell
+    ax, ay, bx, by = a[seg, 0], a[seg, 1], b[seg, 0], b[seg, 1]
+    lo, hi = _disc_run(ax, ay, y, reach)
+    lo_b, hi_b = _disc_run(bx, by, y, reach)
+    lo_band, hi_band = _band_run(ax, ay, bx - ax, by - ay, y, reach)
+    lo = np.minimum(np.minimum(lo, lo_b), lo_band)
+    hi = np.maximum(np.maximum(hi, hi_b), hi_band)
+    # The centres x0 + (col + 0.5) cell within [lo, hi].
+    col_lo = np.maximum(np.ceil((lo - grid.x0) / cell - 0.5), 0)
+    col_hi = np.minimum(np.floor((hi - grid.x0) / cell - 0.5), nx - 1)
+    keep = col_lo <= col_hi  # False for an empty run (inf, -inf) too
+    row, col_lo, col_hi = row[keep], col_lo[keep].astype(np.int64), col_hi[keep].astype(np.int64)
+    if not row.size:
+        return mask
+    r0, c0 = int(row.min()), int(col_lo.min())
+    h, w = int(row.max()) - r0 + 1, int(col_hi.max()) - c0 + 2
+    starts = np.bincount((row - r0) * w + col_lo - c0, minlength=h * w)
+    ends = np.bincount((row - r0) * w + col_hi - c0 + 1, minlength=h * w)
+    runs = np.cumsum((starts - ends).reshape(h, w), axis=1)[:, :-1]
+    mask[r0:r0 + h, c0:c0 + w - 1] = runs > 0
     return mask
 
 
-def _near_box(mask: np.ndarray, grid: GridLike, start: np.ndarray, end: np.ndarray,
-              reach_mm: float, c0: int, c1: int, r0: int, r1: int) -> None:
-    """Mark the cells of [c0, c1) x [r0, r1) within `reach_mm` of one segment."""
-    ny, nx = mask.shape
-    c0, c1, r0, r1 = max(0, c0), min(nx, c1), max(0, r0), min(ny, r1)
-    if c0 >= c1 or r0 >= r1:
-        return
-    (ax, ay), (bx, by) = start.tolist(), end.tolist()
-    xs = grid.x0 + (np.arange(c0, c1) + 0.5) * grid.cell
-    ys = grid.y0 + (np.arange(r0, r1) + 0.5) * grid.cell
-    px, py = np.meshgrid(xs, ys)
-    ex, ey = bx - ax, by - ay
+def _disc_run(px: np.ndarray, py: np.ndarray, y: np.ndarray, reach: float
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """Where the row at height `y` crosses the disc of radius `reach` round (px, py), as
+    x from lo to hi; (inf, -inf) where it misses."""
+    dy = y - py
+    h2 = reach * reach - dy * dy
+    inside = h2 >= 0
+    h = np.sqrt(np.where(inside, h2, 0.0))
+    return np.where(inside, px - h, np.inf), np.where(inside, px + h, -np.inf)
+
+
+def _band_run(ax: np.ndarray, ay: np.ndarray, ex: np.ndarray, ey: np.ndarray, y: np.ndarray,
+              reach: float) -> tuple[np.ndarray, np.ndarray]:
+    """Where the row at height `y` crosses the band beside the segment from a along e:
+    the points p with 0 <= (p - a).e <= |e|^2 and |(p - a) x e| <= reach |e|, both linear
+    in u = x - ax along the row; (inf, -inf) where it misses or the segment is a point."""
     length2 = ex * ex + ey * ey
-    u = 0.0 if length2 == 0 else np.clip(((px - ax) * ex + (py - ay) * ey) / length2, 0.0, 1.0)
-    mask[r0:r1, c0:c1] |= np.hypot(px - ax - u * ex, py - ay - u * ey) <= reach_mm
+    along = (y - ay) * ey  # (p - a).e = u ex + along
+    across = (y - ay) * ex  # (p - a) x e = u ey - across
+    width = reach * np.sqrt(length2)
+    lo = np.full(len(y), -np.inf)
+    hi = np.full(len(y), np.inf)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for slope, start, stop in ((ex, -along, length2 - along),
+                                   (ey, across - width, across + width)):
+            # start <= u * slope <= stop; a row parallel to the bound is all in or all out
+            u0, u1 = start / slope, stop / slope
+            flat_in = (start <= 0) & (0 <= stop)
+            lo = np.maximum(lo, np.where(slope != 0, np.minimum(u0, u1),
+                                         np.where(flat_in, -np.inf, np.inf)))
+            hi = np.minimum(hi, np.where(slope != 0, np.maximum(u0, u1),
+                                         np.where(flat_in, np.inf, -np.inf)))
+    hit = (length2 > 0) & (lo <= hi)
+    return np.where(hit, ax + lo, np.inf), np.where(hit, ax + hi, -np.inf)
 
 
 @dataclass(frozen=True)

@@ -121,3 +121,48 @@ def test_observable_cells_lie_within_reach_of_the_path():
     single = observable_mask(image, np.array([[100.0, 50.0]]), 15.0)
     assert single.sum() == 4  # the four centres at 5 mm x 5 mm from the point
     assert not observable_mask(image, np.zeros((0, 2)), 50.0).any()
+
+
+def _distance_to_path(image: MapImage, path: np.ndarray) -> np.ndarray:
+    """Each cell centre's distance to the polyline, segment by segment (the definition)."""
+    xs, ys = image.centres()
+    best = np.full(xs.shape, np.inf)
+    ends = zip(path[:-1], path[1:]) if len(path) > 1 else [(path[0], path[0])]
+    for (ax, ay), (bx, by) in ends:
+        ex, ey = bx - ax, by - ay
+        length2 = ex * ex + ey * ey
+        u = 0.0 if length2 == 0 else np.clip(((xs - ax) * ex + (ys - ay) * ey) / length2, 0, 1)
+        best = np.minimum(best, np.hypot(xs - ax - u * ex, ys - ay - u * ey))
+    return best
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_observable_cells_are_exactly_those_within_reach_on_any_path(seed):
+    # Paths of every kind a run gives and some it rarely does: scattered points, a
+    # wandering walk of short steps, points on the grid's lines, the robot standing still
+    # (repeated points), vertical and horizontal steps; reaches from 0 up.
+    rng = np.random.default_rng(seed)
+    for trial in range(40):
+        cell = float(rng.choice([1.0, 2.5, 5.0, 7.3, 10.0]))
+        ny, nx = (int(n) for n in rng.integers(1, 50, size=2))
+        image = MapImage(np.zeros((ny, nx)), x0=float(rng.uniform(-100, 100)),
+                         y0=float(rng.uniform(-100, 100)), cell=cell)
+        n = int(rng.integers(1, 25))
+        kind = trial % 5
+        if kind == 0:
+            path = rng.uniform(-150, 350, (n, 2))
+        elif kind == 1:
+            path = np.cumsum(rng.normal(0, 5, (n, 2)), axis=0) + 100
+        elif kind == 2:
+            path = np.round(rng.uniform(-50, 300, (n, 2)) / cell) * cell
+        elif kind == 3:
+            path = np.repeat(rng.uniform(0, 200, (n, 2)), 3, axis=0)
+        else:
+            path = np.cumsum(rng.integers(-2, 3, (n, 2)) * [[cell, 0.0]], axis=0)
+            path[::2, 1] += rng.uniform(-30, 30)
+        reach = float(rng.choice([0.0, 5.0, 25.0, 86.0, rng.uniform(0, 100)]))
+        distance = _distance_to_path(image, path)
+        mask = observable_mask(image, path, reach)
+        # A centre within a rounding error of the reach may fall either way.
+        doubtful = np.abs(distance - reach) < 1e-9
+        assert np.array_equal(mask[~doubtful], (distance <= reach)[~doubtful]), (seed, trial)
