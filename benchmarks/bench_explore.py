@@ -5,10 +5,15 @@ With ideal sensors and odometry (one run per world) and with the twin's default 
 (seeds 1 to 3): whether the exploration completed, its simulated and wall time and their
 ratio, the coverage of the reachable free area, the obstacles found, and the revisits
 (obstacles or walls circled again, the paper's known weakness).
+
+`--world one_obstacle --repeats 5` times one world instead: the best and median wall time
+of that many explorations with ideal sensors and with noise (seed 1), each the same run
+(issue 17's target for one_obstacle: at most 0.2 s).
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
 import time
 from pathlib import Path
@@ -39,7 +44,28 @@ def row(name: str, report: dict, wall: float) -> str:
             f"{found['found']}/{found['total']}  {report['revisits']:3d}")
 
 
+def repeated(name: str, repeats: int) -> None:
+    """Best and median wall time of `repeats` explorations of one shipped world per mode."""
+    world = WORLDS / f"{name}.toml"
+    print(f"{name}: wall time of {repeats} explorations (the same run each time)")
+    for ideal in (True, False):
+        runs = [explore(world, ideal=ideal, seed=1) for _ in range(repeats)]
+        walls = [wall for _, wall in runs]
+        report = runs[0][0]
+        print(f"  {'ideal' if ideal else 'noise 1':8s} sim {report['time'] or 0:6.1f} s  "
+              f"wall best {min(walls):5.2f} s  median {statistics.median(walls):5.2f} s  "
+              f"({(report['time'] or 0) / min(walls):.0f}x at best), complete "
+              f"{'yes' if report['complete'] else 'NO'}", flush=True)
+
+
 def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--world", help="time this shipped world only (its file's stem)")
+    parser.add_argument("--repeats", type=int, default=5)
+    args = parser.parse_args()
+    if args.world:
+        repeated(args.world, args.repeats)
+        return
     print(f"{'world (mode)':24s} {'done':4s} {'sim':>9s} {'wall':>8s} {'ratio':>7s}  "
           f"{'cover':5s}  obst  revisits", flush=True)
     for world in sorted(WORLDS.glob("*.toml")):
