@@ -123,7 +123,7 @@ class Exchange:
         table = self.table
         data = table.encode_command(letter, *args, terminator=self.terminator)
         # Toggling an LED is the one command that is not idempotent: never resend it.
-        attempts_allowed = 1 if table[letter].toggles(args) else 1 + self.retries
+        attempts_allowed = 1 if table.commands[letter].toggles(args) else 1 + self.retries
         reads_counters = letter == self.verbs.read_counters
         failure: ProtocolError | None = None
         refused_jump: tuple[tuple[int, int], float] | None = None
@@ -204,7 +204,7 @@ class Exchange:
                 continue
             got.answered = True
             got.values, got.failure = values, None
-            extra = table[letter].extra_lines
+            extra = table.commands[letter].extra_lines
             if extra:
                 got.values = values + self._extra_lines(extra)
             self._refuse_if_ambiguous(letter, got, late_due)

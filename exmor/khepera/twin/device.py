@@ -12,6 +12,7 @@ the pty server delivers them then.
 
 from __future__ import annotations
 
+import functools
 import re
 from collections import deque
 from typing import NamedTuple
@@ -64,6 +65,9 @@ class TwinDevice:
         self.firmware = firmware
         self.baud = baud  # 0: no wire time at all (an instant link)
         self.bits_per_char = 1 + 8 + profile.stop_bits
+        # Wire time of n characters, remembered per n: a command and its reply ask twice.
+        self._wire = functools.lru_cache(maxsize=512)(functools.partial(
+            wire_seconds, baud=baud, bits_per_char=self.bits_per_char))
         self.host_baud_matters = profile.host_baud_matters
         self.processing_delay = processing_delay
         error_reply = firmware.error_reply if error_reply is None else error_reply
@@ -204,6 +208,3 @@ class TwinDevice:
 
     def _noise(self, size: int) -> bytes:
         return self._fault_rng.integers(0, 256, size=size, dtype=np.uint8).tobytes()
-
-    def _wire(self, n_chars: int) -> float:
-        return wire_seconds(n_chars, self.baud, self.bits_per_char)

@@ -230,7 +230,9 @@ class DifferentialDrive:
         self.wheels[1].set_position(right)
 
     def counters(self) -> tuple[int, int]:
-        return tuple(round_half_up(w.position) for w in self.wheels)  # type: ignore[return-value]
+        # round_half_up, written out: every H reads them
+        left, right = self.wheels
+        return math.floor(left.position + 0.5), math.floor(right.position + 0.5)
 
     def speeds(self) -> tuple[int, int]:
         return tuple(round_half_up(w.speed) for w in self.wheels)  # type: ignore[return-value]
