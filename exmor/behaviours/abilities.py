@@ -9,6 +9,7 @@ that has `finished` and `finish_outcome` ends the run like the built-in ones.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Iterable, Sequence
 from typing import Any, Protocol, runtime_checkable
 
@@ -94,26 +95,53 @@ class Driven(Protocol):
     controller: Any
 
 
+@functools.lru_cache(maxsize=None)
+def _members(ability: type) -> tuple[tuple[str, bool], ...]:
+    """The members an ability asks for, its own and its abilities' (name, is a method)."""
+    found: dict[str, bool] = {}
+    for cls in ability.__mro__:
+        if cls.__module__ != __name__:  # Protocol, Generic, object
+            continue
+        for name in getattr(cls, "__annotations__", {}):
+            found.setdefault(name, False)
+        for name, value in vars(cls).items():
+            if not name.startswith("_"):
+                found.setdefault(name, callable(value))
+    return tuple(found.items())
+
+
+def has(obj: object, ability: type) -> bool:
+    """Whether `obj` has `ability`: what `isinstance(obj, ability)` answers (for these
+    runtime-checkable protocols: every member present, no method set to None), without
+    typing's walk over the protocol's classes on every call."""
+    if Protocol not in ability.__mro__:  # a plain class (GoalLevel)
+        return isinstance(obj, ability)
+    for name, is_method in _members(ability):
+        if not hasattr(obj, name) or (is_method and getattr(obj, name) is None):
+            return False
+    return True
+
+
 def first(levels: Iterable[object], ability: type) -> Any:
     """The lowest level with `ability`, or None."""
-    return next((level for level in levels if isinstance(level, ability)), None)
+    return next((level for level in levels if has(level, ability)), None)
 
 
 def every(levels: Iterable[object], ability: type) -> list[Any]:
     """The levels with `ability`, bottom to top."""
-    return [level for level in levels if isinstance(level, ability)]
+    return [level for level in levels if has(level, ability)]
 
 
 def renamable_slots(levels: Sequence[object]) -> list[Renamable]:
     """The program slots of the levels' controllers (and of the goal level's escape
     follower) that take new named values; one controller may serve two levels, so each
     slot comes once."""
-    controllers = [level.controller for level in levels if isinstance(level, Driven)]
+    controllers = [level.controller for level in levels if has(level, Driven)]
     controllers += [level.escape.follower for level in levels
                     if isinstance(level, GoalLevel) and level.escape is not None]
     slots: dict[int, Renamable] = {}
     for controller in controllers:
-        slot = controller.slot if isinstance(controller, Slotted) else None
-        if isinstance(slot, Renamable):
+        slot = controller.slot if has(controller, Slotted) else None
+        if has(slot, Renamable):
             slots[id(slot)] = slot
     return list(slots.values())

@@ -15,7 +15,7 @@ import math
 import time
 from typing import TYPE_CHECKING
 
-from exmor.behaviours.abilities import Explores, Reports, every
+from exmor.behaviours.abilities import Explores, Reports, every, has
 from exmor.behaviours.percept import goal_geometry
 from exmor.session.records import Outcome, RunResult
 from exmor.session.robot_choice import robot_field
@@ -102,7 +102,7 @@ def _level_reports(session: Session, result: RunResult) -> None:
     for level in every(session.levels, Reports):
         try:
             report = level.report()
-            if isinstance(level, Explores):
+            if has(level, Explores):
                 report.update(_exploration_extras(session, level, result))
         except Exception:  # a report must never lose the run's result
             log.exception("the %s level's report failed", level.name)
