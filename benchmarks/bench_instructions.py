@@ -6,8 +6,9 @@ nothing.
 
 On a shared machine wall and CPU times vary by 15-25 % from one minute to the next, more
 than most single changes save. Callgrind counts the instructions a process executes, the
-same on every run of the same code (hash randomisation is switched off), so two commits
-can be compared to a per cent: check each out (a `git worktree`) and run this in it.
+same on every run of the same code but for about 1 % (hash randomisation is switched
+off; what is left comes from addresses and the garbage collector), so two commits can be
+compared to a few per cent: check each out (a `git worktree`) and run this in it.
 Each figure is the difference between a process that does the work and one that only
 starts and imports, divided by the ticks or exchanges done.
 
