@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Iterable, Sequence
-from typing import Any, Protocol, runtime_checkable
+from typing import Any, Generic, Protocol, runtime_checkable
 
 from exmor.behaviours.levels import GoalLevel
 from exmor.behaviours.percept import Pose
@@ -100,7 +100,7 @@ def _members(ability: type) -> tuple[tuple[str, bool], ...]:
     """The members an ability asks for, its own and its abilities' (name, is a method)."""
     found: dict[str, bool] = {}
     for cls in ability.__mro__:
-        if cls.__module__ != __name__:  # Protocol, Generic, object
+        if cls in (Protocol, Generic, object):
             continue
         for name in getattr(cls, "__annotations__", {}):
             found.setdefault(name, False)

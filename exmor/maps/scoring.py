@@ -74,15 +74,33 @@ def observable_mask(grid: GridLike, path_xy: np.ndarray, reach_mm: float) -> np.
     a = path[:-1] if len(path) > 1 else path
     b = path[1:] if len(path) > 1 else path
     cell, reach = grid.cell, float(reach_mm)
-    # Per segment, the rows of centres its capsule can reach; then one entry per (segment, row).
+    # Per segment, the rows of centres its capsule can reach.
     low = np.minimum(a[:, 1], b[:, 1]) - reach - grid.y0
     high = np.maximum(a[:, 1], b[:, 1]) + reach - grid.y0
     first = np.maximum(np.ceil(low / cell - 0.5), 0).astype(np.int64)
     last = np.minimum(np.floor(high / cell - 0.5), ny - 1).astype(np.int64)
     counts = np.maximum(last - first + 1, 0)
+    # Segments in batches of about _BATCH_ROWS (segment, row) entries, so that a long
+    # exploration's path never needs arrays of millions of entries at once.
+    ends = np.cumsum(counts)
+    cuts = np.searchsorted(ends, np.arange(_BATCH_ROWS, int(ends[-1]), _BATCH_ROWS))
+    for k in np.split(np.arange(len(a)), np.unique(cuts) + 1):
+        if k.size and counts[k].sum():
+            _mark_runs(mask, grid, a[k], b[k], first[k], counts[k], reach)
+    return mask
+
+
+_BATCH_ROWS = 200_000
+"""(segment, row) entries handled at once by `observable_mask`."""
+
+
+def _mark_runs(mask: np.ndarray, grid: GridLike, a: np.ndarray, b: np.ndarray,
+               first: np.ndarray, counts: np.ndarray, reach: float) -> None:
+    """Mark the cells within `reach` of the segments a -> b, whose capsules reach
+    `counts` rows of centres from row `first` on."""
+    ny, nx = mask.shape
+    cell = grid.cell
     total = int(counts.sum())
-    if not total:
-        return mask
     seg = np.repeat(np.arange(len(a)), counts)
     row = first[seg] + np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
     y = grid.y0 + (row + 0.5) * cell
@@ -98,14 +116,13 @@ def observable_mask(grid: GridLike, path_xy: np.ndarray, reach_mm: float) -> np.
     keep = col_lo <= col_hi  # False for an empty run (inf, -inf) too
     row, col_lo, col_hi = row[keep], col_lo[keep].astype(np.int64), col_hi[keep].astype(np.int64)
     if not row.size:
-        return mask
+        return
     r0, c0 = int(row.min()), int(col_lo.min())
     h, w = int(row.max()) - r0 + 1, int(col_hi.max()) - c0 + 2
     starts = np.bincount((row - r0) * w + col_lo - c0, minlength=h * w)
     ends = np.bincount((row - r0) * w + col_hi - c0 + 1, minlength=h * w)
     runs = np.cumsum((starts - ends).reshape(h, w), axis=1)[:, :-1]
-    mask[r0:r0 + h, c0:c0 + w - 1] = runs > 0
-    return mask
+    mask[r0:r0 + h, c0:c0 + w - 1] |= runs > 0
 
 
 def _disc_run(px: np.ndarray, py: np.ndarray, y: np.ndarray, reach: float

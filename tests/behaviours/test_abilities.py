@@ -1,6 +1,7 @@
 """What a level can do: `has` answers as `isinstance` on the runtime-checkable protocols."""
 
 from types import SimpleNamespace
+from typing import Protocol, runtime_checkable
 
 import pytest
 
@@ -8,7 +9,16 @@ from exmor.behaviours import abilities
 from exmor.behaviours.percept import Goal
 from exmor.session.experiment import Experiment, build_session
 
-ABILITIES = (abilities.SteersGoal, abilities.Finishes, abilities.Reports, abilities.Explores,
+@runtime_checkable
+class Blinks(abilities.Finishes, Protocol):
+    """An ability a plugin declares in its own module, on top of one of ours."""
+
+    leds: int
+
+    def blink(self) -> None: ...
+
+
+ABILITIES = (Blinks, abilities.SteersGoal, abilities.Finishes, abilities.Reports, abilities.Explores,
              abilities.CorrectsPose, abilities.Pictured, abilities.Renamable,
              abilities.Slotted, abilities.Driven)
 
@@ -44,7 +54,9 @@ def _candidates():
               SimpleNamespace(picture_key=lambda: (), picture=lambda: None),
               SimpleNamespace(picture_key=lambda: ()), SimpleNamespace(set_names=print),
               SimpleNamespace(slot=None, controller=None, goal_level=None,
-                              pose_correction=None), Outcome()]
+                              pose_correction=None), Outcome(),
+              SimpleNamespace(finished=None, finish_outcome="done", leds=2, blink=print),
+              SimpleNamespace(finished=None, finish_outcome="done", leds=2)]
     return found
 
 

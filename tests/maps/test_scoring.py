@@ -166,3 +166,19 @@ def test_observable_cells_are_exactly_those_within_reach_on_any_path(seed):
         # A centre within a rounding error of the reach may fall either way.
         doubtful = np.abs(distance - reach) < 1e-9
         assert np.array_equal(mask[~doubtful], (distance <= reach)[~doubtful]), (seed, trial)
+
+
+@pytest.mark.parametrize("batch", [1, 7, 50])
+def test_a_path_handled_in_batches_gives_the_same_cells(monkeypatch, batch):
+    # A long exploration's path is taken in batches of segments; where a batch ends must
+    # not show in the cells (runs of one row from two batches overlap, for instance).
+    from exmor.maps import scoring
+
+    monkeypatch.setattr(scoring, "_BATCH_ROWS", batch)
+    rng = np.random.default_rng(99)
+    image = MapImage(np.zeros((40, 50)), x0=-20.0, y0=-30.0, cell=5.0)
+    path = np.cumsum(rng.normal(0, 6, (120, 2)), axis=0) + [100.0, 60.0]
+    distance = _distance_to_path(image, path)
+    doubtful = np.abs(distance - 30.0) < 1e-9
+    mask = observable_mask(image, path, 30.0)
+    assert np.array_equal(mask[~doubtful], (distance <= 30.0)[~doubtful])
