@@ -16,6 +16,8 @@ starts and imports, divided by the ticks or exchanges done.
    arena, seed 1, with noise (the class exercise's kind of run).
 2. One exchange of N, H and D with the robot at rest in several_obstacles.toml (N there sees
    a wall, so its rays are cast).
+3. One map update (a view of 8 readings, 5 mm cells, the ticks of bench_maps.py) per
+   method, the views applied as a map applies them (together, when it is read).
 """
 
 from __future__ import annotations
@@ -27,6 +29,8 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+
+from exmor.maps import METHODS
 
 ROOT = Path(__file__).resolve().parents[1]
 RULES = ("fig7a_turn_then_go.rules", "fig8a_move_while_turning.rules", "goal_smooth.rules")
@@ -60,10 +64,23 @@ for _ in range(count):
         robot.command(letter)
 """
 
+MAP_UPDATES = """
+import sys
+sys.path.insert(0, "benchmarks")
+from bench_maps import ticks
+from exmor.maps import make_map
+method, count = sys.argv[1], int(sys.argv[2])
+grid = make_map(method)
+for view in ticks(count):
+    grid.update(view)
+grid.flush()
+"""
+
 
 def instructions(script: str, *args: str) -> tuple[int, str]:
     """(instructions executed, stdout) of `python -c script args` under callgrind."""
-    env = {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": str(ROOT)}
+    env = {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": str(ROOT),
+           "OPENBLAS_NUM_THREADS": "1"}  # an idle BLAS thread's spinning is counted too
     done = subprocess.run(
         ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable,
          "-c", script, *args], cwd=ROOT, env=env, capture_output=True, text=True, check=True)
@@ -76,6 +93,7 @@ def instructions(script: str, *args: str) -> tuple[int, str]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--exchanges", type=int, default=2000, help="exchanges per letter")
+    parser.add_argument("--updates", type=int, default=1000, help="map updates per method")
     args = parser.parse_args()
     if shutil.which("valgrind") is None:
         sys.exit("bench_instructions needs valgrind (e.g. apt install valgrind)")
@@ -90,6 +108,10 @@ def main() -> None:
         many, _ = instructions(EXCHANGES, letter, str(10 + args.exchanges), str(WORLD))
         print(f"{letter} exchange, robot at rest: {(many - few) / args.exchanges / 1e3:.0f} k "
               "instructions")
+    for method in METHODS:
+        few, _ = instructions(MAP_UPDATES, method, "200")
+        many, _ = instructions(MAP_UPDATES, method, str(200 + args.updates))
+        print(f"map update, {method}: {(many - few) / args.updates / 1e3:.0f} k instructions")
 
 
 if __name__ == "__main__":

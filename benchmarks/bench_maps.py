@@ -46,6 +46,7 @@ def us_per_tick(grid, views, repeat: int = 3) -> float:
         start = time.perf_counter()
         for view in views:
             grid.update(view)
+        grid.flush()  # the views a map keeps until it is read are part of the cost
         best = min(best, time.perf_counter() - start)
     return best / len(views) * 1e6
 

@@ -15,8 +15,9 @@ from typing import ClassVar, Sequence
 import numpy as np
 
 from exmor.maps.cone import Cones
-from exmor.maps.model import Reading, SensorModel, readings_array
+from exmor.maps.model import Reading, SensorModel
 from exmor.maps.storage import CellStore, LayerSpec, Window, make_store
+from exmor.maps.view import BATCH_VIEWS, View, checked
 
 UNKNOWN_PROBABILITY = 0.5
 
@@ -49,6 +50,7 @@ class GridMap(ABC):
     method: ClassVar[str]
     layer_specs: ClassVar[tuple[LayerSpec, ...]]
     window_margin: ClassVar[int] = 0  # extra cells an update reads around its cones
+    commutes: ClassVar[bool] = False  # views may be applied together, in one step
 
     def __init__(self, *, storage: str = "dynamic", cell: float = 5.0,
                  extent: tuple[float, float, float, float] | None = None,
@@ -58,8 +60,9 @@ class GridMap(ABC):
         self.model = model
         self.store: CellStore = make_store(storage, self.layer_specs, cell, extent)
         self.cones = Cones(model, self.store.cell)
-        self.updates = 0  # views applied
-        self.dropped = 0  # cell updates that fell outside a static map
+        self.updates = 0  # views given
+        self._dropped = 0  # cell updates that fell outside a static map
+        self._pending: list[tuple[Reading, ...]] = []  # views given, not yet applied
         self._cache: tuple[int, dict[str, np.ndarray]] | None = None
 
     @property
@@ -70,20 +73,46 @@ class GridMap(ABC):
     def cell(self) -> float:
         return self.store.cell
 
-    def update(self, readings: Sequence[Reading]) -> None:
-        """Apply one view: one sample of every chosen sensor, taken at one pose."""
-        table = readings_array(readings)
-        self.updates += 1
-        if len(table) == 0:
-            return
-        window = self.store.open(*self.cones.window_bounds(table, self.window_margin))
-        self.dropped += self._apply(table, window)
-        self.store.commit(window)
+    @property
+    def dropped(self) -> int:
+        """Cell updates that fell outside a static map."""
+        self.flush()
+        return self._dropped
 
-    @abstractmethod
-    def _apply(self, table: np.ndarray, window: Window) -> int:
-        """Change the window's layers for the readings `table` (k, 4); return how many
-        cell updates fell outside the window."""
+    def update(self, readings: Sequence[Reading]) -> None:
+        """Add one view: one sample of every chosen sensor, taken at one pose.
+
+        The readings are checked now; they are applied with the views after them, when
+        the map is next read or `BATCH_VIEWS` views have gathered, in the order given,
+        with the same result as one at a time."""
+        readings = checked(readings)
+        self.updates += 1
+        if readings:
+            self._pending.append(readings)
+            if len(self._pending) >= BATCH_VIEWS:
+                self.flush()
+
+    def flush(self) -> None:
+        """Apply the views given so far (every read does this first)."""
+        if self._pending:
+            views, self._pending = self._pending, []
+            self._apply_views(views)
+
+    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+        """Apply views in order: all together, in the box of their windows, if the result
+        cannot depend on their order (`commutes`), else one at a time, each in its own
+        window. Their readings' own terms are computed for all of them at once."""
+        batch = self.cones.view(views, self.window_margin)
+        for view in batch.split() if self.commutes else batch.each():
+            window = self.store.open(*view.bounds)
+            self._dropped += self._apply(view, window)
+            self.store.commit(window)
+
+    def _apply(self, view: View, window: Window) -> int:
+        """Change the window's layers for the readings of `view` (one view, or several
+        if the method `commutes`); return how many cell updates fell outside the
+        window."""
+        raise NotImplementedError
 
     # --- whole-map views --------------------------------------------------------------
 
@@ -92,10 +121,15 @@ class GridMap(ABC):
         return {name: array.copy() for name, array in self._layers().items()}
 
     def _layers(self) -> dict[str, np.ndarray]:
+        self.flush()
         if self._cache is None or self._cache[0] != self.updates:
-            self._cache = (self.updates,
-                           {name: self.store.assemble(name) for name in self.store.specs})
+            self._cache = (self.updates, self._assemble())
         return self._cache[1]
+
+    def _assemble(self) -> dict[str, np.ndarray]:
+        """The layers over the map's bounds, as a method hands them out (by default as
+        it stores them)."""
+        return {name: self.store.assemble(name) for name in self.store.specs}
 
     def _image(self, prob: np.ndarray) -> MapImage:
         ix0, iy0, _, _ = self.store.bounds()
@@ -125,4 +159,4 @@ class GridMap(ABC):
 
     def __repr__(self) -> str:
         return (f"<{type(self).__name__} {self.method} {self.storage} {self.cell:g} mm "
-                f"cells, {self.updates} updates, {self.dropped} dropped>")
+                f"cells, {self.updates} updates, {self._dropped} dropped>")

@@ -19,8 +19,10 @@ from __future__ import annotations
 import numpy as np
 
 from exmor.maps.base import GridMap
-from exmor.maps.model import SensorModel
+from exmor.maps.cone import ConeCells
+from exmor.maps.model import Reading, SensorModel
 from exmor.maps.storage import LayerSpec, Window
+from exmor.maps.view import View
 
 
 def empty_evidence(delta: np.ndarray, theta: np.ndarray, empty_end: np.ndarray,
@@ -62,22 +64,45 @@ _TINY = 5e-324  # the smallest float above 0
 
 
 class ElfesMap(GridMap):
-    """Cells hold Emp and Occ; `value_image()` is the display value in [-1, 1]."""
+    """Cells hold Emp and Occ; `value_image()` is the display value in [-1, 1].
+
+    They are stored as 1 - Emp and 1 - Occ, the numbers steps 1 and 3 multiply, so that
+    an update changes them in place; `layers()` hands out Emp and Occ."""
 
     method = "elfes"
-    layer_specs = (LayerSpec("emp", np.float64, 0.0), LayerSpec("occ", np.float64, 0.0))
+    layer_specs = (LayerSpec("not_empty", np.float64, 1.0),
+                   LayerSpec("not_occupied", np.float64, 1.0))
 
-    def _apply(self, table: np.ndarray, window: Window) -> int:
+    def _assemble(self) -> dict[str, np.ndarray]:
+        return {"emp": 1.0 - self.store.assemble("not_empty"),
+                "occ": 1.0 - self.store.assemble("not_occupied")}
+
+    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+        # All the views' cones at once, in one window (the box round all of theirs; a
+        # robot that travelled far has its views applied in a few such boxes).
+        # Step 1 commutes across views and step 3 reads nothing this update writes, so
+        # only step 2 is taken view by view: each view's arcs read 1 - Emp once its own
+        # and the earlier views' empty evidence is in, and before any later view's.
+        # The products are formed in the order a view-by-view update forms them.
+        for view in self.cones.view(views, self.window_margin).split():
+            window = self.store.open(*view.bounds)
+            cells = self.cones.cone_cells(view, window, parent=True)
+            self._dropped += cells.dropped
+            if cells.flat.size:
+                self._spread(view, cells, window)
+            self.store.commit(window)
+
+    def _spread(self, view: View, cells: ConeCells, window: Window) -> None:
+        """Steps 1-3 for the cone cells of many views (see `_apply_views`)."""
         # The same arithmetic as `empty_evidence` and `occupied_evidence`, cell for cell,
         # with the per-reading terms computed once per reading and gathered in one step.
         model = self.model
-        cells = self.cones.cone_cells(table, window)
-        distance = table[:, 3]
+        distance = view.values[:, 3]
         seen = distance <= model.max_range
         empty_end = np.where(seen, distance - model.range_error, model.max_range)
         span = empty_end - model.min_range
         has_region = span > 0
-        terms = np.empty((4, len(table)))
+        terms = np.empty((4, len(distance)))
         terms[0] = np.where(has_region, span, 1.0)
         terms[1] = np.where(has_region, empty_end, -1.0)  # no empty region: no cell
         terms[2] = np.where(seen, distance, _NO_ARC)  # nothing seen: no cell on an arc
@@ -100,31 +125,42 @@ class ElfesMap(GridMap):
         e = (p_empty > 0) & (delta <= per_cell[1])
         if model.min_range > 0:
             e &= delta >= model.min_range
-        emp, occ = window.layers["emp"], window.layers["occ"]
-
-        # Step 1: every reading's empty evidence, before any arc is weighed.
-        not_empty = 1.0 - emp
-        np.multiply.at(not_empty.reshape(-1), cells.flat[e], 1.0 - p_empty[e])
-        now_empty = np.subtract(1.0, not_empty, out=not_empty)
-        emp[...] = now_empty
-
-        # Step 2: each arc weighed by how little this view left it empty, normalised.
+        not_empty = window.parents["not_empty"].reshape(-1)  # type: ignore[index]
+        empty_flat = cells.flat[e]
+        empty_factor = 1.0 - p_empty[e]
         a = (p_occupied > 0).nonzero()[0]
-        if not a.size:
-            return cells.dropped  # no arc: Occ stays as it is
-        flat, owner = cells.flat[a], cells.reading[a]
-        weighed = 1.0 - now_empty.reshape(-1)[flat]
+        if not a.size:  # no arc: step 1 only
+            np.multiply.at(not_empty, empty_flat, empty_factor)
+            return
+
+        # Step 1 up to each view with an arc, then 1 - Emp on that view's arcs.
+        owner = view.owner[cells.reading]
+        arc_views, arc_ends = np.unique(owner[a], return_counts=True)
+        empty_ends = np.searchsorted(owner[e], arc_views, side="right").tolist()
+        arc_flat = cells.flat[a]
+        seen_empty = []
+        done = start = 0
+        for stop, count in zip(empty_ends, arc_ends.tolist()):
+            np.multiply.at(not_empty, empty_flat[done:stop], empty_factor[done:stop])
+            seen_empty.append(not_empty[arc_flat[start:start + count]])
+            done, start = stop, start + count
+        np.multiply.at(not_empty, empty_flat[done:], empty_factor[done:])
+
+        # Step 2: each arc weighed by how little its view left it empty, normalised.
+        # 1 - Emp as Emp holds it: a cell whose Emp is 1.0 (1 - Emp below 2^-53) is
+        # surely empty, as the map shows it, and takes no share of the arc.
+        weighed = np.subtract(1.0, np.concatenate(seen_empty))
+        np.subtract(1.0, weighed, out=weighed)
         weighed *= p_occupied[a]
-        arc_sum = np.bincount(owner, weights=weighed, minlength=len(table))
+        arc_owner = cells.reading[a]
+        arc_sum = np.bincount(arc_owner, weights=weighed, minlength=len(distance))
         # An arc's sum is 0 only if all its terms are (they are >= 0): 0 / tiny is 0.
         np.maximum(arc_sum, _TINY, out=arc_sum)
-        weighed /= arc_sum[owner]
+        weighed /= arc_sum[arc_owner]
 
         # Step 3.
-        not_occupied = np.subtract(1.0, occ)
-        np.multiply.at(not_occupied.reshape(-1), flat, 1.0 - weighed)
-        occ[...] = np.subtract(1.0, not_occupied, out=not_occupied)
-        return cells.dropped
+        np.multiply.at(window.parents["not_occupied"].reshape(-1),  # type: ignore[index]
+                       arc_flat, 1.0 - weighed)
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return display_value(layers["emp"], layers["occ"])

@@ -20,6 +20,7 @@ import numpy as np
 
 from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap
 from exmor.maps.storage import LayerSpec, Window
+from exmor.maps.view import View
 
 MAX_CERTAINTY = 15
 INCREMENT = 3
@@ -53,8 +54,8 @@ class HistogramMap(GridMap):
     layer_specs = (LayerSpec("certainty", np.uint8, 0), LayerSpec("touched", np.bool_, False))
     window_margin = 1  # the growth operator reads the neighbours of the hit cells
 
-    def _apply(self, table: np.ndarray, window: Window) -> int:
-        ray = self.cones.ray_cells(table, window)
+    def _apply(self, view: View, window: Window) -> int:
+        ray = self.cones.ray_cells(view, window)
         stored, touched = window.layers["certainty"], window.layers["touched"]
         certainty = stored.astype(np.int16)
         np.subtract.at(certainty, (ray.line_row, ray.line_col), np.int16(DECREMENT))

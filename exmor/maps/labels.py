@@ -38,6 +38,7 @@ import numpy as np
 
 from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap
 from exmor.maps.storage import LayerSpec, Window
+from exmor.maps.view import View
 
 UNKNOWN, EMPTY, OCCUPIED, CONFLICT = 0, 1, 2, 3
 LABEL_NAMES = ("unknown", "empty", "occupied", "conflict")
@@ -98,6 +99,7 @@ class LabelMap(GridMap):
     resolved label (0 unknown, 1 empty, 2 occupied, 3 conflict)."""
 
     method = "beckerman-oblow"
+    commutes = True  # OR, sums, minima and a set of arcs: the order of views is free
     layer_specs = (
         LayerSpec("label", np.uint8, UNKNOWN),
         LayerSpec("seen_empty", np.uint32, 0),
@@ -116,10 +118,10 @@ class LabelMap(GridMap):
         """Distinct arcs kept for the consistent-labelling rule."""
         return len(self._arcs)
 
-    def _apply(self, table: np.ndarray, window: Window) -> int:
+    def _apply(self, view: View, window: Window) -> int:
         model = self.model
-        cells = self.cones.cone_cells(table, window)
-        measured = table[cells.reading, 3]
+        cells = self.cones.cone_cells(view, window)
+        measured = view.values[cells.reading, 3]
         hit = measured <= model.max_range
         at = np.where(hit, measured, 0.0)
         empty_end = np.where(hit, at - model.range_error, model.max_range)

@@ -15,8 +15,9 @@ from typing import Any
 import numpy as np
 
 from exmor.maps.base import GridMap
-from exmor.maps.model import SensorModel
+from exmor.maps.model import Reading, SensorModel
 from exmor.maps.storage import LayerSpec, Window
+from exmor.maps.view import View
 
 P_OCCUPIED = 0.7
 P_FREE = 0.35
@@ -43,21 +44,36 @@ class LogOddsMap(GridMap):
         self.l_free = logit(p_free)
         self.clamp = float(clamp)
 
-    def _apply(self, table: np.ndarray, window: Window) -> int:
+    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+        # The cones of many views at once, then per view only the sum and its clamp on
+        # the cells it touched: a cell is clamped, and rounded to the layer's float32,
+        # after each view, as when the views come one at a time.
         model: SensorModel = self.model
-        cells = self.cones.cone_cells(table, window)
-        distance = table[:, 3]
-        measured = distance[cells.reading]
-        hit = measured <= model.max_range
-        arc = hit & (np.abs(cells.delta - np.where(hit, measured, 0.0)) <= model.range_error)
-        free = ~arc & np.where(hit, cells.delta <= measured - model.range_error, True)
-        change = np.where(arc, self.l_occupied, np.where(free, self.l_free, 0.0))
-        layer = window.layers["log_odds"]
-        total = layer.astype(np.float64)
-        np.add.at(total.reshape(-1), cells.flat, change)
-        np.clip(total, -self.clamp, self.clamp, out=total)
-        layer[...] = total
-        return cells.dropped
+        for view in self.cones.view(views, self.window_margin).split():
+            window = self.store.open(*view.bounds)
+            cells = self.cones.cone_cells(view, window)
+            self._dropped += cells.dropped
+            measured = view.values[cells.reading, 3]
+            hit = measured <= model.max_range
+            arc = hit & (np.abs(cells.delta - np.where(hit, measured, 0.0))
+                         <= model.range_error)
+            free = ~arc & np.where(hit, cells.delta <= measured - model.range_error, True)
+            change = np.where(arc, self.l_occupied, np.where(free, self.l_free, 0.0))
+            layer = window.layers["log_odds"]
+            total = layer.astype(np.float64)
+            flat = total.reshape(-1)
+            ends = np.searchsorted(view.owner[cells.reading],
+                                   np.arange(1, len(view.boxes) + 1)).tolist()
+            start = 0
+            for end in ends:
+                if end > start:
+                    touched = cells.flat[start:end]
+                    np.add.at(flat, touched, change[start:end])
+                    summed = np.clip(flat[touched], -self.clamp, self.clamp)
+                    flat[touched] = summed.astype(np.float32)
+                start = end
+            layer[...] = total
+            self.store.commit(window)
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return layers["log_odds"].astype(np.float64)

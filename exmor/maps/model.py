@@ -10,7 +10,6 @@ from __future__ import annotations
 import math
 import numbers
 from dataclasses import dataclass
-from itertools import chain
 from typing import NamedTuple, Protocol, Sequence
 
 import numpy as np
@@ -61,7 +60,7 @@ class Reading(NamedTuple):
     """One range reading in the map frame (= the odometry start frame).
 
     A NamedTuple, not a dataclass: eight of these are made every tick, and a tuple is
-    the cheapest record Python has (and converts to a numpy array in one call).
+    the cheapest record Python has (and unpacks into four floats in one step).
     """
 
     x: float  # mm, sensor position
@@ -123,16 +122,3 @@ def readings_from_percept(percept: PerceptLike, body: Body = KHEPERA_I,
                                 pose.heading + mount.direction,
                                 float(percept.distances[index])))
     return readings
-
-
-def readings_array(readings: Sequence[Reading]) -> np.ndarray:
-    """The readings as a (k, 4) float array, refused if a value makes no sense."""
-    table = np.fromiter(chain.from_iterable(readings), dtype=float,
-                        count=4 * len(readings)).reshape(-1, 4)
-    if len(table):
-        # One sum and one minimum check all: NaN and inf survive a sum, NaN a minimum.
-        if not math.isfinite(float(table[:, :3].sum())):
-            raise ValueError("a reading's position and direction must be finite numbers")
-        if not float(table[:, 3].min()) >= 0.0:
-            raise ValueError("a reading's distance must be >= 0 mm or math.inf")
-    return table

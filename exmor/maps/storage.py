@@ -52,7 +52,11 @@ class Window:
     """A rectangle of cells, [iy0, iy0+ny) x [ix0, ix0+nx), as dense arrays (row = y).
 
     The arrays are views into the store when it can give them, copies otherwise; either
-    way `CellStore.commit` makes the changes stick.
+    way `CellStore.commit` makes the changes stick. `parents` are the contiguous arrays
+    the views are cut from (a tile, a static extent; the copies themselves for a copied
+    window), with the window's first cell at (row, col) `origin` in them: a method may
+    index a parent by flat index, cheaper than a 2-D view, but must change no cell of it
+    outside the window.
     """
 
     ix0: int
@@ -62,6 +66,21 @@ class Window:
     layers: dict[str, np.ndarray]
     copied: bool = False
     clipped: bool = False  # the store cut the window asked for (edge of a static map)
+    parents: dict[str, np.ndarray] | None = None
+    origin: tuple[int, int] = (0, 0)
+
+    def __post_init__(self) -> None:
+        if self.parents is None:
+            self.parents = self.layers
+
+    @property
+    def stride(self) -> int:
+        """Cells per row of the parents."""
+        return next(iter(self.parents.values())).shape[1]  # type: ignore[union-attr]
+
+    def parent_corner(self) -> tuple[int, int]:
+        """The lattice cell (ix, iy) at the parents' cell (0, 0)."""
+        return self.ix0 - self.origin[1], self.iy0 - self.origin[0]
 
     def contains(self, ix: np.ndarray, iy: np.ndarray) -> np.ndarray:
         """Which of these global cells lie in the window."""
@@ -151,7 +170,8 @@ class StaticStore(CellStore):
         rows = slice(iy0 - self.iy0, iy1 - self.iy0)
         views = {name: array[rows, cols] for name, array in self.arrays.items()}
         return Window(ix0, iy0, ix1 - ix0, iy1 - iy0, views,
-                      clipped=(ix0, iy0, ix1, iy1) != asked)
+                      clipped=(ix0, iy0, ix1, iy1) != asked, parents=self.arrays,
+                      origin=(rows.start, cols.start))
 
     def commit(self, window: Window) -> None:
         """Nothing to do: the window's arrays are views into the extent."""
@@ -248,7 +268,8 @@ class DynamicStore(CellStore):
             rows = slice(iy0 - y_start, iy1 - y_start)
             cols = slice(ix0 - x_start, ix1 - x_start)
             views = {name: array[rows, cols] for name, array in tile.items()}
-            return Window(ix0, iy0, ix1 - ix0, iy1 - iy0, views)
+            return Window(ix0, iy0, ix1 - ix0, iy1 - iy0, views, parents=tile,
+                          origin=(rows.start, cols.start))
         window = Window(ix0, iy0, ix1 - ix0, iy1 - iy0,
                         {name: self._blank(name, iy1 - iy0, ix1 - ix0) for name in self.specs},
                         copied=True)

@@ -28,9 +28,9 @@ def brute_force_cone(x, y, direction, distance, model, cell):
 
 
 def cells_of(cones, store, reading):
-    table = np.array([reading], dtype=float)
-    window = store.open(*cones.window_bounds(table))
-    found = cones.cone_cells(table, window)
+    view = cones.view([[reading]])
+    window = store.open(*view.bounds)
+    found = cones.cone_cells(view, window)
     return {(c + window.ix0, r + window.iy0) for c, r in zip(found.col.tolist(),
                                                             found.row.tolist())}, found
 
@@ -65,9 +65,9 @@ def test_a_short_reading_covers_fewer_cells_than_nothing_seen():
 def test_ray_cells_run_along_the_axis_to_the_hit():
     cones = Cones(SensorModel(), 5.0)
     store = DynamicStore(LAYER, 5.0)
-    table = np.array([[2.5, 2.5, 0.0, 30.0], [2.5, 2.5, math.pi / 2, math.inf]])
-    window = store.open(*cones.window_bounds(table))
-    ray = cones.ray_cells(table, window)
+    view = cones.view([[(2.5, 2.5, 0.0, 30.0), (2.5, 2.5, math.pi / 2, math.inf)]])
+    window = store.open(*view.bounds)
+    ray = cones.ray_cells(view, window)
     line0 = sorted(c + window.ix0 for c, k in zip(ray.line_col, ray.line_reading) if k == 0)
     assert line0 == [0, 1, 2, 3, 4, 5]  # x 2.5 .. 30: cells 0..5, the hit cell 6 excluded
     assert list(ray.hit_reading) == [0]

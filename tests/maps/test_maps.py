@@ -145,6 +145,7 @@ def test_the_window_of_an_update_does_not_grow_with_the_map(method):
 
         grid.store.open = recording_open
         grid.update(random_readings(3, count=8, spread=20.0))
+        grid.flush()
         sizes[name] = opened
     assert sizes["small"] == sizes["large"] and max(sizes["small"]) < 60 * 60
 

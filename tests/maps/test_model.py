@@ -2,12 +2,12 @@
 
 import math
 
-import numpy as np
 import pytest
 
 from exmor.body import KHEPERA_I
 from exmor.maps import Reading, SensorModel, readings_from_percept
-from exmor.maps.model import check_sensors, readings_array
+from exmor.maps.model import check_sensors
+from exmor.maps.view import checked
 from tests.maps.helpers import percept_at
 
 
@@ -67,13 +67,12 @@ def test_bad_sensor_choices_are_refused(sensors):
 ])
 def test_nonsense_readings_are_refused(reading):
     with pytest.raises(ValueError, match="reading"):
-        readings_array([reading])
+        checked([reading])
 
 
-def test_readings_array_keeps_inf_and_accepts_none():
-    table = readings_array([Reading(1.0, 2.0, 0.5, math.inf)])
-    assert table.shape == (1, 4) and np.isinf(table[0, 3])
-    assert readings_array([]).shape == (0, 4)
+def test_nothing_seen_is_a_reading_and_no_reading_is_a_view():
+    assert checked([Reading(1.0, 2.0, 0.5, math.inf)]) == (Reading(1.0, 2.0, 0.5, math.inf),)
+    assert checked([]) == ()
 
 
 def test_a_reading_ends_where_its_sensor_sees_something():
