@@ -17,7 +17,7 @@ import numpy as np
 from exmor.maps.cone import Cones
 from exmor.maps.model import Reading, SensorModel
 from exmor.maps.storage import CellStore, LayerSpec, Window, make_store
-from exmor.maps.view import BATCH_VIEWS, View, checked
+from exmor.maps.view import BATCH_ENTRIES, View, checked
 
 UNKNOWN_PROBABILITY = 0.5
 
@@ -63,6 +63,8 @@ class GridMap(ABC):
         self.updates = 0  # views given
         self._dropped = 0  # cell updates that fell outside a static map
         self._pending: list[tuple[Reading, ...]] = []  # views given, not yet applied
+        self._pending_readings = 0
+        self._batch_readings = max(1, BATCH_ENTRIES // self.cones.length)
         self._cache: tuple[int, dict[str, np.ndarray]] | None = None
 
     @property
@@ -83,19 +85,20 @@ class GridMap(ABC):
         """Add one view: one sample of every chosen sensor, taken at one pose.
 
         The readings are checked now; they are applied with the views after them, when
-        the map is next read or `BATCH_VIEWS` views have gathered, in the order given,
-        with the same result as one at a time."""
+        the map is next read or a batch has gathered (`BATCH_ENTRIES`), in the order
+        given, with the same result as one at a time."""
         readings = checked(readings)
         self.updates += 1
         if readings:
             self._pending.append(readings)
-            if len(self._pending) >= BATCH_VIEWS:
+            self._pending_readings += len(readings)
+            if self._pending_readings >= self._batch_readings:
                 self.flush()
 
     def flush(self) -> None:
         """Apply the views given so far (every read does this first)."""
         if self._pending:
-            views, self._pending = self._pending, []
+            views, self._pending, self._pending_readings = self._pending, [], 0
             self._apply_views(views)
 
     def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:

@@ -3,7 +3,7 @@ terms computed for many views at once.
 
 A view (one sample of every chosen sensor) has six or eight readings, and a numpy call
 costs about a microsecond whatever the size of its arrays. So a map keeps the views it is
-given and applies them together when it is read (or every `BATCH_VIEWS` views): the
+given and applies them together when it is read (or every `BATCH_ENTRIES`): the
 per-reading terms below, and the cone work after them, are then a few dozen numpy calls
 for dozens of views instead of for each.
 """
@@ -18,8 +18,12 @@ import numpy as np
 
 from exmor.maps.model import Reading, SensorModel
 
-BATCH_VIEWS = 64
-"""Views a map keeps before it applies them (any read applies them at once)."""
+BATCH_ENTRIES = 15_000
+"""How many (reading, template cell) entries a map gathers before it applies its views
+(any read applies them at once): 187 readings at 5 mm cells, 23 views of 8. The batch's
+arrays then stay under 128 KB, which the C allocator hands out from memory it holds;
+larger ones are mapped afresh each time, and their page faults cost more than the
+batching saves (measured: 24 views of 8 readings 34 µs a view, 32 views 43 µs)."""
 
 BATCH_SPAN = 128
 """Cells: the widest box of windows applied together. A robot that travels far between

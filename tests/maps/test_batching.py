@@ -10,9 +10,12 @@ import numpy as np
 import pytest
 
 from exmor.maps import METHODS, Reading, SensorModel, make_map
-from exmor.maps.view import BATCH_SPAN, BATCH_VIEWS
+from exmor.maps.view import BATCH_ENTRIES, BATCH_SPAN
 
 EXTENT = (-150.0, -120.0, 130.0, 140.0)  # smaller than where the robot goes: some dropped
+
+
+BATCH_VIEWS = BATCH_ENTRIES // 80 // 9  # views of nine readings a batch holds at 5 mm
 
 
 def robot_views(seed, count, step=4.0):
@@ -73,7 +76,7 @@ def test_views_applied_together_give_the_map_of_one_at_a_time(method, storage, s
 
 @pytest.mark.parametrize("method", METHODS)
 def test_a_long_way_between_reads_is_applied_in_boxes_of_bounded_size(method):
-    views = robot_views(3, BATCH_VIEWS - 1, step=40.0)  # 2.5 m in one batch of views
+    views = robot_views(3, BATCH_VIEWS - 1, step=40.0)  # 0.76 m in one batch of views
     grid = make_map(method)
     opened = []
     real_open = grid.store.open
