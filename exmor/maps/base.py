@@ -14,7 +14,7 @@ from typing import ClassVar, Sequence
 
 import numpy as np
 
-from exmor.maps.cone import Cones
+from exmor.maps.cone import Cones, cones_for
 from exmor.maps.model import Reading, SensorModel
 from exmor.maps.storage import CellStore, LayerSpec, Window, make_store
 from exmor.maps.view import BATCH_ENTRIES, View, checked
@@ -50,7 +50,6 @@ class GridMap(ABC):
     method: ClassVar[str]
     layer_specs: ClassVar[tuple[LayerSpec, ...]]
     window_margin: ClassVar[int] = 0  # extra cells an update reads around its cones
-    commutes: ClassVar[bool] = False  # views may be applied together, in one step
 
     def __init__(self, *, storage: str = "dynamic", cell: float = 5.0,
                  extent: tuple[float, float, float, float] | None = None,
@@ -59,7 +58,7 @@ class GridMap(ABC):
             raise ValueError(f"model must be a SensorModel, got {model!r}")
         self.model = model
         self.store: CellStore = make_store(storage, self.layer_specs, cell, extent)
-        self.cones = Cones(model, self.store.cell)
+        self.cones: Cones = cones_for(model, self.store.cell)
         self.updates = 0  # views given
         self._dropped = 0  # cell updates that fell outside a static map
         self._pending: list[tuple[Reading, ...]] = []  # views given, not yet applied
@@ -102,19 +101,17 @@ class GridMap(ABC):
             self._apply_views(views)
 
     def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
-        """Apply views in order: all together, in the box of their windows, if the result
-        cannot depend on their order (`commutes`), else one at a time, each in its own
-        window. Their readings' own terms are computed for all of them at once."""
-        batch = self.cones.view(views, self.window_margin)
-        for view in batch.split() if self.commutes else batch.each():
+        """Apply views in order, with the same result as one at a time. By default all
+        together, in the box of their windows (`_apply`): right for a method whose
+        result cannot depend on the order of the views; the others override this."""
+        for view in self.cones.view(views, self.window_margin).split():
             window = self.store.open(*view.bounds)
             self._dropped += self._apply(view, window)
             self.store.commit(window)
 
     def _apply(self, view: View, window: Window) -> int:
-        """Change the window's layers for the readings of `view` (one view, or several
-        if the method `commutes`); return how many cell updates fell outside the
-        window."""
+        """Change the window's layers for the readings of `view` (the views of a batch);
+        return how many cell updates fell outside the window."""
         raise NotImplementedError
 
     # --- whole-map views --------------------------------------------------------------

@@ -14,7 +14,7 @@ indices, which is what numpy indexes fastest.
 from __future__ import annotations
 
 import math
-from functools import cached_property
+from functools import cached_property, lru_cache
 from typing import Sequence
 
 import numpy as np
@@ -60,8 +60,16 @@ class ConeCells:
         return self.flat % self.stride
 
 
+@lru_cache(maxsize=32)
+def cones_for(model: SensorModel, cell: float) -> Cones:
+    """The cones of `model` on a lattice of `cell` mm, built once and shared: building the
+    72 templates takes some 17 ms, longer than a short goal run's whole map."""
+    return Cones(model, cell)
+
+
 class Cones:
-    """Cone and axis cells for one sensor model on one lattice."""
+    """Cone and axis cells for one sensor model on one lattice (get one from `cones_for`;
+    its arrays are read-only, since maps share them)."""
 
     def __init__(self, model: SensorModel, cell: float) -> None:
         self.model = model
@@ -81,7 +89,13 @@ class Cones:
             padded[b, :len(template)] = template[:, :4]
         self.offsets = np.ascontiguousarray(padded[:, :, 1::-1].transpose(2, 0, 1)).astype(np.int64)
         self.vectors = np.ascontiguousarray(padded[:, :, 2:].transpose(2, 0, 1))
+        for array in (self.offsets, self.vectors, *self.templates):
+            array.setflags(write=False)
         self._flat_cache: dict[int, np.ndarray] = {}
+
+    def __reduce__(self) -> tuple[object, tuple[SensorModel, float]]:
+        # A copied map (the replay's checkpoints) shares them too.
+        return cones_for, (self.model, self.cell)
 
     def view(self, views: Sequence[Sequence[Reading]], margin: int = 0) -> View:
         """The (checked) readings of `views` made ready (see `View`)."""
@@ -118,6 +132,7 @@ class Cones:
         found = self._flat_cache.get(stride)
         if found is None:
             found = self.offsets[0] * stride + self.offsets[1]
+            found.setflags(write=False)
             self._flat_cache[stride] = found
         return found
 

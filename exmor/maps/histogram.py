@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 
 from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap
-from exmor.maps.storage import LayerSpec, Window
-from exmor.maps.view import View
+from exmor.maps.model import Reading
+from exmor.maps.storage import LayerSpec
 
 MAX_CERTAINTY = 15
 INCREMENT = 3
@@ -29,21 +29,15 @@ NEIGHBOUR_WEIGHT = 0.5  # applied as an integer halving (// 2) of the neighbours
 
 
 
-def grow(certainty: np.ndarray, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
-    """The growth-rate operator's new values at (rows, cols) of `certainty` (an int
-    array; neighbours outside it count as 0): centre + 0.5 x the eight neighbours,
-    rounded down, at most 15."""
-    ny, nx = certainty.shape
-    padded = np.zeros((ny + 2, nx + 2), dtype=np.int64)  # np.pad costs ten times this
-    padded[1:-1, 1:-1] = certainty
-    rows, cols = rows + 1, cols + 1
-    neighbours = np.zeros(rows.shape, dtype=np.int64)
-    for dr in (-1, 0, 1):
-        for dc in (-1, 0, 1):
-            if dr or dc:
-                neighbours += padded[rows + dr, cols + dc]
-    centre = padded[rows, cols]
-    return np.minimum(MAX_CERTAINTY, centre + neighbours // 2)
+def grow(certainty: np.ndarray, cells: np.ndarray, stride: int) -> np.ndarray:
+    """The growth-rate operator's new values at the flat indices `cells` of `certainty`,
+    a flat int array of rows `stride` wide with a border of zeros (so that a neighbour
+    beyond the cells counts as 0): centre + 0.5 x the eight neighbours, rounded down, at
+    most 15. Every value is computed from the array as it stands."""
+    neighbours = np.array([dr * stride + dc for dr in (-1, 0, 1) for dc in (-1, 0, 1)
+                           if dr or dc])
+    around = certainty[cells[:, None] + neighbours].sum(axis=1)
+    return np.minimum(MAX_CERTAINTY, certainty[cells] + around // 2)
 
 
 class HistogramMap(GridMap):
@@ -54,22 +48,43 @@ class HistogramMap(GridMap):
     layer_specs = (LayerSpec("certainty", np.uint8, 0), LayerSpec("touched", np.bool_, False))
     window_margin = 1  # the growth operator reads the neighbours of the hit cells
 
-    def _apply(self, view: View, window: Window) -> int:
-        ray = self.cones.ray_cells(view, window)
-        stored, touched = window.layers["certainty"], window.layers["touched"]
-        certainty = stored.astype(np.int16)
-        np.subtract.at(certainty, (ray.line_row, ray.line_col), np.int16(DECREMENT))
-        np.maximum(certainty, 0, out=certainty)
-        np.add.at(certainty, (ray.hit_row, ray.hit_col), np.int16(INCREMENT))
-        np.minimum(certainty, MAX_CERTAINTY, out=certainty)
-        if ray.hit_row.size:
-            flat = np.unique(ray.hit_row * window.nx + ray.hit_col)
-            rows, cols = flat // window.nx, flat % window.nx
-            certainty[rows, cols] = grow(certainty, rows, cols)
-        stored[...] = certainty
-        touched[ray.line_row, ray.line_col] = True
-        touched[ray.hit_row, ray.hit_col] = True
-        return ray.dropped
+    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+        # The axis cells of many views at once, then per view its decrements (clipped
+        # at 0), its increments (clipped at 15) and the growth of its hit cells, as one
+        # view at a time does them, on one int16 copy of the box of their windows, with
+        # a border of zeros: where a window ends at a static map's edge, a neighbour
+        # beyond it counts as 0 (inside a map, a hit's neighbours lie in its window).
+        for view in self.cones.view(views, self.window_margin).split():
+            window = self.store.open(*view.bounds)
+            ray = self.cones.ray_cells(view, window)
+            self._dropped += ray.dropped
+            stored, touched = window.layers["certainty"], window.layers["touched"]
+            padded = np.zeros((window.ny + 2, window.nx + 2), dtype=np.int16)
+            padded[1:-1, 1:-1] = stored
+            certainty = padded.reshape(-1)
+            stride = window.nx + 2
+            line = (ray.line_row + 1) * stride + (ray.line_col + 1)
+            hit = (ray.hit_row + 1) * stride + (ray.hit_col + 1)
+            views_after = np.arange(1, len(view.boxes) + 1)
+            line_ends = np.searchsorted(view.owner[ray.line_reading], views_after).tolist()
+            hit_ends = np.searchsorted(view.owner[ray.hit_reading], views_after).tolist()
+            line_start = hit_start = 0
+            for line_end, hit_end in zip(line_ends, hit_ends):
+                cells = line[line_start:line_end]
+                if cells.size:
+                    np.subtract.at(certainty, cells, np.int16(DECREMENT))
+                    certainty[cells] = np.maximum(certainty[cells], 0)
+                cells = hit[hit_start:hit_end]
+                if cells.size:
+                    np.add.at(certainty, cells, np.int16(INCREMENT))
+                    certainty[cells] = np.minimum(certainty[cells], MAX_CERTAINTY)
+                    cells = np.unique(cells)
+                    certainty[cells] = grow(certainty, cells, stride)
+                line_start, hit_start = line_end, hit_end
+            stored[...] = padded[1:-1, 1:-1]
+            touched[ray.line_row, ray.line_col] = True
+            touched[ray.hit_row, ray.hit_col] = True
+            self.store.commit(window)
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return layers["certainty"].copy()

@@ -99,7 +99,6 @@ class LabelMap(GridMap):
     resolved label (0 unknown, 1 empty, 2 occupied, 3 conflict)."""
 
     method = "beckerman-oblow"
-    commutes = True  # OR, sums, minima and a set of arcs: the order of views is free
     layer_specs = (
         LayerSpec("label", np.uint8, UNKNOWN),
         LayerSpec("seen_empty", np.uint32, 0),
@@ -119,6 +118,7 @@ class LabelMap(GridMap):
         return len(self._arcs)
 
     def _apply(self, view: View, window: Window) -> int:
+        # OR, sums, minima and a set of arcs: the views of a batch are applied as one.
         model = self.model
         cells = self.cones.cone_cells(view, window)
         measured = view.values[cells.reading, 3]

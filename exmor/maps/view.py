@@ -50,9 +50,9 @@ class View:
     hit's arc's far edge, max_range for nothing seen); `cells`, each sensor's lattice
     cell (ix, iy), (k, 2); `to_centre`, the vector from the sensor to that cell's centre
     (x, y), (k, 2); `bucket`, its direction bucket; `owner`, which view it belongs to.
-    `bounds` are the cells [ix0, ix1) x [iy0, iy1) the readings can touch: a dynamic
-    map's bounds grow by exactly these (the union of every view's window is a box, and
-    so is this)."""
+    `bounds` are the cells [ix0, ix1) x [iy0, iy1) the readings can touch, the box
+    round every view's window (`boxes`): a dynamic map's bounds, the box round all the
+    windows it opened, grow by exactly what they grew by one view at a time."""
 
     __slots__ = ("values", "reach", "cells", "to_centre", "bucket", "owner", "bounds",
                  "boxes")
@@ -88,11 +88,6 @@ class View:
         if len(groups) == 1:
             return [self]
         return [self._part(first, end, tuple(box)) for first, end, box in groups]
-
-    def each(self) -> list[View]:
-        """Every view on its own, with its own bounds."""
-        return [self._part(index, index + 1, tuple(box))
-                for index, box in enumerate(self.boxes)]
 
     def _part(self, first: int, end: int, bounds: tuple[int, ...]) -> View:
         """Views first..end-1, bounded by `bounds`."""

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -74,3 +75,16 @@ def test_ray_cells_run_along_the_axis_to_the_hit():
     assert (ray.hit_col[0] + window.ix0, ray.hit_row[0] + window.iy0) == (6, 0)
     rows1 = sorted(r + window.iy0 for r, k in zip(ray.line_row, ray.line_reading) if k == 1)
     assert rows1 == list(range(0, 13))  # nothing seen: out to 60 mm, no hit
+
+
+def test_maps_of_one_model_and_cell_share_their_templates_and_cannot_spoil_them():
+    import copy
+
+    from exmor.maps import make_map
+
+    first, second = make_map("elfes"), make_map("log-odds")
+    assert first.cones is second.cones  # built once: some 17 ms
+    assert copy.deepcopy(first).cones is first.cones
+    assert make_map("elfes", cell=2.0).cones is not first.cones
+    with pytest.raises(ValueError, match="read-only"):
+        first.cones.vectors[0, 0, 0] = 0.0

@@ -47,13 +47,16 @@ def test_a_first_hit_next_to_a_cell_of_10_goes_straight_to_8():
 
 
 def test_growth_operator_by_hand():
-    certainty = np.zeros((3, 3), dtype=np.int16)
+    padded = np.zeros((5, 5), dtype=np.int16)  # 3 x 3 cells with a border of zeros
+    certainty, centre, corner = padded[1:-1, 1:-1], np.array([12]), np.array([6])
     certainty[1, 1] = 3
-    assert grow(certainty, np.array([1]), np.array([1])).tolist() == [3]
+    assert grow(padded.reshape(-1), centre, 5).tolist() == [3]
     certainty[0, 0], certainty[2, 1] = 10, 3  # 0.5 * 13 = 6.5, rounded down
-    assert grow(certainty, np.array([1]), np.array([1])).tolist() == [9]
+    assert grow(padded.reshape(-1), centre, 5).tolist() == [9]
     certainty[:] = 12
-    assert grow(certainty, np.array([1, 0]), np.array([1, 0])).tolist() == [15, 15]
+    assert grow(padded.reshape(-1), np.array([12, 6]), 5).tolist() == [15, 15]
+    certainty[:] = 2  # the corner has three neighbours; the border beyond counts as 0
+    assert grow(padded.reshape(-1), corner, 5).tolist() == [2 + 3]
 
 
 def test_the_line_to_the_hit_loses_one_clipped_at_zero():
