@@ -126,9 +126,12 @@ class StallDetector:
         self.settings = settings or StallSettings()
         self._window: deque[Sample] = deque()
         # kept as samples come and go, so that a tick costs the same however long the
-        # window: the samples commanded to move, and the neighbours whose targets differ
+        # window: the samples commanded to move, the neighbours whose targets differ,
+        # the samples of each (level, rule), and the neighbours switching between two
         self._moving = 0
         self._target_changes = 0
+        self._keys: Counter[tuple] = Counter()
+        self._switches: Counter[frozenset] = Counter()
         self.stalls: list[Stall] = []
         self._clear_since: float | None = None
 
@@ -193,20 +196,34 @@ class StallDetector:
         self._clear_since = None
         self._window.clear()  # a new stall needs a whole new window
         self._moving = self._target_changes = 0
+        self._keys.clear()
+        self._switches.clear()
 
     def _push(self, sample: Sample) -> None:
         window = self._window
-        if window and window[-1].target != sample.target:
-            self._target_changes += 1
+        key = (sample.level, sample.fired)
+        if window:
+            last = window[-1]
+            if last.target != sample.target:
+                self._target_changes += 1
+            before = (last.level, last.fired)
+            if before != key:
+                self._switches[frozenset((before, key))] += 1
         self._moving += _moving(sample)
+        self._keys[key] += 1
         window.append(sample)
 
     def _pop(self) -> None:
         window = self._window
         gone = window.popleft()
         self._moving -= _moving(gone)
-        if gone.target != window[0].target:
+        first = window[0]
+        if gone.target != first.target:
             self._target_changes -= 1
+        key, after = (gone.level, gone.fired), (first.level, first.fired)
+        _decrement(self._keys, key)
+        if key != after:
+            _decrement(self._switches, frozenset((key, after)))
 
     def _verdict(self) -> tuple[str, tuple] | None:
         """(kind, pairs) when the window shows a stall, else None."""
@@ -227,16 +244,26 @@ class StallDetector:
             progress = math.hypot(last.pose.x - first.pose.x, last.pose.y - first.pose.y)
         if progress >= s.progress:
             return None
-        keys = [(x.level, x.fired) for x in window]
-        counts = Counter(keys).most_common(2)
+        counts = self._keys.most_common(3)
+        if any(one[1] == other[1] for one, other in zip(counts, counts[1:])):
+            # A tie: the first of the window's (level, rule) comes first, as it does
+            # in a count made afresh (rare: the counts are of hundreds of ticks).
+            counts = Counter((x.level, x.fired) for x in window).most_common(2)
+        counts = counts[:2]
         pairs = tuple(key for key, _ in counts)
-        if len(counts) == 2 and counts[0][1] + counts[1][1] >= s.pair_share * len(keys):
-            a, b = pairs
-            switches = sum(1 for k0, k1 in zip(keys, keys[1:])
-                           if k0 != k1 and {k0, k1} == {a, b})
-            if switches >= s.switches:
+        if len(counts) == 2 and counts[0][1] + counts[1][1] >= s.pair_share * len(window):
+            if self._switches[frozenset(pairs)] >= s.switches:
                 return DITHER, pairs
         return NO_PROGRESS, pairs
+
+
+def _decrement(counter: Counter, key: object) -> None:
+    """One fewer of `key`, forgotten at none (a count made afresh would not list it)."""
+    left = counter[key] - 1
+    if left:
+        counter[key] = left
+    else:
+        del counter[key]
 
 
 def _moving(sample: Sample) -> int:
