@@ -37,6 +37,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+import numpy as np
+
 OBSTACLE, OUTER_WALL = "obstacle", "outer wall"
 
 START_HEADING_DEG = 90.0
@@ -77,6 +79,7 @@ class LoopTracker:
         self._last = self.start
         self._unseen = 0.0
         self._first: list[tuple[float, float, float]] = []  # the first stretch: x, y, heading
+        self._first_xy = np.zeros((0, 2))  # the same points as an array, made when asked
         self._joined_at = (x, y)  # where a closed loop came back to
 
     def update(self, x: float, y: float, heading: float, wall_seen: bool = True) -> bool:
@@ -130,11 +133,19 @@ class LoopTracker:
                    for _, _, ph in near)
 
     def _on_first_stretch(self, x: float, y: float, heading: float) -> bool:
-        """Back on the path's first stretch, going its way (not along a wall's other side)."""
-        r2 = self.rejoin_radius ** 2
-        for px, py, ph in self._first:
-            if (x - px) ** 2 + (y - py) ** 2 <= r2 \
-                    and abs(math.remainder(heading - ph, math.tau)) <= math.radians(60):
+        """Back on the path's first stretch, going its way (not along a wall's other side).
+
+        Asked every tick of a long loop, of hundreds of points: their distances are one
+        numpy pass, then the near ones are checked in order."""
+        first = self._first
+        if len(self._first_xy) != len(first):  # the stretch is complete by then; once
+            self._first_xy = np.array([(px, py) for px, py, _ in first]).reshape(-1, 2)
+        offset = self._first_xy - (x, y)
+        offset *= offset
+        near = np.flatnonzero(offset[:, 0] + offset[:, 1] <= self.rejoin_radius ** 2)
+        for index in near.tolist():
+            px, py, ph = first[index]
+            if abs(math.remainder(heading - ph, math.tau)) <= math.radians(60):
                 self._joined_at = (px, py)
                 return True
         return False
