@@ -15,7 +15,6 @@ from typing import NamedTuple, Protocol, Sequence
 import numpy as np
 
 from exmor.body import KHEPERA_I, SENSOR_COUNT, Body
-from exmor.geometry import from_frame
 
 
 @dataclass(frozen=True)
@@ -112,13 +111,15 @@ def check_sensors(sensors: Sequence[int]) -> tuple[int, ...]:
 def readings_from_percept(percept: PerceptLike, body: Body = KHEPERA_I,
                           sensors: Sequence[int] = ALL_SENSORS) -> list[Reading]:
     """The chosen sensors' readings, placed by composing the odometry pose with each
-    sensor's mount pose on the body."""
+    sensor's mount pose on the body (as `exmor.geometry.from_frame` does, the turn's
+    cosine and sine taken once for all of them: this runs every tick)."""
     pose = percept.pose
-    frame = (pose.x, pose.y, pose.heading)
+    x0, y0, heading = pose.x, pose.y, pose.heading
+    c, s = math.cos(heading), math.sin(heading)
+    mounts, distances = body.sensors, percept.distances
     readings = []
     for index in sensors:
-        mount = body.sensors[index]
-        readings.append(Reading(*from_frame(mount.x, mount.y, frame),
-                                pose.heading + mount.direction,
-                                float(percept.distances[index])))
+        mount = mounts[index]
+        readings.append(Reading(x0 + c * mount.x - s * mount.y, y0 + s * mount.x + c * mount.y,
+                                heading + mount.direction, float(distances[index])))
     return readings

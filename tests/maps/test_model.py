@@ -78,3 +78,19 @@ def test_nothing_seen_is_a_reading_and_no_reading_is_a_view():
 def test_a_reading_ends_where_its_sensor_sees_something():
     x, y = Reading(10.0, 20.0, math.pi / 2, 30.0).end()
     assert x == pytest.approx(10.0) and y == pytest.approx(50.0)
+
+
+def test_readings_are_placed_exactly_as_from_frame_places_each_mount():
+    import random
+
+    from exmor.geometry import from_frame
+
+    rng = random.Random(3)
+    for _ in range(200):
+        percept = percept_at(rng.uniform(-900, 900), rng.uniform(-900, 900),
+                             rng.uniform(-20, 20), [rng.uniform(0, 70) for _ in range(8)])
+        pose = percept.pose
+        for reading, mount in zip(readings_from_percept(percept), KHEPERA_I.sensors):
+            assert (reading.x, reading.y) == from_frame(mount.x, mount.y,
+                                                        (pose.x, pose.y, pose.heading))
+            assert reading.direction == pose.heading + mount.direction
