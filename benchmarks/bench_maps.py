@@ -1,8 +1,9 @@
 """Grid-map figures: µs per tick update, and whether a large map updates as fast as a small one.
 
 Run on demand: `python benchmarks/bench_maps.py [--ticks N]`. Prints figures and asserts
-nothing (shared, noisy machines: compare runs on one machine). Target: one tick (8
-readings) at 5 mm cells in tens to a few hundred µs, for every method.
+nothing (shared, noisy machines: compare runs on one machine). Target (issue 17): one
+tick (8 readings) at 5 mm cells in at most 50 µs, for every method, counting the views a
+map keeps until it is read (each timing ends with `flush()`).
 
 1. µs per tick for each method, dynamic and static storage, the robot driving a loop
    with a mix of hits and nothing-seen readings (as in an arena).
