@@ -8,9 +8,11 @@ the layers into whole-map images on demand (cached until the next update).
 
 from __future__ import annotations
 
+import functools
+import threading
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
-from typing import ClassVar, Sequence
+from typing import Any, Callable, ClassVar, Sequence, TypeVar
 
 import numpy as np
 
@@ -20,6 +22,20 @@ from exmor.maps.storage import CellStore, LayerSpec, Window, make_store
 from exmor.maps.view import BATCH_ENTRIES, View, checked
 
 UNKNOWN_PROBABILITY = 0.5
+
+_Read = TypeVar("_Read", bound=Callable[..., Any])
+
+
+def applied_first(read: _Read) -> _Read:
+    """A read of the map: the views kept are applied first, and the read is made under
+    the map's lock, so that an update on another thread (the loop, while a window saves
+    the map) waits for it and it never sees a map halfway through an update."""
+    @functools.wraps(read)
+    def reading(self: GridMap, *args: Any, **kwargs: Any) -> Any:
+        with self._pending_lock:
+            self._apply_pending()
+            return read(self, *args, **kwargs)
+    return reading  # type: ignore[return-value]
 
 
 @dataclass(frozen=True)
@@ -64,6 +80,9 @@ class GridMap(ABC):
         self._pending: list[tuple[Reading, ...]] = []  # views given, not yet applied
         self._pending_readings = 0
         self._batch_readings = max(1, BATCH_ENTRIES // self.cones.length)
+        # A read applies the views kept, so a reader on another thread (a save while the
+        # loop runs) writes too: views are taken, applied and read under this lock.
+        self._pending_lock = threading.RLock()
         self._cache: tuple[int, dict[str, np.ndarray]] | None = None
 
     @property
@@ -75,9 +94,9 @@ class GridMap(ABC):
         return self.store.cell
 
     @property
+    @applied_first
     def dropped(self) -> int:
         """Cell updates that fell outside a static map."""
-        self.flush()
         return self._dropped
 
     def update(self, readings: Sequence[Reading]) -> None:
@@ -87,18 +106,31 @@ class GridMap(ABC):
         the map is next read or a batch has gathered (`BATCH_ENTRIES`), in the order
         given, with the same result as one at a time."""
         readings = checked(readings)
-        self.updates += 1
-        if readings:
-            self._pending.append(readings)
-            self._pending_readings += len(readings)
-            if self._pending_readings >= self._batch_readings:
-                self.flush()
+        with self._pending_lock:
+            self.updates += 1
+            if readings:
+                self._pending.append(readings)
+                self._pending_readings += len(readings)
+                if self._pending_readings >= self._batch_readings:
+                    self._apply_pending()
 
+    @applied_first
     def flush(self) -> None:
         """Apply the views given so far (every read does this first)."""
+
+    def _apply_pending(self) -> None:
         if self._pending:
             views, self._pending, self._pending_readings = self._pending, [], 0
             self._apply_views(views)
+
+    def __getstate__(self) -> dict[str, object]:  # a copy gets a lock of its own
+        state = dict(self.__dict__)
+        del state["_pending_lock"]
+        return state
+
+    def __setstate__(self, state: dict[str, object]) -> None:
+        self.__dict__.update(state)
+        self._pending_lock = threading.RLock()
 
     def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
         """Apply views in order, with the same result as one at a time. By default all
@@ -116,12 +148,13 @@ class GridMap(ABC):
 
     # --- whole-map views --------------------------------------------------------------
 
+    @applied_first
     def layers(self) -> dict[str, np.ndarray]:
         """Every per-cell layer over the map's bounds (fresh copies)."""
         return {name: array.copy() for name, array in self._layers().items()}
 
     def _layers(self) -> dict[str, np.ndarray]:
-        self.flush()
+        """The layers as of the views applied (a read calls this under `applied_first`)."""
         if self._cache is None or self._cache[0] != self.updates:
             self._cache = (self.updates, self._assemble())
         return self._cache[1]
@@ -135,15 +168,18 @@ class GridMap(ABC):
         ix0, iy0, _, _ = self.store.bounds()
         return MapImage(prob, ix0 * self.cell, iy0 * self.cell, self.cell)
 
+    @applied_first
     def probability_image(self) -> MapImage:
         """Occupancy probability of every cell (0.5 where unknown), for drawing and
         scoring."""
         return self._image(self._probability(self._layers()))
 
+    @applied_first
     def known_mask(self) -> np.ndarray:
         """Which cells of `probability_image()` have been seen at all."""
         return self._known(self._layers())
 
+    @applied_first
     def value_image(self) -> np.ndarray:
         """The method's own cell values on the same grid (see each method)."""
         return self._value(self._layers())

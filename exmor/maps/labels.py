@@ -36,7 +36,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap
+from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap, applied_first
 from exmor.maps.storage import LayerSpec, Window
 from exmor.maps.view import View
 
@@ -152,6 +152,7 @@ class LabelMap(GridMap):
         for lo, hi in zip(starts, ends):
             arcs.setdefault(keys[lo:hi].tobytes())
 
+    @applied_first
     def resolved_labels(self) -> np.ndarray:
         """The labels after the relabelling pass, over the map's bounds."""
         if self._resolved is None or self._resolved[0] != self.updates:
@@ -168,6 +169,7 @@ class LabelMap(GridMap):
                 layers["label"], layers["near_empty"], layers["near_occupied"], flat, owner))
         return self._resolved[1]
 
+    @applied_first
     def raw_label_image(self) -> np.ndarray:
         """The labels as the lattice combined them, before relabelling."""
         return self._layers()["label"].copy()

@@ -142,3 +142,43 @@ def test_the_readings_list_may_be_reused_by_the_caller():
     alone = make_map("elfes")
     alone.update([Reading(2.5, 2.5, 0.0, 30.0)])
     assert_same_map(grid, alone)
+
+
+@pytest.mark.parametrize("method", ["elfes", "borenstein-koren"])
+def test_a_reader_on_another_thread_applies_no_view_twice_and_loses_none(method):
+    """A save while the loop runs reads the map, and so applies the views kept."""
+    import sys
+    import threading
+
+    views = robot_views(6, 8 * BATCH_VIEWS)
+    expected = applied_one_at_a_time(method, views)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(1e-6)  # switch threads as often as can be, to meet the races
+    try:
+        for _ in range(3):
+            grid = make_map(method)
+            done = threading.Event()
+            errors = []
+
+            def reader(grid=grid, done=done, errors=errors):
+                try:
+                    while not done.is_set():
+                        grid.known_mask()
+                        layers = grid.layers()
+                        assert len({a.shape for a in layers.values()}) == 1  # not torn
+                except Exception as error:  # a torn read, seen from the reader's side
+                    errors.append(error)
+
+            thread = threading.Thread(target=reader)
+            thread.start()
+            try:
+                for view in views:
+                    grid.update(view)
+            finally:
+                done.set()
+                thread.join()
+            assert not errors
+            assert grid.updates == len(views)
+            assert_same_map(grid, expected)
+    finally:
+        sys.setswitchinterval(interval)
