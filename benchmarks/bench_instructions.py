@@ -69,9 +69,10 @@ import sys
 sys.path.insert(0, "benchmarks")
 from bench_maps import ticks
 from exmor.maps import make_map
-method, count = sys.argv[1], int(sys.argv[2])
+method, count, made = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+views = ticks(made)  # the same views made in both processes: only the updates differ
 grid = make_map(method)
-for view in ticks(count):
+for view in views[:count]:
     grid.update(view)
 grid.flush()
 """
@@ -109,8 +110,9 @@ def main() -> None:
         print(f"{letter} exchange, robot at rest: {(many - few) / args.exchanges / 1e3:.0f} k "
               "instructions")
     for method in METHODS:
-        few, _ = instructions(MAP_UPDATES, method, "200")
-        many, _ = instructions(MAP_UPDATES, method, str(200 + args.updates))
+        made = str(200 + args.updates)
+        few, _ = instructions(MAP_UPDATES, method, "200", made)
+        many, _ = instructions(MAP_UPDATES, method, made, made)
         print(f"map update, {method}: {(many - few) / args.updates / 1e3:.0f} k instructions")
 
 
