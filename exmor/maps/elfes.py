@@ -125,7 +125,7 @@ class ElfesMap(GridMap):
         e = (p_empty > 0) & (delta <= per_cell[1])
         if model.min_range > 0:
             e &= delta >= model.min_range
-        not_empty = window.parents["not_empty"].reshape(-1)  # type: ignore[index]
+        not_empty = window.flat_parent("not_empty")
         empty_flat = cells.flat[e]
         empty_factor = 1.0 - p_empty[e]
         a = (p_occupied > 0).nonzero()[0]
@@ -159,8 +159,7 @@ class ElfesMap(GridMap):
         weighed /= arc_sum[arc_owner]
 
         # Step 3.
-        np.multiply.at(window.parents["not_occupied"].reshape(-1),  # type: ignore[index]
-                       arc_flat, 1.0 - weighed)
+        np.multiply.at(window.flat_parent("not_occupied"), arc_flat, 1.0 - weighed)
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return display_value(layers["emp"], layers["occ"])

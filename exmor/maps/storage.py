@@ -78,6 +78,14 @@ class Window:
         """Cells per row of the parents."""
         return next(iter(self.parents.values())).shape[1]  # type: ignore[union-attr]
 
+    def flat_parent(self, name: str) -> np.ndarray:
+        """Layer `name`'s parent as one flat array: a view, so that what is written to it
+        sticks (a parent that is not contiguous would be copied instead: refused)."""
+        parent = self.parents[name]  # type: ignore[index]
+        if not parent.flags.c_contiguous:
+            raise ValueError(f"the parent of layer {name!r} is not contiguous")
+        return parent.reshape(-1)
+
     def parent_corner(self) -> tuple[int, int]:
         """The lattice cell (ix, iy) at the parents' cell (0, 0)."""
         return self.ix0 - self.origin[1], self.iy0 - self.origin[0]

@@ -7,6 +7,9 @@ import numpy as np
 import pytest
 
 from exmor.maps import METHODS, STORAGES, GridMap, Reading, SensorModel, make_map
+from exmor.maps.storage import LayerSpec, make_store
+
+LAYERS = (LayerSpec("v", np.float64, 0.0),)
 
 EXTENT = (-150.0, -150.0, 150.0, 150.0)
 
@@ -183,3 +186,27 @@ def test_log_odds_is_clamped_and_changes_its_mind():
     for _ in range(50):
         grid.update([clear])
     assert not (grid.probability_image().prob > 0.5).any()
+
+
+@pytest.mark.parametrize("store, bounds", [
+    (lambda: make_store("static", LAYERS, 5.0, (-100.0, -100.0, 100.0, 100.0)), (-5, -5, 7, 9)),
+    (lambda: make_store("static", LAYERS, 5.0, (-100.0, -100.0, 100.0, 100.0)), (15, 15, 30, 30)),
+    (lambda: make_store("dynamic", LAYERS, 5.0), (-5, -5, 7, 9)),  # inside one tile
+    (lambda: make_store("dynamic", LAYERS, 5.0), (60, 60, 70, 70)),  # across four
+])
+def test_a_windows_parents_hold_its_cells_at_its_origin(store, bounds):
+    """Elfes writes a window's cells through its parents, by flat index."""
+    store = store()
+    window = store.open(*bounds)
+    parent = window.parents["v"]
+    row, col = window.origin
+    assert np.shares_memory(window.flat_parent("v"), parent)
+    assert np.shares_memory(parent[row:row + window.ny, col:col + window.nx],
+                            window.layers["v"]) or window.copied
+    parent[row:row + window.ny, col:col + window.nx] = 7.0
+    store.commit(window)
+    ix0, iy0, ix1, iy1 = store.bounds()
+    whole = store.assemble("v")
+    cells = whole[window.iy0 - iy0:window.iy0 - iy0 + window.ny,
+                  window.ix0 - ix0:window.ix0 - ix0 + window.nx]
+    assert cells.size and np.all(cells == 7.0)
