@@ -133,18 +133,18 @@ class GridMap(ABC):
         self._pending_lock = threading.RLock()
 
     def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
-        """Apply views in order, with the same result as one at a time. By default all
-        together, in the box of their windows (`_apply`): right for a method whose
-        result cannot depend on the order of the views; the others override this."""
+        """Apply views in order: their readings' terms at once, then each group of them
+        (see `View.split`) in the box of its windows."""
         for view in self.cones.view(views, self.window_margin).split():
             window = self.store.open(*view.bounds)
             self._dropped += self._apply(view, window)
             self.store.commit(window)
 
+    @abstractmethod
     def _apply(self, view: View, window: Window) -> int:
-        """Change the window's layers for the readings of `view` (the views of a batch);
-        return how many cell updates fell outside the window."""
-        raise NotImplementedError
+        """Change the window's layers for the views of `view`, in their order, with the
+        same result as one view at a time; return how many cell updates fell outside
+        the window."""
 
     # --- whole-map views --------------------------------------------------------------
 

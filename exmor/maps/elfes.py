@@ -20,7 +20,7 @@ import numpy as np
 
 from exmor.maps.base import GridMap
 from exmor.maps.cone import ConeCells
-from exmor.maps.model import Reading, SensorModel
+from exmor.maps.model import SensorModel
 from exmor.maps.storage import LayerSpec, Window
 from exmor.maps.view import View
 
@@ -77,23 +77,19 @@ class ElfesMap(GridMap):
         return {"emp": 1.0 - self.store.assemble("not_empty"),
                 "occ": 1.0 - self.store.assemble("not_occupied")}
 
-    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
-        # All the views' cones at once, in one window (the box round all of theirs; a
-        # robot that travelled far has its views applied in a few such boxes).
-        # Step 1 commutes across views and step 3 reads nothing this update writes, so
-        # only step 2 is taken view by view: each view's arcs read 1 - Emp once its own
-        # and the earlier views' empty evidence is in, and before any later view's.
-        # The products are formed in the order a view-by-view update forms them.
-        for view in self.cones.view(views, self.window_margin).split():
-            window = self.store.open(*view.bounds)
-            cells = self.cones.cone_cells(view, window, parent=True)
-            self._dropped += cells.dropped
-            if cells.flat.size:
-                self._spread(view, cells, window)
-            self.store.commit(window)
+    def _apply(self, view: View, window: Window) -> int:
+        # All the views' cones at once. Step 1 commutes across views and step 3 reads
+        # nothing this update writes, so only step 2 is taken view by view: each view's
+        # arcs read 1 - Emp once its own and the earlier views' empty evidence is in,
+        # and before any later view's. The products are formed in the order a
+        # view-by-view update forms them.
+        cells = self.cones.cone_cells(view, window, parent=True)
+        if cells.flat.size:
+            self._spread(view, cells, window)
+        return cells.dropped
 
     def _spread(self, view: View, cells: ConeCells, window: Window) -> None:
-        """Steps 1-3 for the cone cells of many views (see `_apply_views`)."""
+        """Steps 1-3 for the cone cells of many views (see `_apply`)."""
         # The same arithmetic as `empty_evidence` and `occupied_evidence`, cell for cell,
         # with the per-reading terms computed once per reading and gathered in one step.
         model = self.model
@@ -134,16 +130,16 @@ class ElfesMap(GridMap):
             return
 
         # Step 1 up to each view with an arc, then 1 - Emp on that view's arcs.
-        owner = view.owner[cells.reading]
-        arc_views, arc_ends = np.unique(owner[a], return_counts=True)
-        empty_ends = np.searchsorted(owner[e], arc_views, side="right").tolist()
         arc_flat = cells.flat[a]
         seen_empty = []
         done = start = 0
-        for stop, count in zip(empty_ends, arc_ends.tolist()):
-            np.multiply.at(not_empty, empty_flat[done:stop], empty_factor[done:stop])
-            seen_empty.append(not_empty[arc_flat[start:start + count]])
-            done, start = stop, start + count
+        for stop, end in zip(view.view_ends(cells.reading[e]),
+                             view.view_ends(cells.reading[a])):
+            if end > start:
+                np.multiply.at(not_empty, empty_flat[done:stop], empty_factor[done:stop])
+                seen_empty.append(not_empty[arc_flat[start:end]])
+                done = stop
+            start = end
         np.multiply.at(not_empty, empty_flat[done:], empty_factor[done:])
 
         # Step 2: each arc weighed by how little its view left it empty, normalised.

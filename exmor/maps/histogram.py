@@ -19,8 +19,8 @@ from __future__ import annotations
 import numpy as np
 
 from exmor.maps.base import UNKNOWN_PROBABILITY, GridMap
-from exmor.maps.model import Reading
-from exmor.maps.storage import LayerSpec
+from exmor.maps.storage import LayerSpec, Window
+from exmor.maps.view import View
 
 MAX_CERTAINTY = 15
 INCREMENT = 3
@@ -48,43 +48,38 @@ class HistogramMap(GridMap):
     layer_specs = (LayerSpec("certainty", np.uint8, 0), LayerSpec("touched", np.bool_, False))
     window_margin = 1  # the growth operator reads the neighbours of the hit cells
 
-    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+    def _apply(self, view: View, window: Window) -> int:
         # The axis cells of many views at once, then per view its decrements (clipped
         # at 0), its increments (clipped at 15) and the growth of its hit cells, as one
         # view at a time does them, on one int16 copy of the box of their windows, with
         # a border of zeros: where a window ends at a static map's edge, a neighbour
         # beyond it counts as 0 (inside a map, a hit's neighbours lie in its window).
-        for view in self.cones.view(views, self.window_margin).split():
-            window = self.store.open(*view.bounds)
-            ray = self.cones.ray_cells(view, window)
-            self._dropped += ray.dropped
-            stored, touched = window.layers["certainty"], window.layers["touched"]
-            padded = np.zeros((window.ny + 2, window.nx + 2), dtype=np.int16)
-            padded[1:-1, 1:-1] = stored
-            certainty = padded.reshape(-1)
-            stride = window.nx + 2
-            line = (ray.line_row + 1) * stride + (ray.line_col + 1)
-            hit = (ray.hit_row + 1) * stride + (ray.hit_col + 1)
-            views_after = np.arange(1, len(view.boxes) + 1)
-            line_ends = np.searchsorted(view.owner[ray.line_reading], views_after).tolist()
-            hit_ends = np.searchsorted(view.owner[ray.hit_reading], views_after).tolist()
-            line_start = hit_start = 0
-            for line_end, hit_end in zip(line_ends, hit_ends):
-                cells = line[line_start:line_end]
-                if cells.size:
-                    np.subtract.at(certainty, cells, np.int16(DECREMENT))
-                    certainty[cells] = np.maximum(certainty[cells], 0)
-                cells = hit[hit_start:hit_end]
-                if cells.size:
-                    np.add.at(certainty, cells, np.int16(INCREMENT))
-                    certainty[cells] = np.minimum(certainty[cells], MAX_CERTAINTY)
-                    cells = np.unique(cells)
-                    certainty[cells] = grow(certainty, cells, stride)
-                line_start, hit_start = line_end, hit_end
-            stored[...] = padded[1:-1, 1:-1]
-            touched[ray.line_row, ray.line_col] = True
-            touched[ray.hit_row, ray.hit_col] = True
-            self.store.commit(window)
+        ray = self.cones.ray_cells(view, window)
+        stored, touched = window.layers["certainty"], window.layers["touched"]
+        padded = np.zeros((window.ny + 2, window.nx + 2), dtype=np.int16)
+        padded[1:-1, 1:-1] = stored
+        certainty = padded.reshape(-1)
+        stride = window.nx + 2
+        line = (ray.line_row + 1) * stride + (ray.line_col + 1)
+        hit = (ray.hit_row + 1) * stride + (ray.hit_col + 1)
+        line_start = hit_start = 0
+        for line_end, hit_end in zip(view.view_ends(ray.line_reading),
+                                     view.view_ends(ray.hit_reading)):
+            cells = line[line_start:line_end]
+            if cells.size:
+                np.subtract.at(certainty, cells, np.int16(DECREMENT))
+                certainty[cells] = np.maximum(certainty[cells], 0)
+            cells = hit[hit_start:hit_end]
+            if cells.size:
+                np.add.at(certainty, cells, np.int16(INCREMENT))
+                certainty[cells] = np.minimum(certainty[cells], MAX_CERTAINTY)
+                cells = np.unique(cells)
+                certainty[cells] = grow(certainty, cells, stride)
+            line_start, hit_start = line_end, hit_end
+        stored[...] = padded[1:-1, 1:-1]
+        touched[ray.line_row, ray.line_col] = True
+        touched[ray.hit_row, ray.hit_col] = True
+        return ray.dropped
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return layers["certainty"].copy()

@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from exmor.maps.base import GridMap
-from exmor.maps.model import Reading, SensorModel
+from exmor.maps.model import SensorModel
 from exmor.maps.storage import LayerSpec, Window
 from exmor.maps.view import View
 
@@ -44,36 +44,30 @@ class LogOddsMap(GridMap):
         self.l_free = logit(p_free)
         self.clamp = float(clamp)
 
-    def _apply_views(self, views: list[tuple[Reading, ...]]) -> None:
+    def _apply(self, view: View, window: Window) -> int:
         # The cones of many views at once, then per view only the sum and its clamp on
         # the cells it touched: a cell is clamped, and rounded to the layer's float32,
         # after each view, as when the views come one at a time.
         model: SensorModel = self.model
-        for view in self.cones.view(views, self.window_margin).split():
-            window = self.store.open(*view.bounds)
-            cells = self.cones.cone_cells(view, window)
-            self._dropped += cells.dropped
-            measured = view.values[cells.reading, 3]
-            hit = measured <= model.max_range
-            arc = hit & (np.abs(cells.delta - np.where(hit, measured, 0.0))
-                         <= model.range_error)
-            free = ~arc & np.where(hit, cells.delta <= measured - model.range_error, True)
-            change = np.where(arc, self.l_occupied, np.where(free, self.l_free, 0.0))
-            layer = window.layers["log_odds"]
-            total = layer.astype(np.float64)
-            flat = total.reshape(-1)
-            ends = np.searchsorted(view.owner[cells.reading],
-                                   np.arange(1, len(view.boxes) + 1)).tolist()
-            start = 0
-            for end in ends:
-                if end > start:
-                    touched = cells.flat[start:end]
-                    np.add.at(flat, touched, change[start:end])
-                    summed = np.clip(flat[touched], -self.clamp, self.clamp)
-                    flat[touched] = summed.astype(np.float32)
-                start = end
-            layer[...] = total
-            self.store.commit(window)
+        cells = self.cones.cone_cells(view, window)
+        measured = view.values[cells.reading, 3]
+        hit = measured <= model.max_range
+        arc = hit & (np.abs(cells.delta - np.where(hit, measured, 0.0)) <= model.range_error)
+        free = ~arc & np.where(hit, cells.delta <= measured - model.range_error, True)
+        change = np.where(arc, self.l_occupied, np.where(free, self.l_free, 0.0))
+        layer = window.layers["log_odds"]
+        total = layer.astype(np.float64)
+        flat = total.reshape(-1)
+        start = 0
+        for end in view.view_ends(cells.reading):
+            if end > start:
+                touched = cells.flat[start:end]
+                np.add.at(flat, touched, change[start:end])
+                summed = np.clip(flat[touched], -self.clamp, self.clamp)
+                flat[touched] = summed.astype(np.float32)
+            start = end
+        layer[...] = total
+        return cells.dropped
 
     def _value(self, layers: dict[str, np.ndarray]) -> np.ndarray:
         return layers["log_odds"].astype(np.float64)

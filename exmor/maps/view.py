@@ -72,6 +72,12 @@ class View:
     def __len__(self) -> int:
         return len(self.values)
 
+    def view_ends(self, reading: np.ndarray) -> list[int]:
+        """For entries of the readings `reading` (indices into this view, in order), where
+        each view's entries end: view v's are [ends[v - 1], ends[v])."""
+        return np.searchsorted(self.owner[reading],
+                               np.arange(1, len(self.boxes) + 1)).tolist()
+
     def split(self, span: int = BATCH_SPAN) -> list[View]:
         """The views in consecutive groups whose box of bounds is at most `span` cells
         wide and high (one group while the robot stays within it)."""
@@ -103,8 +109,8 @@ def make_view(views: Sequence[Sequence[Reading]], model: SensorModel, cell: floa
     `buckets` direction buckets per turn; `margin` widens the bounds by cells a method
     reads around them."""
     counts = [len(readings) for readings in views]
-    if 0 in counts:
-        raise ValueError("every view needs at least one reading")
+    if not counts or 0 in counts:
+        raise ValueError("a batch needs views, and every view at least one reading")
     total = sum(counts)
     values = np.fromiter(chain.from_iterable(chain.from_iterable(views)), dtype=float,
                          count=4 * total).reshape(total, 4)
@@ -115,9 +121,6 @@ def make_view(views: Sequence[Sequence[Reading]], model: SensorModel, cell: floa
     to_centre = (corner + 0.5) * cell - values[:, :2]
     bucket = np.rint(values[:, 2] / (math.tau / buckets)).astype(np.int64) % buckets
     owner = np.repeat(np.arange(len(counts)), counts)
-    if not total:
-        return View(values, reach, corner.astype(np.int64), to_centre, bucket, owner,
-                    (0, 0, 0, 0), [])
     # Each view's bounds, then their box.
     far = (reach + cell)[:, None]
     starts = np.cumsum([0] + counts[:-1])
