@@ -3,18 +3,23 @@
 from __future__ import annotations
 
 import argparse
+import importlib
 import logging
 import signal
 import sys
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 
 from exmor import __version__
+from exmor.commands import SUMMARIES
 from exmor.coordinate_options import ExmorArgumentParser
 
 EXIT_INTERRUPTED = 128 + signal.SIGINT  # 130, as shells report Ctrl-C
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(full: Collection[str] = SUMMARIES) -> argparse.ArgumentParser:
+    """The command line with the commands in `full` defined in full (all by default) and
+    the others by name and summary, what `--help` lists: a command run from the shell
+    loads its own modules alone."""
     parser = ExmorArgumentParser(
         prog="exmor",
         description="ExmoR: test control algorithms on a Khepera I robot or on its twin. "
@@ -23,18 +28,27 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"exmor {__version__}")
     parser.add_argument("-v", "--verbose", action="store_true", help="log more detail to stderr")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-
-    from exmor.commands import calibrate, check, compare, gui, ports, replay, run, twin
-
-    for command in (ports, check, run, compare, calibrate, twin, gui, replay):
-        command.add_parser(sub)
+    for name, summary in SUMMARIES.items():
+        if name in full:
+            importlib.import_module(f"exmor.commands.{name}").add_parser(sub)
+        else:
+            sub.add_parser(name, help=summary)
     return parser
+
+
+def command_named(argv: Sequence[str]) -> str | None:
+    """The command `argv` runs: its first word that is not an option (`exmor`'s own options
+    take no value), when that is a command; None for none or a misspelt one."""
+    word = next((a for a in argv if not a.startswith("-")), None)
+    return word if word in SUMMARIES else None
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     try:  # Ctrl-C while the commands' modules load: no traceback either
-        parser = build_parser()
-        args = parser.parse_args(argv)
+        words = sys.argv[1:] if argv is None else list(argv)
+        named = command_named(words)
+        parser = build_parser([named] if named else [])
+        args = parser.parse_args(words)
     except KeyboardInterrupt:
         print("exmor: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED

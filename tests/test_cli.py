@@ -261,3 +261,42 @@ def test_calibrate_creates_a_missing_out_folder_as_every_output_does(tmp_path):
     from exmor.calibration import load_profile
 
     assert load_profile(target).sensors[0].distances == (10.0, 40.0)
+
+
+# -- a command loads its own modules, not every command's ------------------------------------
+
+_LOADED = ("import sys\nfrom exmor.cli import main\ntry:\n    code = main(sys.argv[1:])\n"
+           "except SystemExit as stop:\n    code = stop.code\n"
+           "print('MODULES', ' '.join(sorted(sys.modules)))\nraise SystemExit(code)")
+
+
+def loaded_by(*args: str) -> set[str]:
+    """The modules `exmor ARGS` has loaded when it ends."""
+    out = subprocess.run([sys.executable, "-c", _LOADED, *args], capture_output=True,
+                         text=True, cwd=ROOT, timeout=60)
+    assert out.returncode == 0, out.stderr
+    return set(out.stdout.rsplit("MODULES ", 1)[1].split())
+
+
+def test_help_lists_every_command_and_loads_none_of_them():
+    out = run("--help")
+    for name in ("ports", "check", "run", "compare", "calibrate", "twin", "gui", "replay"):
+        assert f"    {name} " in out.stdout
+    modules = loaded_by("--help")
+    assert "exmor.cli" in modules
+    assert not {m for m in modules if m.startswith(("exmor.commands.", "numpy"))}
+
+
+def test_check_loads_neither_the_twin_nor_the_other_commands():
+    modules = loaded_by("check", str(ROOT / "examples" / "rules" / "avoid.rules"))
+    assert "exmor.commands.check" in modules and "exmor.rules" in modules
+    assert not {m for m in modules if m.startswith(("exmor.khepera.twin", "exmor.commands.run",
+                                                    "exmor.commands.compare", "PySide6"))}
+
+
+def test_run_loads_neither_compare_nor_calibrate():
+    modules = loaded_by("run", "--max-time", "0.2", "--json")
+    assert "exmor.khepera.twin" in modules
+    assert not {m for m in modules if m.startswith(("exmor.commands.compare",
+                                                    "exmor.session.compare",
+                                                    "exmor.commands.calibrate", "PySide6"))}

@@ -12,6 +12,7 @@ import sys
 from pathlib import Path
 from typing import TextIO
 
+from exmor.commands import SUMMARIES
 from exmor.calibration.guide import CalibrationAborted, GuidedPositioner
 from exmor.calibration.measure import calibrate, check_distances
 from exmor.calibration.profile import BUILTIN_LIGHTS
@@ -31,7 +32,7 @@ EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "calibrate", help="measure an IR calibration profile (raw value to mm per sensor)",
+        "calibrate", help=SUMMARIES["calibrate"],
         description="Measure how each IR sensor's raw value depends on the distance to a "
                     "white wall, sensor by sensor, at a series of known distances. On the "
                     "twin the program places the robot; on a real robot it tells you where "

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
+from exmor.commands import SUMMARIES
 from exmor.language.diagnostics import Diagnostic, render_all
 from exmor.language.header import declared_level
 from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
@@ -35,7 +36,7 @@ _LEVEL_HELP = ("check for this level: " + ", ".join(
 def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     """Add `check` to an argparse subparsers object; it runs `run_check`."""
     parser: argparse.ArgumentParser = subparsers.add_parser(
-        "check", help="check rule files and fuzzy controllers and show every problem",
+        "check", help=SUMMARIES["check"],
         description="Check decision-tree rule files and show all their problems at once.")
     parser.add_argument("files", nargs="+", metavar="FILE", help="rule files (.rules) and fuzzy controllers (.fcl)")
     parser.add_argument("--format", action="store_true",

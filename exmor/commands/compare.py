@@ -24,6 +24,7 @@ from contextlib import ExitStack
 from pathlib import Path
 from typing import TextIO
 
+from exmor.commands import SUMMARIES
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number, number_list
 from exmor.session.compare_checks import check_file
@@ -61,7 +62,7 @@ def log_path(folder: Path, name: str, goal: Goal | None, seed: int) -> Path:
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "compare", help="run students' controller files on the twin and rank them",
+        "compare", help=SUMMARIES["compare"],
         description="The paper's exercise (--level goal): every rule file drives the goal "
                     "level on every goal and seed, on the twin; the table ranks the files "
                     "by goals reached, mean time to the goal and rule count. --level avoid "

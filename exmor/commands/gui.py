@@ -5,12 +5,14 @@ from __future__ import annotations
 
 import argparse
 
+from exmor.commands import SUMMARIES
+
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     from exmor.gui.arguments import add_arguments  # no Qt in there
 
     p = subparsers.add_parser(
-        "gui", help="open the window (the default when no command is given)",
+        "gui", help=SUMMARIES["gui"],
         description="Open the ExmoR window, on the twin unless a port is given.")
     add_arguments(p)
     p.set_defaults(func=gui_command)

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 
+from exmor.commands import SUMMARIES
 from exmor.khepera.ports import list_ports
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("ports", help="list the serial ports found on this machine")
+    p = subparsers.add_parser("ports", help=SUMMARIES["ports"])
     p.set_defaults(func=ports_command)
 
 

@@ -6,12 +6,13 @@ import argparse
 import sys
 from pathlib import Path
 
+from exmor.commands import SUMMARIES
 from exmor.coordinate_options import finite_number
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "replay", help="look back at a recorded run (a run log) in a window",
+        "replay", help=SUMMARIES["replay"],
         description="Open a run log (`exmor run --log`, or the window's runs folder) with a "
                     "time slider and Play: the pose, the paths, the sensors, the level and "
                     "rule, and the map as it was.")

@@ -11,6 +11,7 @@ import tempfile
 from pathlib import Path
 from typing import Any, TextIO
 
+from exmor.commands import SUMMARIES
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number
@@ -34,7 +35,7 @@ STOP_SIGNALS = {signal.SIGINT: "Ctrl-C (SIGINT) stopped the run",
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser(
-        "run", help="run one experiment headless, on the twin or on a robot",
+        "run", help=SUMMARIES["run"],
         description="Run one experiment without the window. Exit status: 0 when the run "
                     "completed (whatever its outcome), 1 when it failed (link lost, a "
                     "controller error), 2 for bad arguments or files, 130 when Ctrl-C "

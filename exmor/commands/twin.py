@@ -9,11 +9,12 @@ import signal
 import sys
 from pathlib import Path
 
+from exmor.commands import SUMMARIES
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
-    p = subparsers.add_parser("twin", help="serve the robot's twin on a pseudo-terminal")
+    p = subparsers.add_parser("twin", help=SUMMARIES["twin"])
     p.add_argument("--pty", action="store_true", required=True,
                    help="serve on a new pseudo-terminal; its path is printed first")
     p.add_argument("--world", type=Path, help="world TOML file (default: an empty box)")

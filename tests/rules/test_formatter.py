@@ -57,31 +57,47 @@ def _value(category: str) -> st.SearchStrategy[Number | NameRef]:
                      st.sampled_from(_WORDS[category]).map(NameRef))
 
 
+# Built once: a strategy made inside a draw is validated afresh on every draw, which took
+# most of this test's time.
+_VALUES = {cat: _value(cat) for cat in DEFAULT_NAMES.categories}
+_VARIABLE_NAMES = st.sampled_from(sorted(VARIABLES))
+_OP = st.sampled_from(_OPS)
+_OUTPUTS = st.sampled_from([("v",), ("phi",), ("v", "phi"), ("phi", "v")])
+_RULE_NUMBERS = st.sets(st.integers(0, 500), min_size=1, max_size=12)
+_MAYBE_COMMENT = st.one_of(st.none(), _comment_text)
+_BETWEEN_RULES = st.lists(st.one_of(st.just(Blank()), _comment_text.map(Comment)), max_size=2)
+
+
 @st.composite
 def _test(draw) -> Comparison:
-    variable = draw(st.sampled_from(sorted(VARIABLES)))
-    return Comparison(variable, draw(st.sampled_from(_OPS)),
-                draw(_value(VARIABLES[variable].category)))
+    variable = draw(_VARIABLE_NAMES)
+    return Comparison(variable, draw(_OP), draw(_VALUES[VARIABLES[variable].category]))
 
 
 @st.composite
 def _act(draw) -> Act:
-    outputs = draw(st.sampled_from([("v",), ("phi",), ("v", "phi"), ("phi", "v")]))
-    return Act(tuple(Assignment(o, draw(_value(o))) for o in outputs))
+    return Act(tuple(Assignment(o, draw(_VALUES[o])) for o in draw(_OUTPUTS)))
+
+
+_ACT = _act()
+_TESTS = st.lists(_test(), min_size=1, max_size=3)
 
 
 @st.composite
 def programs(draw) -> RulesFile:
-    numbers = sorted(draw(st.sets(st.integers(0, 500), min_size=1, max_size=12)))
+    numbers = sorted(draw(_RULE_NUMBERS))
     items: list = []
     for i, number in enumerate(numbers):
         later = numbers[i + 1:]
-        outcome = st.one_of(_act(), st.sampled_from(later).map(Jump)) if later else _act()
+        if later:
+            jump = st.integers(0, len(later) - 1).map(lambda k, later=later: Jump(later[k]))
+            outcome = st.one_of(_ACT, jump)
+        else:
+            outcome = _ACT
         otherwise = draw(st.one_of(st.none(), outcome))
-        rule = Rule(number, tuple(draw(st.lists(_test(), min_size=1, max_size=3))),
-                    draw(outcome), otherwise, draw(st.one_of(st.none(), _comment_text)))
-        items += draw(st.lists(st.one_of(st.just(Blank()), _comment_text.map(Comment)),
-                               max_size=2))
+        rule = Rule(number, tuple(draw(_TESTS)), draw(outcome), otherwise,
+                    draw(_MAYBE_COMMENT))
+        items += draw(_BETWEEN_RULES)
         items.append(rule)
     order = draw(st.permutations(items)) if draw(st.booleans()) else items
     return RulesFile("gen.rules", tuple(order))

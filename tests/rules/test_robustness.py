@@ -24,26 +24,32 @@ _VALUES = {"ir0": ["far", "close", "50"], "ir3": ["near", "touching", "12.5"],
            "v": ["fast", "slow", "0"], "phi": ["r_fast", "l_slow", "-30"]}
 
 
+# Strategies are built once: one made inside a draw is validated afresh on every draw.
+_VALUE = {variable: st.sampled_from(words) for variable, words in _VALUES.items()}
+_VARIABLE = st.sampled_from(sorted(_VALUES))
+_OP = st.sampled_from(["<", ">", "<=", ">=", "=", "!="])
+_OUTPUTS = st.sampled_from([["v"], ["phi"], ["v", "phi"]])
+_PIECE = st.sampled_from(_PIECES)
+_DAMAGES = st.sampled_from([0, 0, 1, 2])
+_DAMAGE = st.sampled_from(["delete", "insert", "repeat"])
+_SPACING = st.sampled_from([" ", ""])
+
+
 @st.composite
 def _rule_tokens(draw, number: int) -> list[str]:
     """A well-formed rule numbered `number`, its jumps mostly forward."""
-    def value(variable: str) -> str:
-        return draw(st.sampled_from(_VALUES[variable]))
-
     def outcome() -> list[str]:
         if draw(st.booleans()):
             return ["#", str(number + draw(st.integers(-1, 3)))]
-        outputs = draw(st.sampled_from([["v"], ["phi"], ["v", "phi"]]))
         tokens: list[str] = []
-        for i, output in enumerate(outputs):
-            tokens += ([","] if i else []) + [output, "=", value(output)]
+        for i, output in enumerate(draw(_OUTPUTS)):
+            tokens += ([","] if i else []) + [output, "=", draw(_VALUE[output])]
         return tokens
 
     tokens = [str(number), ":"]
     for i in range(draw(st.integers(1, 3))):
-        variable = draw(st.sampled_from(sorted(_VALUES)))
-        op = draw(st.sampled_from(["<", ">", "<=", ">=", "=", "!="]))
-        tokens += ([","] if i else []) + [variable, op, value(variable)]
+        variable = draw(_VARIABLE)
+        tokens += ([","] if i else []) + [variable, draw(_OP), draw(_VALUE[variable])]
     tokens += [";"] + outcome()
     if draw(st.booleans()):
         tokens += [";"] + outcome()
@@ -56,17 +62,19 @@ def near_miss_files(draw) -> str:
     lines = []
     for number in range(draw(st.integers(1, 6))):
         tokens = draw(_rule_tokens(number))
-        for _ in range(draw(st.sampled_from([0, 0, 1, 2]))):
+        for _ in range(draw(_DAMAGES)):
             where = draw(st.integers(0, len(tokens)))
-            action = draw(st.sampled_from(["delete", "insert", "repeat"]))
+            action = draw(_DAMAGE)
             if action == "delete" and where < len(tokens):
                 del tokens[where]
             elif action == "insert":
-                tokens.insert(where, draw(st.sampled_from(_PIECES)))
+                tokens.insert(where, draw(_PIECE))
             elif where < len(tokens):
                 tokens.insert(where, tokens[where])
-        lines.append(draw(st.sampled_from([" ", ""])).join(tokens))
+        lines.append(draw(_SPACING).join(tokens))
     return "\n".join(lines)
+
+
 any_text = st.text(max_size=400)
 long_lines = st.builds(lambda piece, n: piece * n, st.sampled_from(_PIECES), st.integers(0, 3000))
 
