@@ -10,7 +10,9 @@ Khepera knows (odometry and its IR distances):
 
 - it *starts* when for `trigger` seconds the goal got no `progress` mm nearer than the best
   so far while something is within `near` mm and, within those seconds, stood in the goal's
-  way; not within `home` mm of the goal, where the goal rules finish on their own;
+  way or the robot stayed on one spot (the goal rules turning it towards the goal, the
+  avoid rules away from an obstacle beside it); not within `home` mm of the goal, where the
+  goal rules finish on their own;
 - it *follows* the outline with the obstacle on the side where the sensors see it nearer,
   with the shipped left-hand wall follower (mirrored for the right hand); wedged against a
   vertex (the avoid level keeps overriding the follower, or one of its rules drives for
@@ -69,8 +71,12 @@ GOAL_CONE_DEG = 50.0
 than the goal ..."""
 
 BLOCKED_CONE_DEG = 30.0
-"""... and blocked when a sensor within this angle of it does: only an obstacle in the goal's
-way starts an escape (a wall beside a goal does not)."""
+"""... and blocked when a sensor within this angle of it does: an obstacle in the goal's way
+starts an escape, a wall beside the way does not, unless the robot stays on one spot:"""
+
+SPOT_MM = 15.0
+"""A robot whose centre stayed within this distance of one point for the trigger's seconds
+stays on one spot."""
 
 
 class MirroredController:
@@ -109,7 +115,9 @@ class EscapeSettings:
     near: float = 60.0  # mm: an obstacle this near is "at" the robot; and the goal cone's reach
     leave_gain: float = 30.0  # mm nearer the goal than where the escape began, to leave
     max_length: float = 2000.0  # mm of outline (odometry) before giving up
-    home: float = 70.0  # mm: this near the goal the goal rules finish on their own
+    home: float = 70.0  # mm: this near the goal the goal rules finish on their own ...
+    settle: float = 10.0  # mm: ... unless they stay on one spot farther than this (the goal
+    # options' distance_tolerance, the named rho value `arrived`)
 
 
 @dataclass
@@ -160,6 +168,7 @@ class OutlineEscape:
         self._next_side: str | None = None  # after giving up: try the other way round
         self._seen = 0.0  # when the outline was last seen
         self._blocked_at = -math.inf  # when something last stood in the goal's way
+        self._spot = (-math.inf, 0.0, 0.0)  # (since when, x, y): the spot the robot is on
 
     @property
     def active(self) -> EscapeEpisode | None:
@@ -190,9 +199,16 @@ class OutlineEscape:
                 self._blocked_at = now
             if rho <= self._best - self.settings.progress:
                 self._best, self._best_time = rho, now
-            if now - self._best_time < self.settings.trigger \
-                    or min(percept.distances) >= self.settings.near or rho <= self.settings.home \
-                    or now - self._blocked_at > self.settings.trigger:
+            since, sx, sy = self._spot
+            x, y = percept.pose.x, percept.pose.y
+            if (x - sx) ** 2 + (y - sy) ** 2 > SPOT_MM ** 2:
+                self._spot = since, sx, sy = now, x, y
+            settings = self.settings
+            trigger = settings.trigger
+            on_spot = now - since >= trigger
+            if now - self._best_time < trigger or min(percept.distances) >= settings.near \
+                    or rho <= settings.settle or (rho <= settings.home and not on_spot) \
+                    or (now - self._blocked_at > trigger and not on_spot):
                 return None
             episode = self._begin(percept, rho)
         else:
@@ -200,9 +216,16 @@ class OutlineEscape:
             lx, ly = self._last_xy
             episode.length += math.hypot(x - lx, y - ly)
             self._last_xy = (x, y)
-            if rho <= self.settings.home or (rho <= episode.rho_start - self.settings.leave_gain
-                                             and self._goal_open(percept.distances, rho,
-                                                                 alpha)):
+            settings = self.settings
+            if episode.rho_start > settings.home:  # left where the goal rules finish alone
+                done = rho <= settings.home or (rho <= episode.rho_start - settings.leave_gain
+                                                and self._goal_open(percept.distances, rho,
+                                                                    alpha))
+            else:  # began that near, stuck on one spot: left once off it
+                done = rho <= settings.settle or (episode.length >= 2 * SPOT_MM
+                                                  and self._goal_open(percept.distances, rho,
+                                                                      alpha))
+            if done:
                 self._leave(now, rho, "left the outline")
                 return None
             if min(percept.distances[:6]) < math.inf:

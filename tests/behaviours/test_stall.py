@@ -161,6 +161,43 @@ def test_the_escape_does_not_start_in_the_open_and_not_when_switched_off():
     assert off.episodes == []
 
 
+BESIDE_RIGHT = (math.inf,) * 5 + (25.0, math.inf, math.inf)  # only the right 90° sensor
+
+
+def started_after(escape, rho, *, step_mm=0.0, seconds=8.0):
+    """When an escape began at a wall beside the robot with the goal 3° to the right (in
+    nobody's way), the robot moving `step_mm` a tick; None when none began."""
+    for i in range(round(seconds / DT)):
+        escape.propose(percept(i * DT, BESIDE_RIGHT, Pose(i * step_mm, 0)), rho, 3.0)
+        if escape.active is not None:
+            return i * DT
+    return None
+
+
+def test_a_wall_beside_the_way_starts_an_escape_only_when_the_robot_stays_on_one_spot():
+    assert started_after(OutlineEscape(AlwaysLeft()), 500.0, step_mm=2.0) is None  # moving
+    began = started_after(OutlineEscape(AlwaysLeft()), 500.0)  # turning on the spot
+    assert began is not None and 4.0 <= began < 4.0 + 2 * DT
+
+
+def test_near_the_goal_an_escape_starts_on_one_spot_but_not_where_the_robot_settles():
+    escape = OutlineEscape(AlwaysLeft())
+    assert started_after(escape, 60.0) is not None  # within home (70 mm), stuck
+    assert escape.active.side == "right"
+    assert started_after(OutlineEscape(AlwaysLeft()), 60.0, step_mm=2.0) is None
+    assert started_after(OutlineEscape(AlwaysLeft()), 9.0) is None  # settling at the goal
+
+
+def test_an_escape_begun_near_the_goal_leaves_once_off_the_spot_with_the_goal_free():
+    escape = OutlineEscape(AlwaysLeft())
+    t = started_after(escape, 60.0)
+    episode = escape.active
+    for k in range(1, 7):  # 5 mm a tick along the outline, the goal no nearer
+        out = escape.propose(percept(t + k * DT, BESIDE_RIGHT, Pose(5.0 * k, 0)), 60.0, 3.0)
+        assert (out is None) == (k * 5.0 >= 30.0), k
+    assert episode.outcome == "left the outline" and episode.length == 30.0
+
+
 def test_the_escape_leaves_the_outline_nearer_the_goal_with_the_goal_direction_free():
     escape = OutlineEscape(AlwaysLeft())
     wall_left = (40.0, 50.0) + (math.inf,) * 6

@@ -197,3 +197,38 @@ def test_on_a_robot_a_stall_is_placed_by_its_odometry_position():
     assert started[0].true_pose is None
     data = recorder.finish(18.0)
     assert data[0]["text"].startswith("stuck at x 46, y -166 mm (odometry) for 18 s: avoid rule 10")
+
+
+# -- stuck on one spot beside an obstacle, nothing in the goal's way -----------------------
+# Found on generated rooms: near the goal (within the goal rules' `near`, 100 mm) the goal
+# rules turn on the spot towards it and the avoid rules turn away from an obstacle beside
+# the robot, nothing moves, and nothing stands in the goal's way, which alone used to start
+# an escape. Room 21007: the goal lies along the box's side, 97 mm away; room 22058: past a
+# triangle's vertex, 67 mm away (within `home`, where the goal rules were left to finish).
+
+ON_THE_SPOT = [(21007, Goal(-150.0, -492.0)), (22058, Goal(85.0, -274.0))]
+
+
+def room_run(seed: int, goal: Goal, *, escape: bool):
+    """The shipped goal rules in generated room `seed`, ideal sensors, 40 s."""
+    from exmor.khepera.twin.rooms import generate_room
+
+    session = build_session(Experiment(level="goal", world=generate_room(seed), goal=goal,
+                                       seed=seed, ideal=True,
+                                       goal_file=default_rules("goal.rules"),
+                                       options=options(escape), max_time=40))
+    try:
+        return session.run()
+    finally:
+        session.close()
+
+
+@pytest.mark.parametrize("seed, goal", ON_THE_SPOT, ids=["beside a box", "past a vertex"])
+def test_a_robot_stuck_on_one_spot_near_the_goal_escapes_and_reaches_it(seed, goal):
+    stuck = room_run(seed, goal, escape=False)
+    assert stuck.outcome.value == "time_limit"
+    assert any(s["kind"] == "dither" and s["duration"] > 20 for s in stuck.extra["stalls"])
+    result = room_run(seed, goal, escape=True)
+    assert result.outcome.value == "goal_reached" and result.collisions == 0
+    near = [e for e in result.extra["escapes"] if e["rho_start"] < 100]
+    assert near and near[-1]["outcome"] == "left the outline"

@@ -1,0 +1,89 @@
+"""The goal level on generated rooms: a goal behind every obstacle, reached or not.
+
+Run on demand: `python benchmarks/bench_room_goals.py [--first N] [--count K] [--workers W]
+[--margin MM] [--no-escape]`. For each seed's room (`exmor.khepera.twin.rooms`) it takes a
+goal behind every obstacle (`tests/session/behind_goals.py`: from the start through the
+obstacle's centre, the first point beyond it clear of everything by the robot's radius +
+MARGIN mm, default 30 as for the shipped worlds), and drives there with the shipped
+`goal.rules` and avoid rules for at most 120 s, with ideal sensors and with the twin's
+default noise (noise seed = room seed). Prints per mode the share reached, the median time,
+the contacts, and every goal missed with the last stall the run recorded; asserts nothing.
+"""
+
+from __future__ import annotations
+
+import argparse
+import multiprocessing
+import statistics
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from exmor.khepera.twin.rooms import generate_room  # noqa: E402
+from exmor.session.experiment import Experiment, build_session, default_rules  # noqa: E402
+from exmor.session.options import Options  # noqa: E402
+from tests.session.behind_goals import goals_behind  # noqa: E402
+
+MAX_TIME = 120.0
+
+
+def room_goals(job: tuple[int, bool, float, bool]) -> list[dict]:
+    """Every goal behind an obstacle of room `seed`, driven to once."""
+    seed, ideal, margin, escape = job
+    room = generate_room(seed)
+    options = Options()
+    options = options.replace(goal=options.goal.replace(escape=escape))
+    runs = []
+    for index, goal in goals_behind(room, margin=margin):
+        session = build_session(Experiment(level="goal", world=room, goal=goal, seed=seed,
+                                           ideal=ideal, goal_file=default_rules("goal.rules"),
+                                           options=options, max_time=MAX_TIME))
+        try:
+            result = session.run()
+        finally:
+            session.close()
+        stalls = result.extra.get("stalls", [])
+        runs.append({"seed": seed, "obstacle": index, "goal": (goal.x, goal.y),
+                     "reached": result.outcome.value == "goal_reached",
+                     "time": result.sim_time, "contacts": result.collisions,
+                     "stall": stalls[-1]["text"] if stalls else None})
+    return runs
+
+
+def summary(mode: str, runs: list[dict]) -> list[str]:
+    reached = [r for r in runs if r["reached"]]
+    times = [r["time"] for r in reached]
+    contacts = [r["contacts"] for r in runs]
+    lines = [f"{mode}: reached {len(reached)}/{len(runs)} = {len(reached) / len(runs):.1%}; "
+             f"median time {statistics.median(times) if times else 0:.1f} s; contacts mean "
+             f"{statistics.mean(contacts):.2f}, max {max(contacts)}"]
+    for r in runs:
+        if not r["reached"]:
+            x, y = r["goal"]
+            lines.append(f"  missed: room {r['seed']} obstacle[{r['obstacle']}] goal "
+                         f"{x:.0f},{y:.0f}: {r['stall'] or 'no stall recorded'}")
+    return lines
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--first", type=int, default=23000)
+    parser.add_argument("--count", type=int, default=60)
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--margin", type=float, default=30.0)
+    parser.add_argument("--no-escape", dest="escape", action="store_false")
+    args = parser.parse_args()
+    seeds = range(args.first, args.first + args.count)
+    print(f"rooms {seeds[0]}..{seeds[-1]}, goals clear by the radius + {args.margin:g} mm, "
+          f"escape {'on' if args.escape else 'off'}, {MAX_TIME:.0f} s each")
+    for ideal in (True, False):
+        jobs = [(seed, ideal, args.margin, args.escape) for seed in seeds]
+        with multiprocessing.Pool(args.workers) as pool:
+            runs = [run for chunk in pool.map(room_goals, jobs) for run in chunk]
+        print("\n".join(summary("ideal" if ideal else "noisy", runs)))
+
+
+if __name__ == "__main__":
+    main()
