@@ -11,15 +11,18 @@ Khepera knows (odometry and its IR distances):
 - it *starts* when for `trigger` seconds the goal got no `progress` mm nearer than the best
   so far while something is within `near` mm and, within those seconds, stood in the goal's
   way or the robot stayed on one spot (the goal rules turning it towards the goal, the
-  avoid rules away from an obstacle beside it); not within `home` mm of the goal, where the
-  goal rules finish on their own;
+  avoid rules away from an obstacle beside it); within `home` mm of the goal, where the
+  goal rules finish on their own, only staying on one spot starts one, and not within
+  `settle` mm, where the robot turns to the goal heading;
 - it *follows* the outline with the obstacle on the side where the sensors see it nearer,
   with the shipped left-hand wall follower (mirrored for the right hand); wedged against a
   vertex (the avoid level keeps overriding the follower, or one of its rules drives for
   8 s without a break) it first turns on the spot away from the obstacle;
 - it *leaves* (Bug2-like) once the robot is `leave_gain` mm nearer the goal than where the
   escape began and no sensor within 50° of the goal's bearing sees anything nearer than the
-  goal, or once within `home` mm of the goal, or when it lost the outline for 3 s;
+  goal, or once within `home` mm of the goal (one begun that near: after 30 mm of outline
+  with the goal's direction free, or within `settle` mm), or when it lost the outline for
+  3 s;
 - it *gives up* after `max_length` mm of outline (the goal may be unreachable, or the
   odometry lost): the goal rules drive again, and the next escape goes the other way round.
 
