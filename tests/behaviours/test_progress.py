@@ -248,3 +248,40 @@ def test_navigating_on_the_spot_blocks_the_waypoint_only_where_a_sensor_sees_som
         level._recover(percept(distances={2: seen, 3: seen}))  # 50 mm ahead: inside (3, 2)
         assert level.grid.state((3, 2)) is state
         assert level.grid.state((5, 2)) is SectorState.UNREACHABLE  # the target given up
+
+
+def test_a_wall_lost_again_and_again_is_left_for_another_and_at_last_the_exploration_ends():
+    """Found with the e-puck on generated rooms: it met the same wall at the same place,
+    lost it the same way (a black wall, a small obstacle it curved off), and sought it
+    again, for 20 minutes. Here every wall met is lost after 300 mm of nothing seen, and
+    seeking brings the robot back to where it met it (x = 0) each time."""
+    level = level_in(Phase.SEEK)
+    level.grid = None
+    wall = {0: 30.0, 1: 30.0, 2: 30.0, 3: 30.0}  # ahead and on the left
+    fired, t, x = [], 0.0, 0.0
+    while level.finished is None and t < 600.0:
+        seeing = level.phase is Phase.SEEK and not level._escaping
+        fired.append(level.propose(percept(pose=Pose(x, 0.0, 0.0), time=t,
+                                           distances=wall if seeing else None)).fired)
+        t, x = t + 0.1, 0.0 if seeing else x + 10.0
+    plans = [r["plan"] for r in level.recoveries]
+    assert plans == ["turn away and seek another wall"] * 4 + ["give up"]
+    assert fired.count("explore: wall lost again, seek another") == 4
+    assert fired.count("explore: wall lost") == 2 * 5  # two lost walls before each try
+    assert "no wall could be followed round" in level.finished and t < 300.0
+    assert level.complete is False
+
+
+def test_walls_lost_at_different_places_are_sought_on_until_six_in_a_row():
+    level = level_in(Phase.SEEK)
+    level.grid = None
+    wall = {0: 30.0, 1: 30.0, 2: 30.0, 3: 30.0}
+    t, x = 0.0, 0.0
+    while not level.recoveries and t < 300.0:  # each wall met 300 mm beyond the last
+        seeing = level.phase is Phase.SEEK and not level._escaping
+        level.propose(percept(pose=Pose(x, 0.0, 0.0), time=t,
+                              distances=wall if seeing else None))
+        t, x = t + 0.1, x + 10.0
+    assert sum(1 for loop in level.loops if loop["lost"]) == 6
+    assert level.recoveries[0]["why"] == "lost the walls it followed 6 times in a row"
+    assert level.recoveries[0]["plan"] == "turn away and seek another wall"

@@ -55,6 +55,25 @@ ROOM_SPAN = 0.75
 """An obstacle met first whose loop spans this share of the room's sector array both
 ways is no obstacle (`spans_room`)."""
 
+LOST_IN_A_ROW = 3
+SAME_PLACE_MM = 100.0
+"""Loops in a row that went round nothing (the follower lost its wall, or curved about in
+free space), each begun within SAME_PLACE_MM of where the one before began, mean the robot
+meets the same wall at the same place and loses it the same way each time: it turns away
+and seeks another wall, each time in another direction ..."""
+
+LOST_ANYWHERE = 6
+"""... as do this many in a row wherever they began (a lap lost at one place, a circle in
+free space at another, and again) ..."""
+
+SEEK_ELSEWHERE_TRIES = 4
+"""... at most this often; then the exploration ends, saying why."""
+
+SEEK_ELSEWHERE_TURN_DEG = 72.0
+"""Each new try turns this much farther than the last (180°, 252°, 324°, ...)."""
+
+SEEK_ELSEWHERE_PLAN = "turn away and seek another wall"
+
 SEEK_LIMIT_S = 45.0
 """Seeking straight ahead longer than this finds no wall in any room of a few metres: the
 robot is pushing against something it cannot see, and the odometry runs on."""
@@ -108,7 +127,15 @@ class OuterWall:
             # it curved off into free space: no loop round anything, seek on
             self.loops.append(tracker.summary())
             self.phase = Phase.SEEK
+            start, before = tracker.start, self._lost_at
+            again = before is not None and math.dist(start, before) <= SAME_PLACE_MM
+            self._lost_in_a_row = self._lost_in_a_row + 1 if again else 1
+            self._lost_at = start
+            self._lost_since_kept += 1
+            if self._lost_in_a_row >= LOST_IN_A_ROW or self._lost_since_kept >= LOST_ANYWHERE:
+                return self._seek_elsewhere(percept)
             return Proposal(STOP, fired="explore: wall lost")
+        self._lost_in_a_row, self._lost_at, self._lost_since_kept = 0, None, 0
         again = tracker.kind == OBSTACLE and gone_round_before(tracker.ring(), self._early_loops)
         if again:
             self._early_again += 1
@@ -162,6 +189,25 @@ class OuterWall:
             self.revisits += 1
         # a loop round an obstacle is never longer than twice the outer wall's
         self.follower.max_length = 2 * tracker.length + 500.0
+
+    def _seek_elsewhere(self, percept: Percept) -> Proposal:
+        """Loops round nothing, `LOST_IN_A_ROW` at one place or `LOST_ANYWHERE` wherever:
+        turn away and seek another wall."""
+        tries = sum(1 for r in self.recoveries if r.get("plan") == SEEK_ELSEWHERE_PLAN)
+        why = (f"lost the wall it followed {self._lost_in_a_row} times in a row at one place"
+               if self._lost_in_a_row >= LOST_IN_A_ROW else
+               f"lost the walls it followed {self._lost_since_kept} times in a row")
+        self._lost_in_a_row = self._lost_since_kept = 0
+        if tries >= SEEK_ELSEWHERE_TRIES:
+            self.recoveries.append({"time": round(percept.time, 1), "phase": Phase.OUTER.value,
+                                    "why": why, "plan": "give up"})
+            return self._finish(percept, False, f"no wall could be followed round: {why}, "
+                                f"after seeking {tries} other walls")
+        self.recoveries.append({"time": round(percept.time, 1), "phase": Phase.OUTER.value,
+                                "why": why, "plan": SEEK_ELSEWHERE_PLAN})
+        self._escape(percept)
+        self._escape_heading += math.radians(SEEK_ELSEWHERE_TURN_DEG * tries)
+        return Proposal(STOP, fired="explore: wall lost again, seek another")
 
     def _escape(self, percept: Percept, loop: list[tuple[float, float]] | None = None) -> None:
         """Turn away from the obstacle gone round (`loop`; else the one ahead), then seek."""
