@@ -119,8 +119,8 @@ class EscapeSettings:
     leave_gain: float = 30.0  # mm nearer the goal than where the escape began, to leave
     max_length: float = 2000.0  # mm of outline (odometry) before giving up
     home: float = 70.0  # mm: this near the goal the goal rules finish on their own ...
-    settle: float = 10.0  # mm: ... unless they stay on one spot farther than this (the goal
-    # options' distance_tolerance, the named rho value `arrived`)
+    settle: float = 10.0  # mm: ... unless they stay on one spot farther than this (as the
+    # goal options' default distance_tolerance and the named rho value `arrived`)
 
 
 @dataclass
