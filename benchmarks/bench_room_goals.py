@@ -21,9 +21,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from bench_stalls import run  # noqa: E402  (benchmarks/ is the script's folder)
+
 from exmor.khepera.twin.rooms import generate_room  # noqa: E402
-from exmor.session.experiment import Experiment, build_session, default_rules  # noqa: E402
-from exmor.session.options import Options  # noqa: E402
+from exmor.session.experiment import default_rules  # noqa: E402
 from tests.session.behind_goals import goals_behind  # noqa: E402
 
 MAX_TIME = 120.0
@@ -33,17 +34,10 @@ def room_goals(job: tuple[int, bool, float, bool]) -> list[dict]:
     """Every goal behind an obstacle of room `seed`, driven to once."""
     seed, ideal, margin, escape = job
     room = generate_room(seed)
-    options = Options()
-    options = options.replace(goal=options.goal.replace(escape=escape))
     runs = []
     for index, goal in goals_behind(room, margin=margin):
-        session = build_session(Experiment(level="goal", world=room, goal=goal, seed=seed,
-                                           ideal=ideal, goal_file=default_rules("goal.rules"),
-                                           options=options, max_time=MAX_TIME))
-        try:
-            result = session.run()
-        finally:
-            session.close()
+        result = run(room, goal, default_rules("goal.rules"), escape=escape, seed=seed,
+                     max_time=MAX_TIME, ideal=ideal)
         stalls = result.extra.get("stalls", [])
         runs.append({"seed": seed, "obstacle": index, "goal": (goal.x, goal.y),
                      "reached": result.outcome.value == "goal_reached",

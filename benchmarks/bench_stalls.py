@@ -28,11 +28,14 @@ from tests.session.behind_goals import goals_behind  # noqa: E402
 WORLDS = ROOT / "examples" / "worlds"
 
 
-def run(world: Path, goal: Goal, rules: Path, *, escape: bool, seed: int, max_time: float):
+def run(world, goal: Goal, rules: Path, *, escape: bool, seed: int, max_time: float,
+        ideal: bool = False):
+    """One goal run; `world` a file or a World made in code (bench_room_goals.py)."""
     options = Options()
     options = options.replace(goal=options.goal.replace(escape=escape))
     session = build_session(Experiment(level="goal", world=world, goal=goal, seed=seed,
-                                       goal_file=rules, options=options, max_time=max_time))
+                                       ideal=ideal, goal_file=rules, options=options,
+                                       max_time=max_time))
     try:
         return session.run()
     finally:

@@ -34,10 +34,11 @@ def options(escape: bool) -> Options:
     return o.replace(goal=o.goal.replace(escape=escape))
 
 
-def run(goal: Goal, *, escape: bool, world: Path = SEVERAL, seed: int = 0,
-        max_time: float = 60.0, log: Path | None = None, rules: Path = SMOOTH):
+def run(goal: Goal, *, escape: bool, world=SEVERAL, seed: int = 0, max_time: float = 60.0,
+        log: Path | None = None, rules: Path = SMOOTH, ideal: bool = False):
+    """A goal run; `world` a file or a World made in code."""
     session = build_session(Experiment(level="goal", world=world, goal=goal, seed=seed,
-                                       goal_file=rules, options=options(escape),
+                                       ideal=ideal, goal_file=rules, options=options(escape),
                                        max_time=max_time, log_path=log))
     try:
         return session.run()
@@ -213,14 +214,8 @@ def room_run(seed: int, goal: Goal, *, escape: bool):
     """The shipped goal rules in generated room `seed`, ideal sensors, 40 s."""
     from exmor.khepera.twin.rooms import generate_room
 
-    session = build_session(Experiment(level="goal", world=generate_room(seed), goal=goal,
-                                       seed=seed, ideal=True,
-                                       goal_file=default_rules("goal.rules"),
-                                       options=options(escape), max_time=40))
-    try:
-        return session.run()
-    finally:
-        session.close()
+    return run(goal, escape=escape, world=generate_room(seed), seed=seed, max_time=40,
+               rules=default_rules("goal.rules"), ideal=True)
 
 
 @pytest.mark.parametrize("seed, goal", ON_THE_SPOT, ids=["beside a box", "past a vertex"])
