@@ -17,14 +17,17 @@ Khepera knows (odometry and its IR distances):
 - it *follows* the outline with the obstacle on the side where the sensors see it nearer,
   with the shipped left-hand wall follower (mirrored for the right hand); wedged against a
   vertex (the avoid level keeps overriding the follower, or one of its rules drives for
-  8 s without a break) it first turns on the spot away from the obstacle;
+  8 s without a break), or at an inner corner while steering towards the outline, it first
+  turns on the spot away from the obstacle;
 - it *leaves* (Bug2-like) once the robot is `leave_gain` mm nearer the goal than where the
   escape began and no sensor within 50° of the goal's bearing sees anything nearer than the
   goal, or once within `home` mm of the goal (one begun that near: after 30 mm of outline
   with the goal's direction free, or within `settle` mm), or when it lost the outline for
-  3 s;
+  3 s; one that lost it farther from the goal than it began led the wrong way, and every
+  later escape to that goal goes the other way round;
 - it *gives up* after `max_length` mm of outline (the goal may be unreachable, or the
-  odometry lost): the goal rules drive again, and the next escape goes the other way round.
+  odometry lost): the goal rules drive again, and later escapes go the other way round,
+  turning first until the obstacle is beside the robot on that side.
 
 It is on by default and a user switches it off with the options' `goal.escape = false`
 (or `exmor run --no-escape`).
@@ -42,6 +45,8 @@ from exmor.behaviours.percept import Goal, Percept
 from exmor.body import KHEPERA_I, Body
 
 LEFT, RIGHT = "left", "right"
+
+AWAY, BESIDE = "away", "beside"
 
 _MIRROR = (5, 4, 3, 2, 1, 0, 7, 6)
 """Sensor i of the robot seen in a mirror (left and right swapped) is sensor _MIRROR[i]."""
@@ -76,6 +81,10 @@ than the goal ..."""
 BLOCKED_CONE_DEG = 30.0
 """... and blocked when a sensor within this angle of it does: an obstacle in the goal's way
 starts an escape, a wall beside the way does not, unless the robot stays on one spot:"""
+
+CORNER_MARGIN_MM = 5.0
+"""A wall ahead this little beyond `near` is one the avoid rules react to within a tick or
+two; one farther ahead leaves the follower time to turn by itself."""
 
 SPOT_MM = 15.0
 """A robot whose centre stayed within this distance of one point for the trigger's seconds
@@ -167,8 +176,9 @@ class OutlineEscape:
         self._overrides: list[float] = []  # when the avoid level took over from it
         self._was_overridden = False
         self._turn_from: tuple[float, float] | None = None  # (time, heading) of a turn away
+        self._turn_kind = AWAY  # what ends that turn (see _turn_away)
         self._rule: tuple[str | None, float] = (None, 0.0)  # the follower's rule, since when
-        self._next_side: str | None = None  # after giving up: try the other way round
+        self._side: str | None = None  # the way round since one failed for this goal
         self._seen = 0.0  # when the outline was last seen
         self._blocked_at = -math.inf  # when something last stood in the goal's way
         self._spot = (-math.inf, 0.0, 0.0)  # (since when, x, y): the spot the robot is on
@@ -195,6 +205,7 @@ class OutlineEscape:
         if percept.goal != self._goal:  # a new goal: a new start
             self._goal = percept.goal
             self._best, self._best_time = rho, now
+            self._side = None
             self.end(now, rho, "the goal changed")
         episode = self.active
         if episode is None:
@@ -235,13 +246,15 @@ class OutlineEscape:
                 self._seen = now
             elif now - self._seen >= LOST_S:
                 self._leave(now, rho, "lost the outline")
+                if rho > episode.rho_start:  # it led away: the other way round next time
+                    self._side = RIGHT if episode.side == LEFT else LEFT
                 return None
             if episode.length >= self.settings.max_length:
                 self._leave(now, rho, "gave up")
-                self._next_side = RIGHT if episode.side == LEFT else LEFT
+                self._side = RIGHT if episode.side == LEFT else LEFT
                 return None
         if self._wedged(percept) or now - self._rule[1] >= SAME_RULE_S:
-            self._start_turn(percept, episode)
+            self._start_turn(percept, episode, AWAY)
             self._rule = (None, now)
         turn = self._turn_away(percept, episode)
         if turn is not None:
@@ -252,6 +265,10 @@ class OutlineEscape:
             return ControlOutput(MotionCommand(40.0, 0.0), f"escape {episode.side}", ())
         if output.fired != self._rule[0]:
             self._rule = (output.fired, now)
+        if self._into_corner(percept, episode, output.command):
+            phi = TURN_RATE if episode.side == LEFT else -TURN_RATE
+            return ControlOutput(MotionCommand(0.0, phi), f"escape {episode.side} corner",
+                                 output.visited)
         label = f"escape {episode.side} {output.fired}" if output.fired else \
             f"escape {episode.side}"
         return ControlOutput(output.command, label, output.visited)
@@ -270,25 +287,48 @@ class OutlineEscape:
             return True
         return False
 
-    def _start_turn(self, percept: Percept, episode: EscapeEpisode) -> None:
+    def _start_turn(self, percept: Percept, episode: EscapeEpisode, kind: str) -> None:
         self._turn_from = (percept.time, percept.pose.heading)
+        self._turn_kind = kind
         episode.turns += 1
 
     def _turn_away(self, percept: Percept, episode: EscapeEpisode) -> ControlOutput | None:
-        """Turn on the spot (always free for a round body) until the obstacle is beside
-        the robot, not ahead of it, and at least TURN_AWAY_DEG."""
+        """Turn on the spot (always free for a round body), away from the obstacle, for
+        at most TURN_AWAY_S: a turn AWAY until the obstacle is no longer ahead and at least
+        TURN_AWAY_DEG; one to get it BESIDE the robot on the escape's side, as that and
+        until the sensor looking out to that side sees it."""
         if self._turn_from is None:
             return None
         since, heading = self._turn_from
         turned = abs(math.degrees(math.remainder(percept.pose.heading - heading, math.tau)))
         d = percept.distances
         ahead = (d[1], d[2], d[3]) if episode.side == LEFT else (d[4], d[3], d[2])
-        if (turned >= TURN_AWAY_DEG and min(ahead) >= self.settings.near) \
-                or percept.time - since >= TURN_AWAY_S:
+        near = self.settings.near
+        kind = self._turn_kind
+        done = turned >= TURN_AWAY_DEG and min(ahead) >= near
+        if kind == BESIDE:
+            done = done and (d[0] if episode.side == LEFT else d[5]) < near
+        if done or percept.time - since >= TURN_AWAY_S:
             self._turn_from = None
             return None
-        phi = TURN_RATE if episode.side == LEFT else -TURN_RATE  # right-positive
+        # Away from the obstacle, which the avoid rules allow: from the side it is on to the
+        # side the escape keeps it on, that is the long way round (past its back).
+        obstacle = (RIGHT if episode.side == LEFT else LEFT) if kind == BESIDE \
+            else episode.side
+        phi = TURN_RATE if obstacle == LEFT else -TURN_RATE  # right-positive
         return ControlOutput(MotionCommand(0.0, phi), f"escape {episode.side} turn", ())
+
+    def _into_corner(self, percept: Percept, episode: EscapeEpisode,
+                     command: MotionCommand) -> bool:
+        """Whether the follower steers towards its outline while the front sensor on the
+        outline's side sees a wall ahead within CORNER_MARGIN_MM of `near` (an inner corner
+        the avoid rules are about to react to). The robot must then turn away on the spot
+        at once: the avoid rules keep turning the way the robot already turns, and would
+        turn it round through the wall, leaving the outline on its other side."""
+        reach = self.settings.near + CORNER_MARGIN_MM
+        if episode.side == LEFT:
+            return command.phi < 0 and percept.distances[2] < reach
+        return command.phi > 0 and percept.distances[3] < reach
 
     def end(self, now: float, rho: float | None, outcome: str) -> None:
         """End an escape that goes on (the run ended, the goal changed)."""
@@ -298,10 +338,14 @@ class OutlineEscape:
 
     def _begin(self, percept: Percept, rho: float) -> EscapeEpisode:
         d = percept.distances
-        side = LEFT if min(d[0], d[1], d[2]) <= min(d[3], d[4], d[5]) else RIGHT
-        if self._next_side is not None:
-            side, self._next_side = self._next_side, None
+        seen = LEFT if min(d[0], d[1], d[2]) <= min(d[3], d[4], d[5]) else RIGHT
+        side = self._side or seen
         episode = EscapeEpisode(percept.time, side, rho)
+        # The other way round than the obstacle is seen: first turn until it is beside the
+        # robot on that side (a follower that looks for it there would curve away from it).
+        self._turn_from = None
+        if side != seen:
+            self._start_turn(percept, episode, BESIDE)
         self._rule = (None, percept.time)
         self._seen = percept.time
         self.episodes.append(episode)

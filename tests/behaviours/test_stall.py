@@ -139,7 +139,7 @@ def test_a_mirrored_controller_sees_left_as_right_and_turns_the_other_way():
 
 def test_the_escape_starts_at_an_obstacle_without_progress_and_keeps_the_obstacle_on_its_side():
     escape = OutlineEscape(AlwaysLeft())
-    right_wall = (math.inf,) * 3 + (45.0, 40.0, 35.0, math.inf, math.inf)
+    right_wall = (math.inf,) * 4 + (40.0, 35.0, math.inf, math.inf)  # nothing ahead
     for i in range(100):  # 6 s at the same place, something on the right
         out = escape.propose(percept(i * DT, right_wall), 500.0, 30.0)
         if escape.active is None:
@@ -213,3 +213,100 @@ def test_the_escape_leaves_the_outline_nearer_the_goal_with_the_goal_direction_f
     assert escape.propose(percept(t + DT, wall_left, Pose(20, 0)), 440.0, 60.0) is None
     assert escape.active is None and episode.outcome == "left the outline"
     assert episode.rho_end == 440.0
+
+
+WALL_LEFT = (40.0, 50.0) + (math.inf,) * 6
+
+
+def escaping(escape, distances, t=0.0, rho=500.0, alpha=-90.0, pose=Pose(), goal=GOAL):
+    """Feed the same percept until an escape begins; the time it began."""
+    while escape.active is None:
+        escape.propose(percept(t, distances, pose, goal=goal), rho, alpha)
+        t += DT
+    return t
+
+
+def test_an_escape_that_led_away_from_the_goal_is_followed_by_one_the_other_way_round():
+    escape = OutlineEscape(AlwaysLeft())
+    t = escaping(escape, WALL_LEFT)
+    first = escape.active
+    assert first.side == "left"
+    while escape.active is not None:  # the outline lost, 100 mm farther from the goal
+        escape.propose(percept(t, (math.inf,) * 8), 600.0, -90.0)
+        t += DT
+    assert first.outcome == "lost the outline" and first.rho_end == 600.0
+    t = escaping(escape, WALL_LEFT, t, rho=600.0)
+    second = escape.active
+    assert second.side == "right"
+    # The obstacle is on the left: turn right on the spot, the long way round (away from
+    # it), until it is beside the robot on the right ...
+    out = escape.propose(percept(t, WALL_LEFT), 600.0, -90.0)
+    assert out.command == MotionCommand(0.0, 90.0) and out.fired == "escape right turn"
+    wall_right = (math.inf,) * 5 + (40.0, math.inf, math.inf)
+    turned = Pose(0, 0, -math.pi)
+    out = escape.propose(percept(t + DT, wall_right, turned), 600.0, -90.0)
+    assert out.command == MotionCommand(40.0, 30.0)  # ... then the mirrored follower drives
+
+
+def test_an_escape_that_lost_its_outline_nearer_the_goal_keeps_its_side():
+    escape = OutlineEscape(AlwaysLeft())
+    t = escaping(escape, WALL_LEFT)
+    while escape.active is not None:
+        escape.propose(percept(t, (math.inf,) * 8), 450.0, -90.0)
+        t += DT
+    escaping(escape, WALL_LEFT, t, rho=450.0)
+    assert escape.active.side == "left"
+
+
+class Straight:
+    """A follower that goes straight on."""
+
+    name = "straight"
+    reads = frozenset({"ir0"})
+
+    def decide(self, inputs):
+        return ControlOutput(MotionCommand(40.0, 0.0), "4", ("4",))
+
+
+def test_at_an_inner_corner_the_escape_turns_away_from_its_outline_before_the_avoid_level():
+    corner = (40.0, 50.0, 62.0) + (math.inf,) * 5  # a wall on the left, and ahead-left
+
+    def output(follower, distances):
+        escape = OutlineEscape(follower)
+        t = escaping(escape, WALL_LEFT)
+        return escape.propose(percept(t, distances), 500.0, -90.0)
+
+    # steering towards the wall on the left with the wall ahead: right, on the spot
+    out = output(AlwaysLeft(), corner)
+    assert out.command == MotionCommand(0.0, 90.0) and out.fired == "escape left corner"
+    assert output(AlwaysLeft(), WALL_LEFT).command == MotionCommand(40.0, -30.0)  # no corner
+    assert output(Straight(), corner).command == MotionCommand(40.0, 0.0)  # not steering in
+    ahead_right = (40.0, 50.0, math.inf, 62.0) + (math.inf,) * 4  # not on the outline's side
+    assert output(AlwaysLeft(), ahead_right).command == MotionCommand(40.0, -30.0)
+    farther = (40.0, 50.0, 68.0) + (math.inf,) * 5  # ahead, but the follower has time yet
+    assert output(AlwaysLeft(), farther).command == MotionCommand(40.0, -30.0)
+
+
+def test_once_one_way_round_led_away_every_later_escape_to_that_goal_goes_the_other_way():
+    escape = OutlineEscape(AlwaysLeft())
+    t = escaping(escape, WALL_LEFT)
+    while escape.active is not None:  # led away: lost 100 mm farther from the goal
+        escape.propose(percept(t, (math.inf,) * 8), 600.0, -90.0)
+        t += DT
+    wall_right = (math.inf,) * 5 + (40.0, math.inf, math.inf)
+    sides = []
+    for _ in range(2):  # each of the next two leaves the outline nearer the goal
+        t = escaping(escape, wall_right, t, rho=600.0, alpha=90.0)
+        sides.append(escape.active.side)
+        escape.propose(percept(t, wall_right, Pose(10, 0)), 560.0, -30.0)
+        assert escape.active is None and escape.episodes[-1].outcome == "left the outline"
+        t += DT
+    assert sides == ["right", "right"]
+    t = escaping(escape, WALL_LEFT, t, rho=560.0)  # even with the obstacle on the left
+    assert escape.active.side == "right"
+    other = Goal(0.0, 900.0)  # a new goal: a new start, on the side the obstacle is seen
+    escape.propose(percept(t, WALL_LEFT, goal=other), 900.0, -90.0)
+    assert escape.active is None
+    escaping(escape, WALL_LEFT, t + DT, rho=900.0, goal=other)
+    assert escape.active.side == "left"
+

@@ -119,6 +119,6 @@ def test_screenshot_of_an_edit_compared_with_the_run_before(qtbot, window, host,
     host.start()
     qtbot.waitUntil(lambda: not host.runner.alive, timeout=30_000)
     window.frame()
-    assert host.previous_run.label == "previous run: goal.rules, 27.9 s, goal reached"
+    assert host.previous_run.label == "previous run: goal.rules, 25.9 s, goal reached"
     image = window.map_view.grab()
     assert image.save(str(folder / "previous_run.png"))
