@@ -81,15 +81,30 @@ def run_until(qtbot, host, n: int) -> None:
 def collect_garbage_on_the_gui_thread():
     """Qt objects must not be destroyed by a collection that happens to run on the loop's
     thread: during a GUI test, collect only here, on the main thread (as the window does
-    with exmor.gui.gc_guard)."""
+    with exmor.gui.gc_guard).
+
+    With collection off during the test, everything the test made is still in the young
+    generations, so collecting those (generation 1) finds the test's garbage. A full
+    collection also walks everything older, the whole worker's heap: about 0.2 s a test
+    late in the suite, 30 s of a run; it runs once per module instead (below)."""
     import gc
 
     enabled = gc.isenabled()
     gc.disable()
     yield
-    gc.collect()
+    gc.collect(1)
     if enabled:
         gc.enable()
+
+
+@pytest.fixture(autouse=True, scope="module")
+def collect_all_garbage_after_each_module():
+    """What the young collections left (a cycle through an older object) is collected
+    here, on the main thread, before any other module's test runs."""
+    import gc
+
+    yield
+    gc.collect()
 
 
 @pytest.fixture(autouse=True)
