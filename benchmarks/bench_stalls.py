@@ -29,10 +29,12 @@ WORLDS = ROOT / "examples" / "worlds"
 
 
 def run(world, goal: Goal, rules: Path, *, escape: bool, seed: int, max_time: float,
-        ideal: bool = False):
-    """One goal run; `world` a file or a World made in code (bench_room_goals.py)."""
+        ideal: bool = False, model: str = "khepera1"):
+    """One goal run; `world` a file or a World made in code (bench_room_goals.py), on the
+    twin of robot `model`."""
     options = Options()
-    options = options.replace(goal=options.goal.replace(escape=escape))
+    options = options.replace(goal=options.goal.replace(escape=escape),
+                              robot=options.robot.replace(model=model))
     session = build_session(Experiment(level="goal", world=world, goal=goal, seed=seed,
                                        ideal=ideal, goal_file=rules, options=options,
                                        max_time=max_time))
