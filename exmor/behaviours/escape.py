@@ -246,7 +246,7 @@ class OutlineEscape:
                 self._seen = now
             elif now - self._seen >= LOST_S:
                 self._leave(now, rho, "lost the outline")
-                if rho > episode.rho_start:  # it led away: the other way round next time
+                if rho > episode.rho_start:  # it led away: the other way round from now on
                     self._side = RIGHT if episode.side == LEFT else LEFT
                 return None
             if episode.length >= self.settings.max_length:
@@ -293,10 +293,10 @@ class OutlineEscape:
         episode.turns += 1
 
     def _turn_away(self, percept: Percept, episode: EscapeEpisode) -> ControlOutput | None:
-        """Turn on the spot (always free for a round body), away from the obstacle, for
-        at most TURN_AWAY_S: a turn AWAY until the obstacle is no longer ahead and at least
-        TURN_AWAY_DEG; one to get it BESIDE the robot on the escape's side, as that and
-        until the sensor looking out to that side sees it."""
+        """Turn on the spot (always free for a round body) away from the obstacle, for at
+        most TURN_AWAY_S and at least TURN_AWAY_DEG, until nothing is ahead on the escape's
+        side. A BESIDE turn (an escape begun with the obstacle on its other side) lasts
+        until the sensor looking out to the escape's side sees the obstacle too."""
         if self._turn_from is None:
             return None
         since, heading = self._turn_from
@@ -311,8 +311,8 @@ class OutlineEscape:
         if done or percept.time - since >= TURN_AWAY_S:
             self._turn_from = None
             return None
-        # Away from the obstacle, which the avoid rules allow: from the side it is on to the
-        # side the escape keeps it on, that is the long way round (past its back).
+        # Always away from the obstacle, which the avoid rules allow; for a BESIDE turn the
+        # obstacle is on the other side, and turning away from it is the long way round.
         obstacle = (RIGHT if episode.side == LEFT else LEFT) if kind == BESIDE \
             else episode.side
         phi = TURN_RATE if obstacle == LEFT else -TURN_RATE  # right-positive
