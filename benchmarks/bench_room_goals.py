@@ -1,8 +1,8 @@
 """The goal level on generated rooms: a goal behind every obstacle, reached or not.
 
 Run on demand: `python benchmarks/bench_room_goals.py [--first N] [--count K] [--workers W]
-[--margin MM] [--no-escape] [--robot MODEL]`. For each seed's room (`exmor.khepera.twin.rooms`) it takes a
-goal behind every obstacle (`tests/session/behind_goals.py`: from the start through the
+[--margin MM] [--no-escape] [--robot MODEL]`. For each seed's room
+(`exmor.khepera.twin.rooms`) it takes a goal behind every obstacle (`tests/session/behind_goals.py`: from the start through the
 obstacle's centre, the first point beyond it clear of everything by the robot's radius +
 MARGIN mm, default 30 as for the shipped worlds), and drives there with the shipped
 `goal.rules` and avoid rules for at most 120 s, with ideal sensors and with the twin's

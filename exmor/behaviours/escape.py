@@ -48,6 +48,11 @@ LEFT, RIGHT = "left", "right"
 
 AWAY, BESIDE = "away", "beside"
 
+
+def other_side(side: str) -> str:
+    """LEFT for RIGHT and RIGHT for LEFT."""
+    return RIGHT if side == LEFT else LEFT
+
 _MIRROR = (5, 4, 3, 2, 1, 0, 7, 6)
 """Sensor i of the robot seen in a mirror (left and right swapped) is sensor _MIRROR[i]."""
 
@@ -247,11 +252,11 @@ class OutlineEscape:
             elif now - self._seen >= LOST_S:
                 self._leave(now, rho, "lost the outline")
                 if rho > episode.rho_start:  # it led away: the other way round from now on
-                    self._side = RIGHT if episode.side == LEFT else LEFT
+                    self._side = other_side(episode.side)
                 return None
             if episode.length >= self.settings.max_length:
                 self._leave(now, rho, "gave up")
-                self._side = RIGHT if episode.side == LEFT else LEFT
+                self._side = other_side(episode.side)
                 return None
         if self._wedged(percept) or now - self._rule[1] >= SAME_RULE_S:
             self._start_turn(percept, episode, AWAY)
@@ -313,8 +318,7 @@ class OutlineEscape:
             return None
         # Always away from the obstacle, which the avoid rules allow; for a BESIDE turn the
         # obstacle is on the other side, and turning away from it is the long way round.
-        obstacle = (RIGHT if episode.side == LEFT else LEFT) if kind == BESIDE \
-            else episode.side
+        obstacle = other_side(episode.side) if kind == BESIDE else episode.side
         phi = TURN_RATE if obstacle == LEFT else -TURN_RATE  # right-positive
         return ControlOutput(MotionCommand(0.0, phi), f"escape {episode.side} turn", ())
 

@@ -210,11 +210,11 @@ def test_on_a_robot_a_stall_is_placed_by_its_odometry_position():
 ON_THE_SPOT = [(21007, Goal(-150.0, -492.0)), (22058, Goal(85.0, -274.0))]
 
 
-def room_run(seed: int, goal: Goal, *, escape: bool):
-    """The shipped goal rules in generated room `seed`, ideal sensors, 40 s."""
+def room_run(seed: int, goal: Goal, *, escape: bool, max_time: float = 40.0):
+    """The shipped goal rules in generated room `seed`, ideal sensors."""
     from exmor.khepera.twin.rooms import generate_room
 
-    return run(goal, escape=escape, world=generate_room(seed), seed=seed, max_time=40,
+    return run(goal, escape=escape, world=generate_room(seed), seed=seed, max_time=max_time,
                rules=default_rules("goal.rules"), ideal=True)
 
 
@@ -234,10 +234,7 @@ def test_a_goal_in_a_pocket_is_reached_the_other_way_round_after_an_escape_that_
     hanging from its top. Going round with the wall on the left follows the top wall away
     from the goal; the next escape must go the other way, round the wall's free end, and
     turn round first, the obstacle being on its left when it starts."""
-    from exmor.khepera.twin.rooms import generate_room
-
-    result = run(Goal(-120.0, 323.0), escape=True, world=generate_room(31014), seed=31014,
-                 max_time=90, rules=default_rules("goal.rules"), ideal=True)
+    result = room_run(31014, Goal(-120.0, 323.0), escape=True, max_time=90)
     assert result.outcome.value == "goal_reached", result.message
     assert result.collisions == 0
     escapes = result.extra["escapes"]
