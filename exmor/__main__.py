@@ -1,5 +1,5 @@
 """`python -m exmor` runs the command-line entry point."""
 
-from exmor.cli import main
+from exmor.cli import entry
 
-raise SystemExit(main())
+raise SystemExit(entry())

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
 import logging
+import os
 import signal
 import sys
 from collections.abc import Collection, Sequence
@@ -41,6 +43,38 @@ def command_named(argv: Sequence[str]) -> str | None:
     take no value), when that is a command; None for none or a misspelt one."""
     word = next((a for a in argv if not a.startswith("-")), None)
     return word if word in SUMMARIES else None
+
+
+def entry() -> int:
+    """The `exmor` process: `main()`, then an exit no further signal can cut short.
+
+    A signal that comes after the command is done (the user pressing Ctrl-C again while
+    the interpreter shuts down) would end the process with the signal's own status, or a
+    traceback, instead of the command's. From here on it ends the process at once, with
+    the command's status and what was printed flushed; and once the interpreter's own
+    teardown begins (after `atexit`), which puts Python's handlers back to the system's
+    defaults, signals are ignored."""
+    try:
+        status = main()
+    except KeyboardInterrupt:  # between the command's own handlers and here
+        status = EXIT_INTERRUPTED
+
+    def exit_now(_signum: int, _frame: object) -> None:
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except (OSError, RuntimeError, ValueError):  # closed, or flushing already
+                pass
+        os._exit(status)
+
+    def ignore_signals() -> None:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, signal.SIG_IGN)
+
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, exit_now)
+    atexit.register(ignore_signals)
+    return status
 
 
 def main(argv: Sequence[str] | None = None) -> int:

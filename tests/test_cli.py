@@ -300,3 +300,23 @@ def test_run_loads_neither_compare_nor_calibrate():
     assert not {m for m in modules if m.startswith(("exmor.commands.compare",
                                                     "exmor.session.compare",
                                                     "exmor.commands.calibrate", "PySide6"))}
+
+
+# -- a signal after the command is done does not change how the process ends ----------------
+
+_LATE_SIGNAL = ("import atexit, os, signal, sys\n"
+                "atexit.register(lambda: os.kill(os.getpid(), signal.SIGINT))  # runs last\n"
+                "sys.argv = ['exmor', *sys.argv[1:]]\n"
+                "from exmor.cli import entry\nraise SystemExit(entry())")
+
+
+def test_ctrl_c_while_the_process_shuts_down_keeps_the_commands_exit_status(tmp_path):
+    """The user presses Ctrl-C once more while `exmor` exits: its status stays the
+    command's (here 1, a file with an error), with no KeyboardInterrupt on stderr."""
+    bad = tmp_path / "bad.rules"
+    bad.write_text("0: ir9<far; v=0, phi=0\n")
+    out = subprocess.run([sys.executable, "-c", _LATE_SIGNAL, "check", str(bad)],
+                         capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert out.returncode == 1, out.stderr
+    assert "bad.rules:1:" in out.stdout
+    assert "KeyboardInterrupt" not in out.stderr and "Traceback" not in out.stderr
