@@ -3,8 +3,8 @@
 Run on demand: `python benchmarks/bench_robots.py [--models epuck,khepera2] [--seeds 1,2,3]`.
 Prints figures; asserts nothing. Per robot model (exmor/khepera/profiles.py): the shipped
 worlds explored with ideal sensors (seed 1) and with the twin's noise (each seed):
-complete, simulated time, coverage, obstacles found, collisions (ticks the body touched
-something); then six goals in the open arena
+complete, simulated time, coverage, obstacles found, contacts (times the body came against
+something, counted on the twin's 10 ms ticks) and seconds in contact; then six goals in the open arena
 (noise on): reached, simulated time, final distance from the goal.
 """
 
@@ -42,7 +42,8 @@ def explorations(options: Options, seeds: list[int]) -> list[str]:
         for ideal, seed in [(True, 1)] + [(False, s) for s in seeds]:
             result, wall = run(Experiment(level="explore", world=world, ideal=ideal, seed=seed,
                                           max_time=None, options=options))
-            report = dict(result.extra["exploration"], collisions=result.collisions)
+            report = dict(result.extra["exploration"], collisions=result.collisions,
+                          contact_time=result.contact_time)
             rows.append((ideal, report, wall))
         ideal_report = rows[0][1]
         noisy = [r for i, r, _ in rows if not i]
@@ -53,8 +54,10 @@ def explorations(options: Options, seeds: list[int]) -> list[str]:
             f"{statistics.median(r['time'] or 0 for r in noisy):5.0f} s, cover "
             f"{statistics.median(r['coverage'] for r in noisy):.3f}, obstacles "
             f"{min(r['obstacles']['found'] for r in noisy)}/{noisy[0]['obstacles']['total']}"
-            f", collisions {ideal_report['collisions']} ideal, "
-            f"{statistics.median(r['collisions'] for r in noisy):.0f} median"
+            f", contacts {ideal_report['collisions']} ideal, "
+            f"{statistics.median(r['collisions'] for r in noisy):.0f} median, in contact "
+            f"{ideal_report['contact_time']:.1f} s ideal, "
+            f"{statistics.median(r['contact_time'] for r in noisy):.1f} s median"
             f" | wall {sum(w for _, _, w in rows):5.1f} s")
     return lines
 

@@ -6,8 +6,10 @@ Run on demand: `python benchmarks/bench_room_goals.py [--first N] [--count K] [-
 obstacle's centre, the first point beyond it clear of everything by the robot's radius +
 MARGIN mm, default 30 as for the shipped worlds), and drives there with the shipped
 `goal.rules` and avoid rules for at most 120 s, with ideal sensors and with the twin's
-default noise (noise seed = room seed). Prints per mode the share reached, the median time,
-the contacts, and every goal missed with the last stall the run recorded; asserts nothing.
+default noise (noise seed = room seed). Prints per mode the share reached (by the robot's
+odometry, as the run reports it) and the share truly within TRUE_MM of the goal, the
+median time, the contacts and the time spent in contact, and every goal missed (or
+reached only by the odometry) with the last stall the run recorded; asserts nothing.
 `--robot` drives another model's twin (`khepera2`, `epuck`); its goals keep the same
 clearance beside its larger body (MARGIN grows by the difference of the radii).
 """
@@ -32,6 +34,9 @@ from exmor.session.experiment import default_rules  # noqa: E402
 from tests.session.behind_goals import goals_behind  # noqa: E402
 
 MAX_TIME = 120.0
+TRUE_MM = 30.0
+"""A run reaches its goal truly when the twin's true pose ends this near it: a robot that
+pushes against an obstacle with its wheels turning believes it moves on."""
 
 
 def room_goals(job: tuple[int, bool, float, bool, str]) -> list[dict]:
@@ -47,21 +52,28 @@ def room_goals(job: tuple[int, bool, float, bool, str]) -> list[dict]:
         runs.append({"seed": seed, "obstacle": index, "goal": (goal.x, goal.y),
                      "reached": result.outcome.value == "goal_reached",
                      "time": result.sim_time, "contacts": result.collisions,
+                     "contact_time": result.contact_time,
+                     "error": result.goal_error["distance"],
                      "stall": stalls[-1]["text"] if stalls else None})
     return runs
 
 
 def summary(mode: str, runs: list[dict]) -> list[str]:
     reached = [r for r in runs if r["reached"]]
+    truly = [r for r in reached if r["error"] <= TRUE_MM]
     times = [r["time"] for r in reached]
     contacts = [r["contacts"] for r in runs]
-    lines = [f"{mode}: reached {len(reached)}/{len(runs)} = {len(reached) / len(runs):.1%}; "
-             f"median time {statistics.median(times) if times else 0:.1f} s; contacts mean "
-             f"{statistics.mean(contacts):.2f}, max {max(contacts)}"]
+    touching = [r["contact_time"] for r in runs]
+    lines = [f"{mode}: reached {len(reached)}/{len(runs)} = {len(reached) / len(runs):.1%}, "
+             f"truly (within {TRUE_MM:g} mm) {len(truly)}/{len(runs)}; median time "
+             f"{statistics.median(times) if times else 0:.1f} s; contacts mean "
+             f"{statistics.mean(contacts):.2f}, max {max(contacts)}; in contact mean "
+             f"{statistics.mean(touching):.2f} s, max {max(touching):.2f} s"]
     for r in runs:
-        if not r["reached"]:
+        if not r["reached"] or r["error"] > TRUE_MM:
             x, y = r["goal"]
-            lines.append(f"  missed: room {r['seed']} obstacle[{r['obstacle']}] goal "
+            what = "missed" if not r["reached"] else f"believed reached, {r['error']:.0f} mm off"
+            lines.append(f"  {what}: room {r['seed']} obstacle[{r['obstacle']}] goal "
                          f"{x:.0f},{y:.0f}: {r['stall'] or 'no stall recorded'}")
     return lines
 

@@ -61,6 +61,7 @@ class RunResult:
     true_pose: Pose | None = None
     path_length: float | None = None  # mm, true path on the twin
     collisions: int | None = None  # contacts with obstacles, twin only
+    contact_time: float | None = None  # s the body was blocked by them, twin only
     goal: Goal | None = None
     goal_error: dict[str, float | None] | None = None
     controllers: dict[str, dict[str, Any]] = field(default_factory=dict)
@@ -81,6 +82,7 @@ class RunResult:
             "ticks": self.ticks,
             "path_length": None if self.path_length is None else round(self.path_length, 1),
             "collisions": self.collisions,
+            "contact_time": None if self.contact_time is None else round(self.contact_time, 2),
             "pose": pose_json(self.pose),
             "true_pose": pose_json(self.true_pose),
             "goal": goal,

@@ -68,6 +68,7 @@ def _result(session: Session, outcome: Outcome, message: str) -> RunResult:
         true_pose=true_pose,
         path_length=truth.length if twin else None,
         collisions=truth.contacts if twin else None,
+        contact_time=truth.contact_time if twin else None,
         goal=goal,
         goal_error=goal_error,
         controllers=session.controllers,

@@ -13,6 +13,7 @@ from typing import Any
 
 from exmor.geometry import Pose, pose_into_frame
 from exmor.khepera.twin.robot import SimRobot
+from exmor.khepera.twin.wheels import TICK_S
 from exmor.path import ThinnedPath
 
 PATH_STEP_MM = 2.0
@@ -28,9 +29,10 @@ class GroundTruth:
         self.start: tuple[float, float, float] | None = None  # world x, y mm, heading rad
         self.length = 0.0  # mm driven, truly
         self.contacts = 0  # times the body came against a wall or an obstacle
+        self.contact_time = 0.0  # s the body was blocked
         self._last: tuple[float, float] | None = None
-        self._blocked = 0
-        self._was_blocked = False
+        self._contacts_before = 0
+        self._blocked_before = 0
 
     @property
     def start_world_pose(self) -> tuple[float, float, float] | None:
@@ -47,11 +49,13 @@ class GroundTruth:
             return
         self.start = self.twin.pose
         self._last = self.start[:2]
-        self._blocked = self.twin.collisions
+        self._contacts_before = self.twin.contacts
+        self._blocked_before = self.twin.collisions
 
     def observe(self) -> Pose | None:
         """The true pose in the start frame after a tick; also counts the path length and
-        the contacts (a contact is a run of blocked steps)."""
+        the contacts (the twin's, counted on its physics ticks, so that they do not depend
+        on how fast the control loop runs)."""
         twin = self.twin
         if twin is None or self.start is None:
             return None
@@ -59,11 +63,8 @@ class GroundTruth:
         lx, ly = self._last
         self.length += math.hypot(x - lx, y - ly)
         self._last = (x, y)
-        blocked = twin.collisions
-        if blocked > self._blocked and not self._was_blocked:
-            self.contacts += 1
-        self._was_blocked = blocked > self._blocked
-        self._blocked = blocked
+        self.contacts = twin.contacts - self._contacts_before
+        self.contact_time = (twin.collisions - self._blocked_before) * TICK_S
         pose = pose_into_frame((x, y, heading), self.start)
         self.path.add(pose.x, pose.y)
         return pose

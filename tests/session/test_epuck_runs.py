@@ -14,6 +14,7 @@ from exmor.calibration import load_profile
 from exmor.calibration.guide import GuidedPositioner
 from exmor.cli import main
 from exmor.khepera.profiles import PROFILES
+from exmor.khepera.twin.rooms import generate_room
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import Options, RobotOptions
 from tests.conftest import ROOT
@@ -29,6 +30,19 @@ def test_an_epuck_goal_run_reaches_its_goal_and_its_odometry_follows_its_path(ca
     assert result["outcome"] == "goal_reached" and result["robot"] == EPUCK
     assert result["goal_error"]["distance"] <= 20.0  # true: 10 mm tolerance, plus slip
     assert odometry_error(result) < 0.05 * result["path_length"]  # noise on: slip
+
+
+def test_an_epuck_pushing_against_a_vertex_for_seconds_made_one_contact(capsys, tmp_path):
+    # Room 23013's triangle points its vertex between the e-puck's front sensors, which
+    # do not see it: the robot pushes there for about 3.5 s. Its 8 ms control cycles once
+    # made that 100 contacts; the twin counts them on its own 10 ms ticks.
+    world = tmp_path / "room.toml"
+    world.write_text(generate_room(23013).to_toml())
+    code, result, err = run_json(capsys, "--robot", "epuck", "--world", str(world),
+                                 "--seed", "23013", "--goal", "235,7", "--max-time", "60")
+    assert code == 0, err
+    assert result["collisions"] == 1
+    assert 2.0 < result["contact_time"] < result["sim_time"]
 
 
 def test_an_epuck_run_through_a_ksim_url_is_the_epuck_twin(capsys):

@@ -48,6 +48,12 @@ away from the surface (0.6°): enough to clear the finite difference's error, fa
 little to show in a path. Without it a body could hang on the end of a polygon's edge for
 good, its wheels turning (room 11010)."""
 
+CONTACT_GAP_TICKS = 10
+"""Two blocked ticks at most this many ticks apart (0.1 s) belong to one contact: a body
+pushing or scraping along a wall is blocked in most ticks, not all, and a contact counted
+per control cycle would grow with the cycle's rate (an e-puck's 8 ms against a Khepera's
+100 ms at 9600 baud)."""
+
 _BOUNDARY_TOLERANCE_TICKS = 1e-9
 _NOISE_BATCH_TICKS = 256
 
@@ -68,7 +74,8 @@ class DifferentialDrive:
         self.units = units
         self._speed_unit = units.speed_unit_mm_s  # mm/s per speed unit
         self.wheels = (WheelController(units=units), WheelController(units=units))
-        self.collisions = 0
+        self.collisions = 0  # ticks in which the body was blocked
+        self.contacts = 0  # runs of blocked ticks, gaps of CONTACT_GAP_TICKS merged
         self.in_contact = False
         self._rng = rng
         self._noise = float(wheel_noise)
@@ -357,6 +364,9 @@ class DifferentialDrive:
         self._margin = 0.0 if free_clearance is None else free_clearance - self.body.radius
         self.in_contact = contact
         if contact and self._last_blocked_tick != self._tick:
+            last = self._last_blocked_tick
+            if last < 0 or self._tick - last > CONTACT_GAP_TICKS:
+                self.contacts += 1
             self._last_blocked_tick = self._tick
             self.collisions += 1
 

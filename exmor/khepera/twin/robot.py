@@ -183,8 +183,14 @@ class SimRobot:
 
     @property
     def collisions(self) -> int:
-        """How many ticks the body was blocked by an obstacle or wall."""
+        """How many physics ticks (10 ms) the body was blocked by an obstacle or wall."""
         return self._drive.collisions
+
+    @property
+    def contacts(self) -> int:
+        """How many times the body came against something: runs of blocked ticks, of
+        whatever control cycle (motion.CONTACT_GAP_TICKS)."""
+        return self._drive.contacts
 
     @property
     def in_contact(self) -> bool:

@@ -136,3 +136,27 @@ def test_motion_status_is_six_integers():
     r = SimRobot(ROOM)
     status = r.motion_status()
     assert len(status) == 6 and all(isinstance(v, int) for v in status)
+
+
+def push_twice(step: float) -> SimRobot:
+    """Drive into the arena's wall for 2 s, back off for 1 s and push again for 1.5 s,
+    advancing the twin in steps of `step` s (a control cycle's length)."""
+    r = SimRobot(World("box", 400, 300, start=(330, 150, 0)), wheel_noise=0, ir_noise=False)
+    t = 0.0
+    for speeds, end in (((12, 12), 2.0), ((-12, -12), 3.0), ((12, 12), 4.5)):
+        r.set_speed(*speeds)
+        while t < end - 1e-12:
+            t = min(end, t + step)
+            r.advance_to(t)
+    return r
+
+
+@pytest.mark.parametrize("step", [0.008, 0.0123, 0.105])
+def test_a_push_is_one_contact_whatever_the_control_cycle(step):
+    # An e-puck's cycle (8 ms) leaves some cycles without a physics tick ending in them;
+    # counted per cycle, one push against the wall became dozens of contacts.
+    r = push_twice(step)
+    assert r.contacts == 2
+    blocked_seconds = r.collisions * 0.01
+    assert blocked_seconds == pytest.approx(push_twice(0.01).collisions * 0.01, abs=0.03)
+    assert 1.8 < blocked_seconds < 2.4  # 1.6 s and 0.5 s against the wall
