@@ -31,10 +31,11 @@ from exmor.body import KHEPERA_I  # noqa: E402
 from exmor.khepera.profiles import PROFILES, robot_profile  # noqa: E402
 from exmor.khepera.twin.rooms import generate_room  # noqa: E402
 from exmor.session.experiment import default_rules  # noqa: E402
+from exmor.session.report import TRULY_THERE_MM  # noqa: E402
 from tests.session.behind_goals import goals_behind  # noqa: E402
 
 MAX_TIME = 120.0
-TRUE_MM = 30.0
+TRUE_MM = TRULY_THERE_MM
 """A run reaches its goal truly when the twin's true pose ends this near it: a robot that
 pushes against an obstacle with its wheels turning believes it moves on."""
 

@@ -26,6 +26,11 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
+TRULY_THERE_MM = 30.0
+"""On the twin, a goal the odometry reached with the true pose farther than this from it
+is said to be reached only by the odometry: the wheels turned against an obstacle, or
+slipped, and the encoders counted on."""
+
 
 def end_of_run(session: Session, outcome: Outcome, message: str) -> RunResult:
     """The run's result with every extra; the motors have already been stopped."""
@@ -59,6 +64,8 @@ def _result(session: Session, outcome: Outcome, message: str) -> RunResult:
         goal_error = {"distance": round(geometry.rho, 2), "heading": heading_error}
     truth = session.truth
     twin = truth.twin is not None
+    if outcome is Outcome.GOAL_REACHED and goal_error is not None:
+        message += _belief_only(goal_error["distance"], truth.contact_time)
     return RunResult(
         outcome=outcome,
         sim_time=session.clock.now() - session.started_at,
@@ -75,6 +82,16 @@ def _result(session: Session, outcome: Outcome, message: str) -> RunResult:
         message=message,
         link_failed=session.link_failed,
     )
+
+
+def _belief_only(distance: float, contact_time: float) -> str:
+    """What the twin knows of a goal the odometry reached: nothing to add when the robot
+    is truly there, else how far off it truly is, and whether it pushed against something
+    (short enough for the window's status bar)."""
+    if distance <= TRULY_THERE_MM:
+        return ""
+    pushed = f", after pushing {contact_time:.1f} s" if contact_time >= 0.5 else ""
+    return f" by the odometry; truly {distance:.0f} mm off{pushed}"
 
 
 def _finish_map(session: Session, result: RunResult) -> None:

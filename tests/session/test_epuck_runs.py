@@ -29,13 +29,16 @@ def test_an_epuck_goal_run_reaches_its_goal_and_its_odometry_follows_its_path(ca
     assert code == 0, err
     assert result["outcome"] == "goal_reached" and result["robot"] == EPUCK
     assert result["goal_error"]["distance"] <= 20.0  # true: 10 mm tolerance, plus slip
+    assert result["message"] == "the goal was reached"  # truly there: nothing to add
     assert odometry_error(result) < 0.05 * result["path_length"]  # noise on: slip
 
 
-def test_an_epuck_pushing_against_a_vertex_for_seconds_made_one_contact(capsys, tmp_path):
+def test_an_epuck_pushing_against_a_vertex_is_one_contact_and_reaches_only_by_odometry(
+        capsys, tmp_path):
     # Room 23013's triangle points its vertex between the e-puck's front sensors, which
-    # do not see it: the robot pushes there for about 3.5 s. Its 8 ms control cycles once
-    # made that 100 contacts; the twin counts them on its own 10 ms ticks.
+    # do not see it: the robot pushes there for about 3.5 s while its step counters run
+    # on to the goal. Its 8 ms control cycles once made that 100 contacts; the twin counts
+    # them on its own 10 ms ticks. The run's message says where the robot truly is.
     world = tmp_path / "room.toml"
     world.write_text(generate_room(23013).to_toml())
     code, result, err = run_json(capsys, "--robot", "epuck", "--world", str(world),
@@ -43,6 +46,10 @@ def test_an_epuck_pushing_against_a_vertex_for_seconds_made_one_contact(capsys, 
     assert code == 0, err
     assert result["collisions"] == 1
     assert 2.0 < result["contact_time"] < result["sim_time"]
+    assert result["outcome"] == "goal_reached" and result["goal_error"]["distance"] > 100
+    distance = round(result["goal_error"]["distance"])
+    assert result["message"] == (f"the goal was reached by the odometry; truly {distance} mm "
+                                 f"off, after pushing {result['contact_time']:.1f} s")
 
 
 def test_an_epuck_run_through_a_ksim_url_is_the_epuck_twin(capsys):
