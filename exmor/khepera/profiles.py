@@ -72,6 +72,7 @@ class RobotProfile:
     infrared: InfraredResponse = KHEPERA_I_IR  # how the twin's IR sensors answer
     host_baud_matters: bool = True  # False: Bluetooth or USB, whatever rate the host sets
     leds: tuple[str, ...] = ("LED 0", "LED 1")  # the LEDs a program can switch, by number
+    control_cycle: float = 0.0  # s, the session's tick when loop.period is 0; 0: link-bound
 
     def __post_init__(self) -> None:
         if self.default_baud not in self.baud_rates:
@@ -143,7 +144,11 @@ EPUCK = RobotProfile(
     proximity_max=4095, ambient_max=4095, commands=epuck_protocol.EPUCK, verbs=EPUCK_VERBS,
     banner_marker=epuck_protocol.BANNER_MARKER, sensor_order=(5, 6, 7, 0, 1, 2, 3, 4),
     counter_modulus=2**16, infrared=EPUCK_IR, host_baud_matters=False,
-    leds=(*(f"ring LED {i}" for i in range(8)), "body LED", "front LED"))
+    leds=(*(f"ring LED {i}" for i in range(8)), "body LED", "front LED"),
+    # Its link allows an 8 ms cycle, a tenth of a Khepera's at 9600 baud, for which the
+    # shipped rules, stall windows and escapes were written; at 30 ms the e-puck reaches
+    # and explores as much (docs/robots.md) in a quarter of the twin's wall time.
+    control_cycle=0.03)
 
 PROFILES: dict[str, RobotProfile] = {p.name: p for p in (KHEPERA_1, KHEPERA_2, EPUCK)}
 """Every profile, by name."""

@@ -124,7 +124,8 @@ class RunLoop:
                     break
                 if max_ticks is not None and session.ticks >= max_ticks:
                     session.end(Outcome.STOPPED, f"stopped after {max_ticks} ticks")
-                period = session.options.loop.period
+                options = session.options
+                period = options.loop.period or options.robot.profile.control_cycle
                 if period > 0:
                     next_tick += period
                     session.clock.sleep_until(next_tick)

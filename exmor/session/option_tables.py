@@ -215,8 +215,9 @@ class LoopOptions(Section):
 
     TABLE = "loop"
     SETTINGS = (
-        Setting("period", "float", "s", "control tick, 0 = as fast as the link allows",
-                0.01, 5, or_zero=True),
+        Setting("period", "float", "s",
+                "control tick, 0 = the robot's own (a Khepera: as fast as the link allows, "
+                "an e-puck: 0.03)", 0.01, 5, or_zero=True),
         Setting("ambient_every", "int", "ticks",
                 "read ambient light (O) every N ticks, 0 = never", 0, 1000),
         Setting("watchdog", "float", "s",

@@ -33,23 +33,39 @@ def test_an_epuck_goal_run_reaches_its_goal_and_its_odometry_follows_its_path(ca
     assert odometry_error(result) < 0.05 * result["path_length"]  # noise on: slip
 
 
-def test_an_epuck_pushing_against_a_vertex_is_one_contact_and_reaches_only_by_odometry(
-        capsys, tmp_path):
+def test_an_epuck_pushing_against_a_vertex_says_it_reached_only_by_odometry(capsys, tmp_path):
     # Room 23013's triangle points its vertex between the e-puck's front sensors, which
-    # do not see it: the robot pushes there for about 3.5 s while its step counters run
-    # on to the goal. Its 8 ms control cycles once made that 100 contacts; the twin counts
-    # them on its own 10 ms ticks. The run's message says where the robot truly is.
+    # do not see it: the robot pushes there for seconds while its step counters run on to
+    # the goal. The run's message says where the robot truly is.
     world = tmp_path / "room.toml"
     world.write_text(generate_room(23013).to_toml())
     code, result, err = run_json(capsys, "--robot", "epuck", "--world", str(world),
                                  "--seed", "23013", "--goal", "235,7", "--max-time", "60")
     assert code == 0, err
-    assert result["collisions"] == 1
-    assert 2.0 < result["contact_time"] < result["sim_time"]
     assert result["outcome"] == "goal_reached" and result["goal_error"]["distance"] > 100
+    assert 2.0 < result["contact_time"] < result["sim_time"]
+    assert result["collisions"] < 20  # a few contacts, not one per control cycle
     distance = round(result["goal_error"]["distance"])
     assert result["message"] == (f"the goal was reached by the odometry; truly {distance} mm "
                                  f"off, after pushing {result['contact_time']:.1f} s")
+
+
+def test_an_epucks_control_cycle_is_30_ms_unless_the_options_set_one(capsys, tmp_path):
+    # Its link would allow 8 ms; the shipped levels were written for a Khepera's slower
+    # cycle, and the twin's wall time grows with every tick.
+    code, result, err = run_json(capsys, "--robot", "epuck", "--goal", "300,200",
+                                 "--max-time", "3")
+    assert code == 0, err
+    assert abs(result["sim_time"] / result["ticks"] - 0.03) < 0.001
+    options = tmp_path / "fast.toml"
+    options.write_text("[loop]\nperiod = 0.01\n")
+    code, result, err = run_json(capsys, "--robot", "epuck", "--goal", "300,200",
+                                 "--max-time", "3", "--options", str(options))
+    assert code == 0, err
+    assert abs(result["sim_time"] / result["ticks"] - 0.01) < 0.001
+    code, result, err = run_json(capsys, "--goal", "300,200", "--max-time", "3")  # Khepera I
+    assert code == 0, err
+    assert result["sim_time"] / result["ticks"] > 0.05  # as fast as 9600 baud allows
 
 
 def test_an_epuck_run_through_a_ksim_url_is_the_epuck_twin(capsys):
