@@ -1,6 +1,7 @@
 """A class graded at once: `exmor compare` on 30 rule files x 10 goals x 5 seeds.
 
-Run on demand: `python benchmarks/bench_class.py [--jobs 2] [--repeats 1]`. Prints figures;
+Run on demand: `python benchmarks/bench_class.py [--jobs 2] [--repeats 1] [--robot MODEL]`
+(the class's robot: khepera1 by default, khepera2 or epuck). Prints figures;
 asserts nothing. The 30 files are the three shipped goal rule files, ten copies of each that
 differ by a comment line (a class's texts differ, so each is compiled on its own), in the
 goal exercise's default open arena with its six default goals and four more. The command
@@ -21,6 +22,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from exmor.khepera.profiles import PROFILES
 
 ROOT = Path(__file__).resolve().parents[1]
 RULES = ROOT / "examples" / "rules"
@@ -50,10 +53,12 @@ def teachers_environment() -> dict[str, str]:
     return env
 
 
-def grade(folder: Path, jobs: int, csv_path: Path) -> tuple[float, int, float, int]:
+def grade(folder: Path, jobs: int, csv_path: Path, robot: str = "khepera1"
+          ) -> tuple[float, int, float, int]:
     """(wall s, trials, simulated s, exit status) of one `exmor compare` over `folder`."""
     command = [sys.executable, "-m", "exmor", "compare", str(folder), "--goals", *GOALS,
-               "--seeds", str(SEEDS), "--jobs", str(jobs), "--csv", str(csv_path)]
+               "--seeds", str(SEEDS), "--jobs", str(jobs), "--csv", str(csv_path),
+               "--robot", robot]
     t0 = time.perf_counter()
     done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True,
                           env=teachers_environment())
@@ -67,6 +72,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=2)
     parser.add_argument("--repeats", type=int, default=1)
+    parser.add_argument("--robot", default="khepera1", choices=tuple(PROFILES))
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp) / "class"
@@ -78,7 +84,8 @@ def main() -> None:
                        capture_output=True, env=teachers_environment(), check=True)
         walls = []
         for k in range(args.repeats):
-            wall, trials, sim, status = grade(folder, args.jobs, Path(tmp) / f"trials{k}.csv")
+            wall, trials, sim, status = grade(folder, args.jobs, Path(tmp) / f"trials{k}.csv",
+                                              args.robot)
             walls.append(wall)
             print(f"run {k + 1}: {trials} trials, {sim:.0f} simulated s, {wall:.1f} s wall on "
                   f"{args.jobs} processes ({sim / wall / args.jobs:.0f}x real time per process),"
