@@ -38,6 +38,7 @@ def test_the_banner_says_where_the_robot_is_stuck_while_it_lasts_and_lists_it_af
     assert "goal rule 2 and avoid rule 2 alternate" in text
     shots = Path(os.environ.get("EXMOR_SCREENSHOTS") or tmp_path)  # as test_screenshots.py
     assert window.grab().save(str(shots / "stall_banner.png"))
+    host.set_rate(None)  # seen: the rest of the run as fast as possible, as a user may
     qtbot.waitUntil(lambda: host.state() is State.FINISHED, timeout=30_000)
     window.frame()
     qtbot.waitUntil(lambda: "This run was stuck 1 time" in banner.text.text(), timeout=5_000)

@@ -1,6 +1,7 @@
 """The cone and axis cells: the templates never miss a cell of the exact cone."""
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pytest
@@ -28,6 +29,14 @@ def brute_force_cone(x, y, direction, distance, model, cell):
     return set(zip(ci[inside].tolist(), cj[inside].tolist()))
 
 
+@lru_cache(maxsize=None)
+def cones_for(width: float, cell: float) -> tuple[SensorModel, Cones]:
+    """One model and its templates per width and cell size: building the templates is
+    what costs, and a Cones object keeps nothing of the readings it placed."""
+    model = SensorModel(cone_width_deg=width)
+    return model, Cones(model, cell)
+
+
 def cells_of(cones, store, reading):
     view = cones.view([[reading]])
     window = store.open(*view.bounds)
@@ -42,8 +51,7 @@ def cells_of(cones, store, reading):
        cell=st.sampled_from([2.0, 5.0, 7.5]), width=st.sampled_from([10.0, 30.0, 60.0]))
 @example(x=1.0, y=1.0, direction=-2.0, distance=math.inf, cell=2.0, width=10.0)  # on a centre
 def test_templates_find_exactly_the_cone(x, y, direction, distance, cell, width):
-    model = SensorModel(cone_width_deg=width)
-    cones = Cones(model, cell)
+    model, cones = cones_for(width, cell)
     store = DynamicStore(LAYER, cell)
     found, cells = cells_of(cones, store, (x, y, direction, distance))
     expected = brute_force_cone(x, y, direction, distance, model, cell)

@@ -342,8 +342,9 @@ def test_a_signal_ends_a_run_cleanly_and_the_log_records_it(sig, tmp_path):
     import time
 
     log = tmp_path / "run.csv"
+    # a wall clock, as a robot's, running ten times as fast: the rows come sooner
     proc = subprocess.Popen([sys.executable, "-m", "exmor", "run", "--port",
-                             "ksim://?clock=wall", "--max-time", "60", "--json",
+                             "ksim://?clock=wall&rate=10", "--max-time", "600", "--json",
                              "--log", str(log)],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT)
     deadline = time.monotonic() + 30
