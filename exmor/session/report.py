@@ -122,6 +122,7 @@ def _level_reports(session: Session, result: RunResult) -> None:
             report = level.report()
             if has(level, Explores):
                 report.update(_exploration_extras(session, level, result))
+                result.message += _coverage_words(report)
         except Exception:  # a report must never lose the run's result
             log.exception("the %s level's report failed", level.name)
             continue
@@ -137,6 +138,16 @@ def _exploration_extras(session: Session, level: Explores, result: RunResult) ->
         extras["map_scores"] = map_report.get("scores")
     extras.update(session.truth.coverage(session.map_sink))
     return extras
+
+
+def _coverage_words(report: dict) -> str:
+    """What the twin knows of an exploration that did not complete: how much of the room
+    the map covers all the same (a student sees "incomplete" beside a map that looks done);
+    nothing on a real robot, where no one knows."""
+    coverage = report.get("coverage")
+    if report.get("complete") or coverage is None:
+        return ""
+    return f"; the map truly covers {coverage:.0%} of the free area"
 
 
 def _wrap_deg(angle: float) -> float:

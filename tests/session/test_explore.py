@@ -46,6 +46,17 @@ def test_with_ideal_sensors_exploration_completes_in_every_shipped_world(world):
     assert session.link.robot.port.device.transcript[-1].command == STOP
 
 
+def test_an_exploration_cut_short_says_how_much_the_map_truly_covers_and_a_complete_one_not():
+    # A student sees "incomplete" beside a map that may look done; the twin knows.
+    result, _ = explore("empty", max_time=20.0)
+    coverage = result.extra["exploration"]["coverage"]
+    assert result.outcome is Outcome.TIME_LIMIT and 0.3 < coverage < 0.95
+    assert result.message == (f"the time limit of 20 s was reached; the map truly covers "
+                              f"{coverage:.0%} of the free area")
+    result, _ = explore("empty")
+    assert result.message == "exploration complete: every sector is marked"
+
+
 def test_the_papers_figure_5_world_is_explored_round_its_obstacle():
     # one_obstacle.toml is Figure 5's arena: one obstacle in the middle, the start in the
     # bottom left corner.
