@@ -7,8 +7,8 @@ obstacle's centre, the first point beyond it clear of everything by the robot's 
 MARGIN mm, default 30 as for the shipped worlds), and drives there with the shipped
 `goal.rules` and avoid rules for at most 120 s, with ideal sensors and with the twin's
 default noise (noise seed = room seed). Prints per mode the share reached (by the robot's
-odometry, as the run reports it) and the share truly within TRUE_MM of the goal, the
-median time, the contacts and the time spent in contact, and every goal missed (or
+odometry, as the run reports it) and the share truly within 30 mm of the goal
+(`exmor.session.report.TRULY_THERE_MM`), the median time, the contacts and the time spent in contact, and every goal missed (or
 reached only by the odometry) with the last stall the run recorded; asserts nothing.
 `--robot` drives another model's twin (`khepera2`, `epuck`); its goals keep the same
 clearance beside its larger body (MARGIN grows by the difference of the radii).
@@ -35,9 +35,6 @@ from exmor.session.report import TRULY_THERE_MM  # noqa: E402
 from tests.session.behind_goals import goals_behind  # noqa: E402
 
 MAX_TIME = 120.0
-TRUE_MM = TRULY_THERE_MM
-"""A run reaches its goal truly when the twin's true pose ends this near it: a robot that
-pushes against an obstacle with its wheels turning believes it moves on."""
 
 
 def room_goals(job: tuple[int, bool, float, bool, str]) -> list[dict]:
@@ -61,17 +58,17 @@ def room_goals(job: tuple[int, bool, float, bool, str]) -> list[dict]:
 
 def summary(mode: str, runs: list[dict]) -> list[str]:
     reached = [r for r in runs if r["reached"]]
-    truly = [r for r in reached if r["error"] <= TRUE_MM]
+    truly = [r for r in reached if r["error"] <= TRULY_THERE_MM]
     times = [r["time"] for r in reached]
     contacts = [r["contacts"] for r in runs]
     touching = [r["contact_time"] for r in runs]
     lines = [f"{mode}: reached {len(reached)}/{len(runs)} = {len(reached) / len(runs):.1%}, "
-             f"truly (within {TRUE_MM:g} mm) {len(truly)}/{len(runs)}; median time "
+             f"truly (within {TRULY_THERE_MM:g} mm) {len(truly)}/{len(runs)}; median time "
              f"{statistics.median(times) if times else 0:.1f} s; contacts mean "
              f"{statistics.mean(contacts):.2f}, max {max(contacts)}; in contact mean "
              f"{statistics.mean(touching):.2f} s, max {max(touching):.2f} s"]
     for r in runs:
-        if not r["reached"] or r["error"] > TRUE_MM:
+        if not r["reached"] or r["error"] > TRULY_THERE_MM:
             x, y = r["goal"]
             what = "missed" if not r["reached"] else f"believed reached, {r['error']:.0f} mm off"
             lines.append(f"  {what}: room {r['seed']} obstacle[{r['obstacle']}] goal "

@@ -53,6 +53,7 @@ def other_side(side: str) -> str:
     """LEFT for RIGHT and RIGHT for LEFT."""
     return RIGHT if side == LEFT else LEFT
 
+
 _MIRROR = (5, 4, 3, 2, 1, 0, 7, 6)
 """Sensor i of the robot seen in a mirror (left and right swapped) is sensor _MIRROR[i]."""
 
@@ -64,6 +65,12 @@ TURN_AWAY_S = 3.0
 
 TURN_RATE = 90.0
 """deg/s of that turn."""
+
+
+def turn_away_from(side: str) -> MotionCommand:
+    """On the spot (always free for a round body), away from an obstacle on `side`."""
+    return MotionCommand(0.0, TURN_RATE if side == LEFT else -TURN_RATE)  # right-positive
+
 
 WEDGE_WINDOW_S = 3.0
 WEDGE_OVERRIDES = 3
@@ -271,8 +278,7 @@ class OutlineEscape:
         if output.fired != self._rule[0]:
             self._rule = (output.fired, now)
         if self._into_corner(percept, episode, output.command):
-            phi = TURN_RATE if episode.side == LEFT else -TURN_RATE
-            return ControlOutput(MotionCommand(0.0, phi), f"escape {episode.side} corner",
+            return ControlOutput(turn_away_from(episode.side), f"escape {episode.side} corner",
                                  output.visited)
         label = f"escape {episode.side} {output.fired}" if output.fired else \
             f"escape {episode.side}"
@@ -319,8 +325,7 @@ class OutlineEscape:
         # Always away from the obstacle, which the avoid rules allow; for a BESIDE turn the
         # obstacle is on the other side, and turning away from it is the long way round.
         obstacle = other_side(episode.side) if kind == BESIDE else episode.side
-        phi = TURN_RATE if obstacle == LEFT else -TURN_RATE  # right-positive
-        return ControlOutput(MotionCommand(0.0, phi), f"escape {episode.side} turn", ())
+        return ControlOutput(turn_away_from(obstacle), f"escape {episode.side} turn", ())
 
     def _into_corner(self, percept: Percept, episode: EscapeEpisode,
                      command: MotionCommand) -> bool:

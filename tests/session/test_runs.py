@@ -12,6 +12,7 @@ import pytest
 from exmor.behaviours.arbitration import Arbiter
 from exmor.behaviours.percept import Goal
 from exmor.session.experiment import Experiment, ExperimentError, build_session
+from exmor.session.options import Options
 from exmor.session.records import Outcome
 from exmor.session.session import SessionError, State
 from tests.conftest import ROOT, WORLDS
@@ -60,6 +61,19 @@ def test_default_avoid_rules_keep_every_shipped_world_collision_free(world):
     assert result.collisions == 0
     assert session.link.twin.collisions == 0
     assert result.path_length > 2000  # it explored rather than dithering in a corner
+
+
+def test_the_results_contacts_are_the_twins_own_count_and_time():
+    # The robot pushes at the triangle's vertex (the escape off): counted per control
+    # cycle, the result gave 4 contacts where the twin, on its 10 ms ticks, saw 5.
+    options = Options()
+    options = options.replace(goal=options.goal.replace(escape=False))
+    result, session = run(level="goal", world=WORLDS / "several_obstacles.toml",
+                          goal=Goal(330, -420), seed=3, options=options)
+    twin = session.link.twin
+    assert result.collisions == twin.contacts >= 2
+    assert result.contact_time == pytest.approx(twin.collisions * 0.01)
+    assert result.collisions < twin.collisions  # a push is one contact, not one per tick
 
 
 def test_odometry_is_exact_on_the_noiseless_twin():
