@@ -19,7 +19,8 @@ from functools import lru_cache
 import numpy as np
 
 from exmor.body import SENSOR_COUNT, Body
-from exmor.geometry import LocalView, Scene, box_polygon, from_frame, rotate
+from exmor.geometry import LocalView, Scene, box_polygon
+from exmor.geometry.ray_fan import RayFan
 # TABLE_1 (the paper's 40 mm readings) is named from here too, by the IR model's tests.
 from exmor.khepera.infrared_response import KHEPERA_I_IR, TABLE_1, InfraredResponse
 from exmor.khepera.twin.world import World
@@ -52,6 +53,7 @@ class ResponseCurve:
         # Precomputed once: the curve is evaluated for every ray of every reading.
         object.__setattr__(self, "_knots", np.array(d[:-1], dtype=float))
         object.__setattr__(self, "_logs", np.log(np.array(v[:-1], dtype=float)))
+        object.__setattr__(self, "_last_stretch", (float(d[-2]), float(d[-1])))
 
     @property
     def range_mm(self) -> float:
@@ -59,9 +61,9 @@ class ResponseCurve:
 
     def __call__(self, distance: np.ndarray) -> np.ndarray:
         d = np.asarray(distance, dtype=float)
-        end, last = self.distances_mm[-1], self.distances_mm[-2]
-        # minimum/maximum rather than np.clip: the same values, without clip's Python layers
-        tail = np.minimum(np.maximum((end - d) / (end - last), 0.0), 1.0)
+        # log-linear between the knots up to the last positive value, then linear to 0
+        # (interp holds its end values beyond the knots: 1 before the last stretch, 0 after)
+        tail = np.interp(d, self._last_stretch, (1.0, 0.0))  # type: ignore[attr-defined]
         return np.exp(np.interp(d, self._knots, self._logs)) * tail  # type: ignore[attr-defined]
 
 
@@ -189,26 +191,22 @@ class InfraredModel:
         rays = settings.rays_per_sensor
         mount = np.array([[s.x, s.y] for s in body.sensors])
         angles = (np.array([s.direction for s in body.sensors])[:, None] + offsets[None, :])
-        # Robot-frame ray origins and unit directions, (sensors * rays, 1) columns.
-        self._mx = np.repeat(mount[:, 0], rays)[:, None]
-        self._my = np.repeat(mount[:, 1], rays)[:, None]
-        self._ux = np.cos(angles).reshape(-1, 1)
-        self._uy = np.sin(angles).reshape(-1, 1)
+        # Robot-frame ray origins and unit directions, sensor after sensor.
+        self._fan = RayFan(np.repeat(mount[:, 0], rays), np.repeat(mount[:, 1], rays),
+                           np.cos(angles).ravel(), np.sin(angles).ravel(),
+                           weights=self._reflectances)
         self._weights = settings.ray_weights()
 
     def reflected(self, pose: tuple[float, float, float]) -> np.ndarray:
         """Noise-free proximity values (floats, not yet clipped) at a pose (x, y, rad)."""
-        x, y, heading = pose
+        x, y, _ = pose
         if self._view.free_distance(x, y) >= self._dark_beyond:
             # No ray can meet a surface within the curve's range: every term is an exact 0.
             return np.zeros(SENSOR_COUNT)
-        scene = self._view.around(x, y)
-        ox, oy = from_frame(self._mx, self._my, pose)
-        dx, dy = rotate(self._ux, self._uy, heading)
-        hits = scene.cast_rays_xy(ox, oy, dx, dy)
-        # A ray that hit nothing (index NO_HIT = -1) has infinite distance, so its curve
-        # value is 0 whatever reflectance index -1 happens to pick.
-        per_ray = self.settings.curve(hits.distance) * hits.cosine * self._reflectances[hits.index]
+        distance, surface = self._fan.cast_weighted(self._view.around(x, y), pose)
+        # A ray that hit nothing has infinite distance, so its curve value is 0 whatever
+        # surface term it carries.
+        per_ray = self.settings.curve(distance) * surface
         return self.gains * (per_ray.reshape(SENSOR_COUNT, -1) @ self._weights)
 
     def proximity(self, pose: tuple[float, float, float],
