@@ -38,13 +38,15 @@ def wheel_speeds(command: MotionCommand, wheel_base: float, limit: int,
     model's (the Khepera I's unless a robot profile says otherwise).
     """
     most = wheel_units.max_speed_units
-    if isinstance(limit, bool) or not isinstance(limit, numbers.Integral) \
-            or not 1 <= limit <= most:
+    # Every tick passes a plain int and float: those skip the (slow) abstract type checks.
+    whole = type(limit) is int or (not isinstance(limit, bool)
+                                   and isinstance(limit, numbers.Integral))
+    if not whole or not 1 <= limit <= most:
         raise ValueError(f"the wheel speed limit must be a whole number from 1 to {most}, "
                          f"got {limit!r}")
     limit = int(limit)
-    if not (isinstance(wheel_base, numbers.Real) and math.isfinite(wheel_base)
-            and wheel_base > 0):
+    if not ((type(wheel_base) is float or isinstance(wheel_base, numbers.Real))
+            and math.isfinite(wheel_base) and wheel_base > 0):
         raise ValueError(f"the wheel base must be a positive number of mm, got {wheel_base!r}")
     v, phi = float(command.v), float(command.phi)
     if not (math.isfinite(v) and math.isfinite(phi)):

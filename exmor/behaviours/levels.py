@@ -9,7 +9,6 @@ will steer the goal level by setting its `goal`).
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Protocol, runtime_checkable
@@ -178,5 +177,5 @@ class GoalLevel:
             geometry = percept.geometry
             assert geometry is not None
             if passes_avoid(percept.distances, geometry.rho, geometry.alpha, self.body):
-                proposal = dataclasses.replace(proposal, over_avoid=True)
+                proposal = Proposal(proposal.command, proposal.fired, proposal.visited, True)
         return proposal

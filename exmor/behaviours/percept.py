@@ -128,7 +128,9 @@ class Percept:
     def with_goal(self, goal: Goal | None) -> Percept:
         """This percept seen towards `goal`: itself when that is already its goal (so its
         geometry and inputs, once computed, are shared), else a copy."""
-        return self if goal == self.goal else dataclasses.replace(self, goal=goal)
+        if goal is self.goal or goal == self.goal:
+            return self
+        return dataclasses.replace(self, goal=goal)
 
     def inputs(self) -> Mapping[str, float]:
         """The rule variables: ir0..ir7 (mm, inf = nothing seen), amb0..amb7, raw0..raw7,

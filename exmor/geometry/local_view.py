@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from exmor.geometry.clearance_grid import clearance_grid
 from exmor.geometry.scene import Scene
 
 
@@ -24,6 +25,7 @@ class LocalView:
         self._centre: tuple[float, float] | None = None
         self._local: Scene = scene
         self._free: float | None = None  # clearance at the centre, up to reach
+        self._grid = clearance_grid(scene)
 
     def around(self, x: float, y: float) -> Scene:
         c = self._centre
@@ -34,11 +36,15 @@ class LocalView:
         return self._local
 
     def free_distance(self, x: float, y: float) -> float:
-        """A lower bound on the distance from (x, y) to the nearest solid: known once per
-        rebuild at the centre, so a sensor far from everything can tell so without asking
-        the scene (nothing nearer than `reach` to the centre was left out of the view)."""
+        """A lower bound on the distance from (x, y) to the nearest solid, without asking
+        the scene: on open floor the scene's clearance grid tells, nearer things the
+        clearance at the view's centre, known once per rebuild (nothing nearer than
+        `reach` to the centre was left out of the view)."""
+        floor = self._grid.floor(x, y)
+        if floor >= self.trusted:  # as much as the view could tell: no need to move it
+            return floor
         self.around(x, y)
         cx, cy = self._centre  # type: ignore[misc]
         if self._free is None:
             self._free = min(float(self._local.clearance(cx, cy)[0][0]), self.reach)
-        return self._free - ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5
+        return max(floor, self._free - ((x - cx) ** 2 + (y - cy) ** 2) ** 0.5)

@@ -1,5 +1,6 @@
 """A RayFan (rays fixed to a moving body) answers what Scene.cast_rays answers for the same
-rays placed in the world, whatever the pose: the IR model's readings rest on it."""
+rays placed in the world, whatever the pose, and the clearance grid bounds the clearance
+from below: the IR model and the motion rest on both."""
 
 from __future__ import annotations
 
@@ -88,3 +89,17 @@ def test_an_empty_scene_and_a_new_scene_each_answer_for_themselves():
     assert np.isinf(fan.cast(empty, pose).distance).all()
     assert fan.cast(boxed, pose).distance == pytest.approx(
         world_cast(boxed, fan_rays(3), pose).distance)
+
+
+def test_the_clearance_grid_never_promises_more_room_than_there_is():
+    from exmor.geometry.clearance_grid import CELL_MM, ClearanceGrid
+
+    grid = ClearanceGrid(ROOM)
+    rng = np.random.default_rng(11)
+    xs, ys = rng.uniform(-40, 840, 3000), rng.uniform(-40, 690, 3000)
+    truth, _ = ROOM.clearance(xs, ys)
+    floors = np.array([grid.floor(x, y) for x, y in zip(xs, ys)])
+    assert (floors <= truth).all()
+    # and it is a useful bound: never more than a cell's diagonal below the truth
+    assert (truth - floors <= CELL_MM * math.sqrt(2) + 1e-6).all()
+    assert (floors > 50).sum() > 500  # open floor is seen as open
