@@ -369,9 +369,12 @@ class OutlineEscape:
                    cone: float = GOAL_CONE_DEG) -> bool:
         """No sensor within `cone` degrees of the goal's bearing sees anything near that
         is not beyond the goal."""
+        near = min(self.settings.near, rho)
+        if min(distances) >= near:  # nothing near at all: open whatever the bearing
+            return True
         bearing = -alpha  # the sensors' directions are positive to the left
         for direction, distance in zip(self._directions, distances):
             off = abs(math.remainder(direction - bearing, 360.0))
-            if off <= cone and distance < min(self.settings.near, rho):
+            if off <= cone and distance < near:
                 return False
         return True

@@ -12,13 +12,31 @@ import dataclasses
 import math
 import numbers
 from dataclasses import dataclass
-from functools import cached_property
 from types import MappingProxyType
 from typing import Mapping
 
 from exmor.behaviours.command import MotionCommand
 from exmor.body import SENSOR_COUNT
 from exmor.geometry import Pose, wrap_degrees, wrap_radians
+
+class _once:
+    """A value computed on first access and kept in the instance's dict (read straight
+    from there afterwards). functools.cached_property does the same under a lock that
+    costs more, on Python 3.11, than computing a percept's geometry."""
+
+    def __init__(self, compute):
+        self.compute = compute
+        self.__doc__ = compute.__doc__
+
+    def __set_name__(self, owner, name: str) -> None:
+        self.name = name
+
+    def __get__(self, instance, owner=None):
+        if instance is None:
+            return self
+        value = instance.__dict__[self.name] = self.compute(instance)
+        return value
+
 
 _SENSOR_NAMES = tuple(f"{kind}{i}" for kind in ("ir", "amb", "raw") for i in range(SENSOR_COUNT))
 """The rule variables of one percept's sensors, in the order `Percept._inputs` fills them."""
@@ -119,7 +137,7 @@ class Percept:
                                  f"got {len(values)}")
             object.__setattr__(self, name, values)
 
-    @cached_property
+    @_once
     def geometry(self) -> GoalGeometry | None:
         """rho, alpha, beta of the goal; None without a goal. Computed once per percept
         (the goal level, the session's arrival test and the rules all read it)."""
@@ -139,7 +157,7 @@ class Percept:
         shared, read-only, by every level that asks."""
         return self._inputs
 
-    @cached_property
+    @_once
     def _inputs(self) -> Mapping[str, float]:
         values: dict[str, float] = dict(zip(_SENSOR_NAMES, map(
             float, self.distances + self.ambient + self.raw)))

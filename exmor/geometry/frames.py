@@ -21,7 +21,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-_SERIES_BELOW = 1e-6
+SINC_SERIES_BELOW = 1e-6
 """Below this half-angle (rad) sin(x)/x is taken from its series 1 - x^2/6 (exact to double
 there: the next term is below 1e-26)."""
 
@@ -86,9 +86,9 @@ def pose_into_frame(pose: Sequence[float], frame: Sequence[float]) -> Pose:
 def sinc(x: Any) -> Any:
     """sin(x)/x, 1 at 0, for a number or an array."""
     if isinstance(x, np.ndarray):
-        return np.where(np.abs(x) < _SERIES_BELOW, 1.0 - x * x / 6.0,
+        return np.where(np.abs(x) < SINC_SERIES_BELOW, 1.0 - x * x / 6.0,
                         np.sin(x) / np.where(x == 0, 1.0, x))
-    return 1.0 - x * x / 6.0 if abs(x) < _SERIES_BELOW else math.sin(x) / x
+    return 1.0 - x * x / 6.0 if abs(x) < SINC_SERIES_BELOW else math.sin(x) / x
 
 
 def arc_end(x: float, y: float, heading: float, distance: Any, turn: Any
@@ -100,7 +100,7 @@ def arc_end(x: float, y: float, heading: float, distance: Any, turn: Any
     if isinstance(half, float) and isinstance(distance, float):
         # The twin moves its body with this thousands of times a second: the scalar case
         # without the calls, the same operations as sinc and _trig.
-        chord = distance * (1.0 - half * half / 6.0 if abs(half) < _SERIES_BELOW
+        chord = distance * (1.0 - half * half / 6.0 if abs(half) < SINC_SERIES_BELOW
                             else math.sin(half) / half)
         angle = heading + half
         return x + chord * math.cos(angle), y + chord * math.sin(angle), heading + turn

@@ -18,6 +18,7 @@ import numpy as np
 
 from exmor.body import Body
 from exmor.geometry import LocalView, Scene, arc_end
+from exmor.geometry.frames import SINC_SERIES_BELOW
 from exmor.khepera.twin.wheels import SPEED_MODE, TICK_S, WheelController, round_half_up
 from exmor.units import KHEPERA_I_UNITS, WheelUnits
 
@@ -80,7 +81,10 @@ class DifferentialDrive:
         self._rng = rng
         self._noise = float(wheel_noise)
         self._factors = (1.0, 1.0)
-        self._pending_factors: list[tuple[float, float]] = []
+        # Factors drawn ahead, per wheel, the next at the end (floats: lists of pairs would
+        # hand the garbage collector hundreds of objects a batch).
+        self._pending_left: list[float] = []
+        self._pending_right: list[float] = []
         self._time = 0.0
         self._tick = 0  # index of the tick that `_offset` lies in
         self._offset = 0.0  # seconds into that tick
@@ -137,18 +141,21 @@ class DifferentialDrive:
         step_right = speed_right * right.pulses_per_tick
         position_left, position_right = left.position, right.position
         unit, base, noisy = self._speed_unit, self.body.wheel_base, self._noise > 0
-        tick, at, entered, factors = self._tick, self._offset, self._entered, self._factors
+        pending_left, pending_right = self._pending_left, self._pending_right
+        tick, at, entered = self._tick, self._offset, self._entered
+        factor_left, factor_right = self._factors
         x, y, heading, margin, contact = (self._x, self._y, self._heading, self._margin,
                                           self.in_contact)
+        sin, cos = math.sin, math.cos
         while True:
             whole = tick < end_tick
             if not whole and not end_offset > at:
                 break
             if not entered:
                 if noisy:
-                    if not self._pending_factors:
+                    if not pending_left:
                         self._draw_factors()
-                    factors = self._pending_factors.pop()
+                    factor_left, factor_right = pending_left.pop(), pending_right.pop()
                 entered = True
             offset = TICK_S if whole else end_offset
             duration = offset - at
@@ -156,8 +163,8 @@ class DifferentialDrive:
                 ticks = duration / TICK_S
                 position_left += step_left * ticks
                 position_right += step_right * ticks
-                v_left = speed_left * factors[0] * unit
-                v_right = speed_right * factors[1] * unit
+                v_left = speed_left * factor_left * unit
+                v_right = speed_right * factor_right * unit
                 v = (v_left + v_right) / 2.0
                 turn = (v_right - v_left) / base * duration
                 path = abs(v) * duration
@@ -165,12 +172,19 @@ class DifferentialDrive:
                     heading += turn
                     contact = False
                 elif path <= margin and path <= LONGEST_STEP_MM:
-                    x, y, heading = arc_end(x, y, heading, v * duration, turn)
+                    # arc_end's scalar case written out (the same operations: the call
+                    # cost a third of this loop)
+                    half = turn / 2.0
+                    chord = v * duration * (1.0 - half * half / 6.0
+                                            if abs(half) < SINC_SERIES_BELOW
+                                            else sin(half) / half)
+                    angle = heading + half
+                    x, y, heading = x + chord * cos(angle), y + chord * sin(angle), heading + turn
                     margin -= path
                     contact = False
                 else:
                     self._x, self._y, self._heading, self._margin = x, y, heading, margin
-                    self._tick, self._factors = tick, factors
+                    self._tick, self._factors = tick, (factor_left, factor_right)
                     self._move_body(duration)
                     x, y, heading, margin, contact = (self._x, self._y, self._heading,
                                                       self._margin, self.in_contact)
@@ -180,7 +194,8 @@ class DifferentialDrive:
                 at = 0.0
                 entered = False
         left.position, right.position = position_left, position_right
-        self._tick, self._offset, self._entered, self._factors = tick, at, entered, factors
+        self._tick, self._offset, self._entered = tick, at, entered
+        self._factors = (factor_left, factor_right)
         self._x, self._y, self._heading, self._margin = x, y, heading, margin
         self.in_contact = contact
 
@@ -196,20 +211,22 @@ class DifferentialDrive:
 
     def _enter_tick(self) -> None:
         if self._noise > 0:
-            if not self._pending_factors:
+            if not self._pending_left:
                 self._draw_factors()
-            self._factors = self._pending_factors.pop()
+            self._factors = (self._pending_left.pop(), self._pending_right.pop())
         for wheel in self.wheels:
             wheel.start_tick()
         self._entered = True
 
     def _draw_factors(self) -> None:
         """Wheel factors for many ticks at once (numpy calls cost more than the numbers);
-        the stream of factors per tick is the same for a seed either way."""
+        the stream of factors per tick is the same for a seed either way. Refills the
+        lists in place (a tick loop holds them)."""
         sd = self._noise
         draws = np.clip(self._rng.normal(0.0, sd, (_NOISE_BATCH_TICKS, 2)),
                         -3 * sd, 3 * sd) + 1.0
-        self._pending_factors = [tuple(pair) for pair in draws.tolist()[::-1]]
+        self._pending_left.extend(draws[::-1, 0].tolist())
+        self._pending_right.extend(draws[::-1, 1].tolist())
 
     def _finish_tick(self) -> None:
         for wheel in self.wheels:

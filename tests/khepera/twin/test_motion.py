@@ -331,7 +331,7 @@ def test_steps_longer_than_the_local_view_are_split_not_falsely_blocked():
     box = World("box", 600, 450, start=(100, 225, 0))
     drive = DifferentialDrive(KHEPERA_I, box.geometry, (100, 225, 0), rng=rng, wheel_noise=1.0)
     # The largest factors that sd = 1 allows (1 + 3 sd): 42 mm per tick at 127 units.
-    drive._pending_factors = [(4.0, 4.0)] * 5
+    drive._pending_left, drive._pending_right = [4.0] * 5, [4.0] * 5
     drive.set_speed(127, 127)
     drive.advance_to(0.05)
     assert drive.collisions == 0
