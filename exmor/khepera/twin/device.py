@@ -134,7 +134,7 @@ class TwinDevice:
     # -- one command ----------------------------------------------------------------
 
     def _execute(self, line: bytes, too_long: bool, arrived: float) -> list[tuple[float, bytes]]:
-        faults = self.faults.take(line[:1].decode("ascii", "replace"))
+        faults = self.faults.take_line(line)
         t_exec = max(arrived, self._busy_until) + self.processing_delay
         self.robot.advance_to(t_exec)
         if not faults:  # the usual case

@@ -86,6 +86,14 @@ class FaultPlan:
         """The port vanishes once `commands` more commands have been answered."""
         return self.at(self.commands_seen + commands + 1, Fault(FaultKind.DISCONNECT))
 
+    def take_line(self, line: bytes) -> list[Fault]:
+        """`take` for a received command line: its letter is decoded only when a fault
+        is waiting (every command passes here)."""
+        if not self._by_command:
+            self.commands_seen += 1
+            return []
+        return self.take(line[:1].decode("ascii", "replace"))
+
     def take(self, letter: str = "") -> list[Fault]:
         """Count one more command (of `letter`) and return the faults that hit it; a fault
         for another letter moves on to the next command."""

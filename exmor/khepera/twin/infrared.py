@@ -187,6 +187,7 @@ class InfraredModel:
         self.gains = np.asarray(table[light], dtype=float) / flat_wall_response(settings)
         levels = dict(settings.ambient_levels)
         self._ambient = np.asarray(settings.ambient_offsets, dtype=float) + levels[light]
+        self._ambient_list = self._ambient.tolist()
         offsets = settings.ray_offsets()
         rays = settings.rays_per_sensor
         mount = np.array([[s.x, s.y] for s in body.sensors])
@@ -223,10 +224,12 @@ class InfraredModel:
         u = rng.random(2 * SENSOR_COUNT).tolist()
         noise = self.settings.relative_noise
         floor = self.settings.noise_floor
+        round_down = math.floor
         counts = []
         for k, v in enumerate(values):
-            c = _count(v * (1.0 + noise * (2.0 * u[k] - 1.0)), 0, high)
-            counts.append(c if c >= floor else math.floor(u[SENSOR_COUNT + k] * floor))
+            # _count written out: a reading is the nearest count, within 0..high
+            c = int(min(max(round_down(v * (1.0 + noise * (2.0 * u[k] - 1.0)) + 0.5), 0), high))
+            counts.append(c if c >= floor else round_down(u[SENSOR_COUNT + k] * floor))
         return tuple(counts)
 
     def ambient(self, rng: np.random.Generator | None = None,
@@ -236,8 +239,11 @@ class InfraredModel:
         if rng is None or relative_noise <= 0:
             return tuple(_count(v, low, high) for v in self._ambient.tolist())
         u = rng.random(SENSOR_COUNT).tolist()
-        return tuple(_count(v * (1.0 + relative_noise * (2.0 * r - 1.0)), low, high)
-                     for v, r in zip(self._ambient.tolist(), u))
+        round_down = math.floor
+        # _count written out, as in `proximity`
+        return tuple([int(min(max(round_down(v * (1.0 + relative_noise * (2.0 * r - 1.0)) + 0.5),
+                                  low), high))
+                      for v, r in zip(self._ambient_list, u)])
 
 
 def _count(value: float, low: float, high: int) -> int:
