@@ -85,6 +85,20 @@ class SlotController:
         return f"<{type(self).__name__} {self.name!r}: {self.rule_count} rules>"
 
 
+_NAMES: dict[tuple[int, ...], tuple[str, ...]] = {}
+
+
+def _rule_names(visited: tuple[int, ...]) -> tuple[str, ...]:
+    """The rule numbers of a path as the names a proposal carries ("0", "1"): a tree has
+    few paths, and every tick takes one."""
+    names = _NAMES.get(visited)
+    if names is None:
+        if len(_NAMES) > 4096:
+            _NAMES.clear()
+        names = _NAMES[visited] = tuple(map(str, visited))
+    return names
+
+
 class DecisionTreeController(SlotController):
     """Runs the decision tree in a ProgramSlot."""
 
@@ -93,7 +107,7 @@ class DecisionTreeController(SlotController):
         if decision.silent:
             return None
         return ControlOutput(MotionCommand(decision.v, decision.phi), str(decision.fired),
-                             tuple(str(number) for number in decision.visited))
+                             _rule_names(decision.visited))
 
 
 class FuzzyController(SlotController):

@@ -131,7 +131,10 @@ class Percept:
 
     def __post_init__(self) -> None:
         for name in ("raw", "ambient", "distances"):
-            values = tuple(getattr(self, name))
+            values = getattr(self, name)
+            if type(values) is tuple and len(values) == SENSOR_COUNT:
+                continue  # every tick's case: already what a percept keeps
+            values = tuple(values)
             if len(values) != SENSOR_COUNT:
                 raise ValueError(f"a percept needs {SENSOR_COUNT} {name} values, "
                                  f"got {len(values)}")

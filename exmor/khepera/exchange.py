@@ -50,7 +50,7 @@ MAX_LINES_PER_ATTEMPT = 16
 streams lines (a rogue device, a loop-back cable) cannot hold a command for ever."""
 
 
-@dataclass
+@dataclass(slots=True)
 class _Attempt:
     """What one send of a command brought back."""
 
@@ -234,6 +234,8 @@ class Exchange:
         command means one of them is a stray, and which cannot be told, so none is taken
         (unless earlier attempts timed out: then their late replies are genuine, and the
         newest is taken). A reply without values is taken either way."""
+        if self._waiting() <= 0:  # the usual case: nothing follows the reply
+            return
         rivals: list[tuple[bytes, tuple]] = []
         for _ in range(MAX_LINES_PER_ATTEMPT):
             if self._waiting() <= 0:

@@ -79,6 +79,8 @@ def spec(letter: str, meaning: str, args: str = "", ranges=(), reply=(),
 
 REPLY_TERMINATOR = b"\r\n"
 
+_INT_ONLY = {int}
+
 _DECIMAL = re.compile(r"-?[0-9]+\Z")
 
 
@@ -147,10 +149,11 @@ class CommandTable:
         key = (letter, args, terminator)
         data = self._encoded.get(key)
         # Only plain ints are remembered (True == 1 as a key, but a bool is refused).
-        if data is not None and all(type(a) is int for a in args):
+        plain = not args or set(map(type, args)) == _INT_ONLY
+        if data is not None and plain:
             return data
         data = self._encode_command(letter, args, terminator)
-        if all(type(a) is int for a in args):
+        if plain:
             _remember(self._encoded, key, data)
         return data
 

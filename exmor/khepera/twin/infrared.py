@@ -200,10 +200,16 @@ class InfraredModel:
 
     def reflected(self, pose: tuple[float, float, float]) -> np.ndarray:
         """Noise-free proximity values (floats, not yet clipped) at a pose (x, y, rad)."""
-        x, y, _ = pose
-        if self._view.free_distance(x, y) >= self._dark_beyond:
-            # No ray can meet a surface within the curve's range: every term is an exact 0.
+        if self._dark(pose):
             return np.zeros(SENSOR_COUNT)
+        return self._cast(pose)
+
+    def _dark(self, pose: tuple[float, float, float]) -> bool:
+        """No ray can meet a surface within the curve's range: every term is an exact 0."""
+        return self._view.free_distance(pose[0], pose[1]) >= self._dark_beyond
+
+    def _cast(self, pose: tuple[float, float, float]) -> np.ndarray:
+        x, y, _ = pose
         distance, surface = self._fan.cast_weighted(self._view.around(x, y), pose)
         # A ray that hit nothing has infinite distance, so its curve value is 0 whatever
         # surface term it carries.
@@ -215,16 +221,19 @@ class InfraredModel:
         """What `N` answers. Without a generator: exact and deterministic."""
         # Eight values are too few for numpy to pay: the rest is plain Python floats, the
         # same IEEE operations in the same order as array arithmetic would do.
-        values = self.reflected(pose).tolist()
+        dark = self._dark(pose)
         high = self.settings.max_reading
         if rng is None:
-            return tuple(_count(v, 0, high) for v in values)
+            return _DARK if dark else tuple(_count(v, 0, high) for v in self._cast(pose).tolist())
         # One draw for both: the first eight scale the values, the last eight pick the
         # random value (0..floor-1) that replaces a reading below the noise floor.
         u = rng.random(2 * SENSOR_COUNT).tolist()
         noise = self.settings.relative_noise
         floor = self.settings.noise_floor
         round_down = math.floor
+        if dark:  # every value 0, so every reading lies below the noise floor
+            return tuple([round_down(r * floor) for r in u[SENSOR_COUNT:]])
+        values = self._cast(pose).tolist()
         counts = []
         for k, v in enumerate(values):
             # _count written out: a reading is the nearest count, within 0..high
@@ -244,6 +253,9 @@ class InfraredModel:
         return tuple([int(min(max(round_down(v * (1.0 + relative_noise * (2.0 * r - 1.0)) + 0.5),
                                   low), high))
                       for v, r in zip(self._ambient_list, u)])
+
+
+_DARK = (0,) * SENSOR_COUNT
 
 
 def _count(value: float, low: float, high: int) -> int:

@@ -157,24 +157,26 @@ class TwinPort(SerialBase):
     def _wait(self, expected: bytes | None, size: int | None) -> None:
         """Let time pass until `expected` has arrived (or `size` bytes have) or the timeout
         runs out."""
-        deadline = None if self._timeout is None else self.clock.now() + self._timeout
-        rx = self._rx
+        clock, pending, rx = self.clock, self._pending, self._rx
+        deadline = None if self._timeout is None else clock.now() + self._timeout
         while True:
-            self._deliver()
+            now = clock.now()
+            if pending.first <= now:  # _deliver, in line: this loop runs for every reply
+                rx += pending.take_ready(now)
             if (expected is not None and expected in rx) or (size is not None
                                                               and len(rx) >= size):
                 return
-            next_ready = self._pending.first
+            next_ready = pending.first
             if next_ready == math.inf:
                 # Nothing more is on its way: with no timeout a real port would hang.
                 if deadline is not None:
-                    self.clock.sleep_until(deadline)
+                    clock.sleep_until(deadline)
                 return
             if deadline is not None and next_ready > deadline:
-                self.clock.sleep_until(deadline)
+                clock.sleep_until(deadline)
                 self._deliver()
                 return
-            self.clock.sleep_until(next_ready)
+            clock.sleep_until(next_ready)
 
     def read(self, size: int = 1) -> bytes:
         self._check()
