@@ -37,6 +37,7 @@ from exmor.gui.previous_run import PreviousRunActions
 from exmor.gui.resources import examples_dir
 from exmor.gui.rule_editor import RuleEditor
 from exmor.gui.sensors_panel import SensorsPanel
+from exmor.gui.outcome_banner import OutcomeBanner
 from exmor.gui.stall_banner import StallBanner
 from exmor.gui.status import StatusBar
 
@@ -56,11 +57,13 @@ class MainWindow(QMainWindow):
         self.map_view = MapView()
         self.link_banner = LinkBanner()
         self.stall_banner = StallBanner()
+        self.outcome_banner = OutcomeBanner()
         centre = QWidget()
         column = QVBoxLayout(centre)
         column.setContentsMargins(0, 0, 0, 0)
         column.setSpacing(0)
         column.addWidget(self.link_banner)
+        column.addWidget(self.outcome_banner)
         column.addWidget(self.stall_banner)
         column.addWidget(self.map_view, 1)
         self.setCentralWidget(centre)
@@ -237,6 +240,7 @@ class MainWindow(QMainWindow):
         if session is not None:
             self.map_view.set_start(session.start_world_pose)
         self.map_view.set_snapshot(snap)
+        self.outcome_banner.show_snapshot(snap)  # cheap: it changes only as runs end, start
         if self.pacer.text_due(time.monotonic(), force=force_text):
             self.stall_banner.show_snapshot(snap)
             self.status.show_snapshot(snap)
@@ -247,10 +251,7 @@ class MainWindow(QMainWindow):
         self.file_menu.update_map_action()
         if snap is not None and snap.result is not None \
                 and snap.result is not self._reported_result:
-            self._reported_result = snap.result
-            self.status.showMessage(f"run ended: {snap.result.message} "
-                                    f"({snap.result.sim_time:.1f} s, "
-                                    f"{snap.result.ticks} ticks)", 15000)
+            self._reported_result = snap.result  # its words: the outcome banner's
             if snap.result.link_failed:
                 self._link_lost(snap.result)
 

@@ -124,7 +124,8 @@ def test_a_failed_connect_leaves_no_old_state_on_the_map_or_the_status_bar(qtbot
     host.stop()
     qtbot.waitUntil(lambda: not host.runner.alive, timeout=WAIT_MS)
     window.frame()
-    assert window.status.currentMessage().startswith("run ended")
+    assert window.outcome_banner.isVisible()
+    assert "Run ended: " in window.outcome_banner.text.text()
     assert count_pixels(window.map_view, paint.TRUE_COLOUR) > 0  # the robot, its path
     assert count_pixels(window.map_view, paint.GOAL_COLOUR) > 0
     assert not window.connect_to(LinkChoice(False, port="/dev/no-such-port", baud=9600))
@@ -135,7 +136,8 @@ def test_a_failed_connect_leaves_no_old_state_on_the_map_or_the_status_bar(qtbot
     status = window.status
     assert (status.ticks.text(), status.pose.text(), status.time.text()) == (
         "ticks 0", "pose –", "–")
-    assert status.currentMessage() == ""  # not "run ended" of a session that is gone
+    assert status.currentMessage() == ""
+    assert not window.outcome_banner.isVisible()  # not how a session that is gone ended
     assert "no-such-port" in status.error.text()
     before = host.goal
     qtbot.mouseClick(window.map_view, Qt.MouseButton.LeftButton)  # nothing to aim at
