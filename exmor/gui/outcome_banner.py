@@ -9,10 +9,9 @@ ticks, coloured by what it means, until the next run starts or the user dismisse
 
 from __future__ import annotations
 
-from html import escape
+from PySide6.QtWidgets import QWidget
 
-from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel, QPushButton, QWidget
-
+from exmor.gui.notice_bar import NoticeBar, escape_html
 from exmor.gui.runner import Snapshot
 from exmor.session.records import Outcome, RunResult
 from exmor.session.report import TRULY_THERE_MM
@@ -48,29 +47,20 @@ def outcome_kind(result: RunResult) -> str:
 def outcome_text(result: RunResult) -> str:
     """The bar's words (HTML): the sentence whole, then the run's time and ticks."""
     words = result.message[:1].upper() + result.message[1:]
-    return (f"<b>{MARKS[outcome_kind(result)]} Run ended: {escape(words)}</b> "
+    return (f"<b>{MARKS[outcome_kind(result)]} Run ended: {escape_html(words)}</b> "
             f"({result.sim_time:.1f} s, {result.ticks} ticks)")
 
 
-class OutcomeBanner(QFrame):
+class OutcomeBanner(NoticeBar):
     """Hidden while no run has ended; `show_snapshot` every frame."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("outcome-banner")
-        self.text = QLabel()
-        self.text.setWordWrap(True)
-        self.dismiss = QPushButton("Dismiss")
+        super().__init__("outcome-banner", *COLOURS["info"], parent=parent)
         self.dismiss.setToolTip("hide this until the next run ends")
         self.dismiss.clicked.connect(self._dismiss)
-        row = QHBoxLayout(self)
-        row.setContentsMargins(8, 4, 8, 4)
-        row.addWidget(self.text, 1)
-        row.addWidget(self.dismiss)
         self.kind: str | None = None
         self._shown: RunResult | None = None
         self._dismissed: RunResult | None = None
-        self.hide()
 
     def show_snapshot(self, snap: Snapshot | None) -> None:
         result = snap.result if snap is not None else None
@@ -83,9 +73,7 @@ class OutcomeBanner(QFrame):
         if result is not self._shown:
             self._shown = result
             self.kind = outcome_kind(result)
-            background, border = COLOURS[self.kind]
-            self.setStyleSheet(f"#outcome-banner {{ background: {background}; "
-                               f"border: 1px solid {border}; }}")
+            self.colour(*COLOURS[self.kind])
             self.text.setText(outcome_text(result))
         self.show()
 

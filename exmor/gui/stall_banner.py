@@ -8,8 +8,9 @@ bar says so (the core's words, e.g. "stuck at the triangle (obstacle[2]) for 12 
 
 from __future__ import annotations
 
-from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel, QPushButton, QWidget
+from PySide6.QtWidgets import QWidget
 
+from exmor.gui.notice_bar import NoticeBar, escape_html as _escape
 from exmor.gui.runner import Snapshot
 
 MAX_LISTED = 5
@@ -41,24 +42,14 @@ def stall_text(snap: Snapshot | None) -> str | None:
     return "<br>".join(lines)
 
 
-class StallBanner(QFrame):
+class StallBanner(NoticeBar):
     """Hidden while the robot gets on; `show_snapshot` every frame."""
 
     def __init__(self, parent: QWidget | None = None) -> None:
-        super().__init__(parent)
-        self.setObjectName("stall-banner")
-        self.setStyleSheet("#stall-banner { background: #fff3c4; border: 1px solid #c8a640; }")
-        self.text = QLabel()
-        self.text.setWordWrap(True)
-        self.dismiss = QPushButton("Dismiss")
+        super().__init__("stall-banner", "#fff3c4", "#c8a640", parent=parent)
         self.dismiss.setToolTip("hide this until the robot is stuck again")
         self.dismiss.clicked.connect(self._dismiss)
-        row = QHBoxLayout(self)
-        row.setContentsMargins(8, 4, 8, 4)
-        row.addWidget(self.text, 1)
-        row.addWidget(self.dismiss)
         self._dismissed: str | None = None  # the first line the user dismissed
-        self.hide()
 
     def show_snapshot(self, snap: Snapshot | None) -> None:
         text = stall_text(snap)
@@ -81,7 +72,3 @@ def _key(text: str) -> str:
     """What stays the same while one stall lasts (not its growing duration)."""
     first = text.split("<br>")[0]
     return first.split(" for ")[0]
-
-
-def _escape(text: str) -> str:
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
