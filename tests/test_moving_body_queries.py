@@ -103,3 +103,18 @@ def test_the_clearance_grid_never_promises_more_room_than_there_is():
     # and it is a useful bound: never more than a cell's diagonal below the truth
     assert (truth - floors <= CELL_MM * math.sqrt(2) + 1e-6).all()
     assert (floors > 50).sum() > 500  # open floor is seen as open
+
+
+def test_a_fan_in_a_scene_of_circles_alone_or_edges_alone():
+    rays = fan_rays(5)
+    fan = RayFan(*rays)
+    rng = np.random.default_rng(21)
+    for scene in (Scene([Circle(300, 300, 60), Circle(420, 260, 25)]),
+                  Scene([box_polygon(250, 250, 90, 40)])):
+        for _ in range(50):
+            pose = (rng.uniform(150, 500), rng.uniform(150, 450), rng.uniform(-4, 4))
+            want, got = world_cast(scene, rays, pose), fan.cast(scene, pose)
+            seen = np.isfinite(want.distance)
+            assert np.array_equal(np.isfinite(got.distance), seen)
+            assert got.distance[seen] == pytest.approx(want.distance[seen], abs=1e-9)
+            assert got.cosine == pytest.approx(want.cosine, abs=1e-9)
