@@ -23,7 +23,7 @@ Khepera knows (odometry and its IR distances):
   escape began and no sensor within 50° of the goal's bearing sees anything nearer than the
   goal, or once within `home` mm of the goal (one begun that near: after 30 mm of outline
   with the goal's direction free, or within `settle` mm), or when it lost the outline for
-  3 s; one that lost it farther from the goal than it began led the wrong way, and every
+  6 s; one that lost it farther from the goal than it began led the wrong way, and every
   later escape to that goal goes the other way round;
 - it *gives up* after `max_length` mm of outline (the goal may be unreachable, or the
   odometry lost): the goal rules drive again, and later escapes go the other way round,
@@ -82,9 +82,13 @@ SAME_RULE_S = 8.0
 the shipped worlds is that long and that straight, but a vertex between two sensor cones
 looks like a straight wall beside the robot."""
 
-LOST_S = 3.0
+LOST_S = 6.0
 """An outline none of the six front sensors has seen for this long is lost: the goal
-rules drive again (and bring the robot back to the obstacle, if it is still in the way)."""
+rules drive again (and bring the robot back to the obstacle, if it is still in the way).
+Round the tip of a thin wall the follower curves on with nothing in view for seconds; at
+3 s the escape gave up there again and again (room 42005: 100 s to a goal just behind a
+wall's tip); 5-8 s reach the same goals in the generated rooms, the shipped worlds'
+figures are unchanged."""
 
 GOAL_CONE_DEG = 50.0
 """The goal's direction is free when no sensor within this angle of it sees anything nearer

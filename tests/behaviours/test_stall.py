@@ -248,6 +248,28 @@ def test_an_escape_that_led_away_from_the_goal_is_followed_by_one_the_other_way_
     assert out.command == MotionCommand(40.0, 30.0)  # ... then the mirrored follower drives
 
 
+def test_round_a_thin_walls_tip_the_outline_out_of_view_for_seconds_is_not_lost():
+    # Curving round the end of a 10 mm wall, the follower sees nothing for several seconds
+    # (room 42005): the escape goes on, and only a longer blank ends it.
+    escape = OutlineEscape(AlwaysLeft())
+    t = escaping(escape, WALL_LEFT)
+    episode = escape.active
+    end_of_blank = t + 5.0
+    while t < end_of_blank:
+        out = escape.propose(percept(t, (math.inf,) * 8), 500.0, -90.0)
+        assert escape.active is episode and out.fired.startswith("escape left")
+        t += DT
+    escape.propose(percept(t, WALL_LEFT), 500.0, -90.0)  # the wall's other side in view
+    assert escape.active is episode
+    blank_from = t + DT
+    t = blank_from
+    while escape.active is not None:
+        escape.propose(percept(t, (math.inf,) * 8), 500.0, -90.0)
+        t += DT
+    assert episode.outcome == "lost the outline"
+    assert 5.0 < t - blank_from <= 7.0
+
+
 def test_an_escape_that_lost_its_outline_nearer_the_goal_keeps_its_side():
     escape = OutlineEscape(AlwaysLeft())
     t = escaping(escape, WALL_LEFT)
