@@ -23,10 +23,12 @@ from exmor.behaviours.explore.following import default_wall_follower
 from exmor.behaviours.explore.level import ExploreLevel, ExploreSettings
 from exmor.body import KHEPERA_I, Body
 from exmor.behaviours.percept import Goal, Percept
+from exmor.quick_init import quick_init
 
 AVOID = "avoid"
 
 
+@quick_init
 @dataclass(frozen=True)
 class TickResult:
     """The command of one tick and how it came about (the GUI and the log show it)."""

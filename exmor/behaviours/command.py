@@ -12,8 +12,10 @@ import numbers
 from dataclasses import dataclass
 
 from exmor import units
+from exmor.quick_init import quick_init
 
 
+@quick_init
 @dataclass(frozen=True)
 class MotionCommand:
     """What a level asks the robot to do: forward speed and turn rate."""

@@ -18,8 +18,10 @@ from exmor.behaviours.command import MotionCommand
 from exmor.fuzzy import FuzzySlot, FuzzyTrace, load_fcl
 from exmor.language import DEFAULT_NAMES, Diagnostic, NamedValues, RulesError, Slot
 from exmor.rules import ProgramSlot, load_rules
+from exmor.quick_init import quick_init
 
 
+@quick_init
 @dataclass(frozen=True)
 class ControlOutput:
     """A controller's command and why: the rule that fired and the rules visited."""

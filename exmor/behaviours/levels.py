@@ -19,6 +19,7 @@ from exmor.behaviours.escape import OutlineEscape
 from exmor.behaviours.last_approach import passes_avoid
 from exmor.behaviours.percept import Goal, Percept
 from exmor.body import KHEPERA_I, Body
+from exmor.quick_init import quick_init
 
 LEVEL_ORDER: tuple[str, ...] = ("avoid", "forward", "map", "goal", "explore")
 """The built-in levels from bottom to top; choosing one runs it with all below it."""
@@ -27,6 +28,7 @@ ARRIVED = "arrived"
 """`fired` of the goal level's proposal when the robot is at the goal."""
 
 
+@quick_init
 @dataclass(frozen=True)
 class Proposal:
     """What a level would like the robot to do this tick, and which rule said so."""

@@ -18,6 +18,7 @@ from typing import Mapping
 from exmor.behaviours.command import MotionCommand
 from exmor.body import SENSOR_COUNT
 from exmor.geometry import Pose, wrap_degrees, wrap_radians
+from exmor.quick_init import quick_init
 
 class _once:
     """A value computed on first access and kept in the instance's dict (read straight
@@ -92,6 +93,7 @@ class Goal:
         return Goal(*numbers)
 
 
+@quick_init
 @dataclass(frozen=True)
 class GoalGeometry:
     """The goal as the rules see it (variables rho, alpha, beta)."""
@@ -117,6 +119,7 @@ def goal_geometry(pose: Pose, goal: Goal) -> GoalGeometry:
     return GoalGeometry(rho, alpha, beta)
 
 
+@quick_init
 @dataclass(frozen=True)
 class Percept:
     """One tick's view of the world, shared by all levels (each reads what it needs)."""

@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 
 from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.percept import Goal, Pose
+from exmor.quick_init import quick_init
 
 NO_PROGRESS = "no_progress"
 """Asked to move for a whole window, and no nearer the goal (or no farther from where the
@@ -38,6 +39,7 @@ class StallSettings:
     resume: float = 3.0  # s of progress-free-of-dither before an ongoing stall is over
 
 
+@quick_init
 @dataclass(frozen=True)
 class Sample:
     """What the detector needs of one tick."""

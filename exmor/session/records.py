@@ -9,6 +9,7 @@ from typing import Any
 
 from exmor.behaviours.command import MotionCommand
 from exmor.behaviours.percept import Goal, Percept, Pose
+from exmor.quick_init import quick_init
 
 
 class Outcome(str, Enum):
@@ -21,6 +22,7 @@ class Outcome(str, Enum):
     ERROR = "error"
 
 
+@quick_init
 @dataclass(frozen=True)
 class TickRecord:
     """Everything the loop saw and did in one tick (a row of the run log)."""

@@ -9,8 +9,8 @@ from pathlib import Path
 import exmor.behaviours
 
 PACKAGE = Path(exmor.behaviours.__file__).parent
-ALLOWED_EXMOR = ("exmor.units", "exmor.body", "exmor.geometry", "exmor.language",
-                 "exmor.rules", "exmor.fuzzy", "exmor.behaviours")
+ALLOWED_EXMOR = ("exmor.units", "exmor.body", "exmor.geometry", "exmor.quick_init",
+                 "exmor.language", "exmor.rules", "exmor.fuzzy", "exmor.behaviours")
 
 
 def imported_modules(path: Path) -> set[str]:
