@@ -158,9 +158,9 @@ class TwinPort(SerialBase):
         """Let time pass until `expected` has arrived (or `size` bytes have) or the timeout
         runs out."""
         clock, pending, rx = self.clock, self._pending, self._rx
-        deadline = None if self._timeout is None else clock.now() + self._timeout
+        now = clock.now()
+        deadline = None if self._timeout is None else now + self._timeout
         while True:
-            now = clock.now()
             if pending.first <= now:  # _deliver, in line: this loop runs for every reply
                 rx += pending.take_ready(now)
             if (expected is not None and expected in rx) or (size is not None
@@ -177,6 +177,7 @@ class TwinPort(SerialBase):
                 self._deliver()
                 return
             clock.sleep_until(next_ready)
+            now = clock.now()
 
     def read(self, size: int = 1) -> bytes:
         self._check()
