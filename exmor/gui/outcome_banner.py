@@ -19,7 +19,7 @@ from exmor.session.report import TRULY_THERE_MM
 COLOURS = {  # background, border
     "good": ("#e4f3e0", "#6aa55e"),
     "warn": ("#fff3c4", "#c8a640"),
-    "bad": ("#fde2e2", "#d08080"),
+    "bad": ("#fde2e2", "#d08080"),  # a failed controller or level (a lost link: its own bar)
     "info": ("#eceff3", "#9aa3ad"),
 }
 MARKS = {"good": "✓", "warn": "⚠", "bad": "✗", "info": "■"}
@@ -64,7 +64,7 @@ class OutcomeBanner(NoticeBar):
 
     def show_snapshot(self, snap: Snapshot | None) -> None:
         result = snap.result if snap is not None else None
-        if result is None:  # no session, or a run under way
+        if result is None or result.link_failed:  # none yet; or the link's bar says it
             self._shown = self._dismissed = None
             self.hide()
             return

@@ -148,6 +148,7 @@ def test_a_lost_link_says_so_in_plain_words_and_reconnects(qtbot, window, host):
     text = banner.text.text()
     assert "link to Khepera I twin: ksim://?disconnect=120 failed" in text and "motors" in text
     assert "Traceback" not in text
+    assert not window.outcome_banner.isVisible()  # the link's bar says it, with Reconnect
     first = host.session
     qtbot.mouseClick(banner.reconnect, Qt.MouseButton.LeftButton)
     assert host.session is not first and host.session.result is None
