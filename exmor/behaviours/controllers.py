@@ -11,14 +11,15 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass
+from functools import lru_cache
 from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 from exmor.behaviours.command import MotionCommand
 from exmor.fuzzy import FuzzySlot, FuzzyTrace, load_fcl
 from exmor.language import DEFAULT_NAMES, Diagnostic, NamedValues, RulesError, Slot
-from exmor.rules import ProgramSlot, load_rules
 from exmor.quick_init import quick_init
+from exmor.rules import ProgramSlot, load_rules
 
 
 @quick_init
@@ -87,18 +88,11 @@ class SlotController:
         return f"<{type(self).__name__} {self.name!r}: {self.rule_count} rules>"
 
 
-_NAMES: dict[tuple[int, ...], tuple[str, ...]] = {}
-
-
+@lru_cache(maxsize=4096)
 def _rule_names(visited: tuple[int, ...]) -> tuple[str, ...]:
     """The rule numbers of a path as the names a proposal carries ("0", "1"): a tree has
     few paths, and every tick takes one."""
-    names = _NAMES.get(visited)
-    if names is None:
-        if len(_NAMES) > 4096:
-            _NAMES.clear()
-        names = _NAMES[visited] = tuple(map(str, visited))
-    return names
+    return tuple(map(str, visited))
 
 
 class DecisionTreeController(SlotController):

@@ -6,6 +6,8 @@ they say, when, and which buttons they offer, not in how they look.
 
 from __future__ import annotations
 
+import html
+
 from PySide6.QtWidgets import QFrame, QHBoxLayout, QLabel, QPushButton, QWidget
 
 
@@ -33,5 +35,5 @@ class NoticeBar(QFrame):
 
 
 def escape_html(text: str) -> str:
-    """Plain words for a rich-text label."""
-    return text.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
+    """Plain words for a rich-text label (quotes need no escape outside attributes)."""
+    return html.escape(text, quote=False)

@@ -123,9 +123,7 @@ class Exchange:
         table = self.table
         data = table.encode_command(letter, *args, terminator=self.terminator)
         # Toggling an LED is the one command that is not idempotent: never resend it.
-        spec = table.commands[letter]
-        toggles = spec.toggle is not None and spec.toggles(args)
-        attempts_allowed = 1 if toggles else 1 + self.retries
+        attempts_allowed = 1 if table.commands[letter].toggles(args) else 1 + self.retries
         reads_counters = letter == self.verbs.read_counters
         failure: ProtocolError | None = None
         refused_jump: tuple[tuple[int, int], float] | None = None

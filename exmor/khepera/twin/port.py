@@ -204,17 +204,14 @@ class TwinPort(SerialBase):
     def in_waiting(self) -> int:
         if not self.is_open or self.device.disconnected:
             self._check()
-        pending = self._pending  # _deliver, in line: the driver asks twice per command
-        if pending.first <= self.clock.now():
-            self._deliver()
+        self._deliver()
         return len(self._rx)
 
     def reset_input_buffer(self) -> None:
         """Drop what has arrived; bytes still on the wire arrive later, as on a cable."""
         if not self.is_open or self.device.disconnected:
             self._check()
-        if self._pending.first <= self.clock.now():
-            self._deliver()
+        self._deliver()
         self._rx.clear()
 
     def reset_output_buffer(self) -> None:
