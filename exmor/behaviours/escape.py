@@ -25,6 +25,12 @@ Khepera knows (odometry and its IR distances):
   with the goal's direction free, or within `settle` mm), or when it lost the outline for
   6 s; one that lost it farther from the goal than it began led the wrong way, and every
   later escape to that goal goes the other way round;
+- it *turns back* when the outline leads farther from the goal than where the escape began,
+  by `away` mm (200) for the first escape to a goal, twice that for the second, four times
+  for the third, and so on: the goal rules drive again, and the next escape goes the other
+  way round (a doubling search, as on the "cow path" problem: which way round is shorter is
+  unknown, so each is tried in turn, for ever farther; before, the first way round was
+  followed for `max_length`, round a whole room in room 43016);
 - it *gives up* after `max_length` mm of outline (the goal may be unreachable, or the
   odometry lost): the goal rules drive again, and later escapes go the other way round,
   turning first until the obstacle is beside the robot on that side.
@@ -143,6 +149,8 @@ class EscapeSettings:
     near: float = 60.0  # mm: an obstacle this near is "at" the robot; and the goal cone's reach
     leave_gain: float = 30.0  # mm nearer the goal than where the escape began, to leave
     max_length: float = 2000.0  # mm of outline (odometry) before giving up
+    away: float = 200.0  # mm farther from the goal than where it began: the first escape
+    # to a goal leads away there (each later one may lead twice as far as the one before)
     home: float = 70.0  # mm: this near the goal the goal rules finish on their own ...
     settle: float = 10.0  # mm: ... unless they stay on one spot farther than this (as the
     # goal options' default distance_tolerance and the named rho value `arrived`)
@@ -157,7 +165,7 @@ class EscapeEpisode:
     rho_start: float
     end: float | None = None
     rho_end: float | None = None
-    outcome: str | None = None  # "left the outline", "lost the outline", "gave up", ...
+    outcome: str | None = None  # "left the outline", "led away", "gave up", ...
     length: float = 0.0
     turns: int = 0  # turns away from a vertex the robot was wedged against
 
@@ -195,6 +203,7 @@ class OutlineEscape:
         self._turn_kind = AWAY  # what ends that turn (see _turn_away)
         self._rule: tuple[str | None, float] = (None, 0.0)  # the follower's rule, since when
         self._side: str | None = None  # the way round since one failed for this goal
+        self._tries = 0  # escapes begun for this goal
         self._seen = 0.0  # when the outline was last seen
         self._blocked_at = -math.inf  # when something last stood in the goal's way
         self._spot = (-math.inf, 0.0, 0.0)  # (since when, x, y): the spot the robot is on
@@ -222,6 +231,7 @@ class OutlineEscape:
             self._goal = percept.goal
             self._best, self._best_time = rho, now
             self._side = None
+            self._tries = 0
             self.end(now, rho, "the goal changed")
         episode = self.active
         if episode is None:
@@ -264,6 +274,10 @@ class OutlineEscape:
                 self._leave(now, rho, "lost the outline")
                 if rho > episode.rho_start:  # it led away: the other way round from now on
                     self._side = other_side(episode.side)
+                return None
+            if rho > episode.rho_start + self.settings.away * 2.0 ** (self._tries - 1):
+                self._leave(now, rho, "led away")
+                self._side = other_side(episode.side)
                 return None
             if episode.length >= self.settings.max_length:
                 self._leave(now, rho, "gave up")
@@ -354,6 +368,7 @@ class OutlineEscape:
         seen = LEFT if min(d[0], d[1], d[2]) <= min(d[3], d[4], d[5]) else RIGHT
         side = self._side or seen
         episode = EscapeEpisode(percept.time, side, rho)
+        self._tries += 1
         # The other way round than the obstacle is seen: first turn until it is beside the
         # robot on that side (a follower that looks for it there would curve away from it).
         self._turn_from = None

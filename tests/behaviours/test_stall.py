@@ -332,3 +332,37 @@ def test_once_one_way_round_led_away_every_later_escape_to_that_goal_goes_the_ot
     escaping(escape, WALL_LEFT, t + DT, rho=900.0, goal=other)
     assert escape.active.side == "left"
 
+
+
+def test_an_escape_that_leads_far_away_turns_back_and_the_next_may_lead_twice_as_far():
+    # Room 43016: the first way round a thin wall led round the whole room, 2000 mm, before
+    # the escape gave up; a way that leads 200 mm farther from the goal is left at once.
+    escape = OutlineEscape(AlwaysLeft())
+    t = escaping(escape, WALL_LEFT)
+    first = escape.active
+    rho = 500.0
+    while escape.active is not None:  # the outline in view, each tick 5 mm farther away
+        rho += 5.0
+        escape.propose(percept(t, WALL_LEFT), rho, -90.0)
+        t += DT
+    assert first.outcome == "led away" and first.rho_end == 705.0
+    wall_right = (math.inf,) * 5 + (40.0, math.inf, math.inf)
+    t = escaping(escape, wall_right, t, rho=705.0, alpha=90.0)
+    second = escape.active
+    assert second.side == "right"
+    while escape.active is not None:
+        rho += 5.0
+        escape.propose(percept(t, wall_right), rho, 90.0)
+        t += DT
+    assert second.outcome == "led away" and second.rho_end == 705.0 + 405.0
+    t = escaping(escape, WALL_LEFT, t, rho=rho)
+    assert escape.active.side == "left"
+    other = Goal(0.0, 900.0)  # a new goal: 200 mm again
+    escape.propose(percept(t, WALL_LEFT, goal=other), 900.0, -90.0)
+    t = escaping(escape, WALL_LEFT, t + DT, rho=900.0, goal=other)
+    third, rho = escape.active, 900.0
+    while escape.active is not None:
+        rho += 5.0
+        escape.propose(percept(t, WALL_LEFT, goal=other), rho, -90.0)
+        t += DT
+    assert third.outcome == "led away" and third.rho_end == 1105.0

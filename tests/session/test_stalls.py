@@ -238,3 +238,17 @@ def test_a_goal_in_a_pocket_is_reached():
     result = room_run(31014, Goal(-120.0, 323.0), escape=True, max_time=90)
     assert result.outcome.value == "goal_reached", result.message
     assert result.collisions == 0
+
+
+def test_a_way_round_that_leads_far_from_the_goal_is_given_up():
+    """Room 43016: the goal lies deep in a pocket 119 mm wide between the arena's wall and
+    a thin wall. The first escape, round the thin wall's tip, curves past the pocket's
+    mouth and follows the arena's wall away; it used to go round the whole room until the
+    time limit. Now it is left 200 mm farther from the goal than where it began, and the
+    goal rules, driving straight back, bring the robot into the pocket."""
+    result = room_run(43016, Goal(59.0, -251.0), escape=True, max_time=60)
+    assert result.outcome.value == "goal_reached", result.message
+    first = result.extra["escapes"][0]
+    assert first["outcome"] == "led away"
+    assert 200 < first["rho_end"] - first["rho_start"] < 220
+    assert result.collisions == 0
