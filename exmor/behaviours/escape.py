@@ -29,8 +29,8 @@ Khepera knows (odometry and its IR distances):
   by `away` mm (200) for the first escape to a goal, twice that for the second, four times
   for the third, and so on: the goal rules drive again, and the next escape goes the other
   way round (a doubling search, as on the "cow path" problem: which way round is shorter is
-  unknown, so each is tried in turn, for ever farther; before, the first way round was
-  followed for `max_length`, round a whole room in room 43016);
+  unknown, so each is tried in turn, for ever farther; without it, room 43016's first
+  escape followed the arena's wall round the whole room until the time limit);
 - it *gives up* after `max_length` mm of outline (the goal may be unreachable, or the
   odometry lost): the goal rules drive again, and later escapes go the other way round,
   turning first until the obstacle is beside the robot on that side.

@@ -20,6 +20,7 @@ from exmor.body import SENSOR_COUNT
 from exmor.geometry import Pose, wrap_degrees, wrap_radians
 from exmor.quick_init import quick_init
 
+
 class _once:
     """A value computed on first access and kept in the instance's dict (read straight
     from there afterwards). functools.cached_property does the same under a lock that

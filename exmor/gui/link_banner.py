@@ -12,7 +12,7 @@ from __future__ import annotations
 from PySide6.QtCore import Signal
 from PySide6.QtWidgets import QPushButton, QWidget
 
-from exmor.gui.notice_bar import NoticeBar, escape_html as _escape
+from exmor.gui.notice_bar import NoticeBar, escape_html
 
 
 class LinkBanner(NoticeBar):
@@ -34,5 +34,5 @@ class LinkBanner(NoticeBar):
 
     def show_failure(self, headline: str, detail: str) -> None:
         """Say what failed (`headline`) and why (`detail`, the link's own words)."""
-        self.text.setText(f"<b>{_escape(headline)}</b><br>{_escape(detail)}")
+        self.text.setText(f"<b>{escape_html(headline)}</b><br>{escape_html(detail)}")
         self.show()

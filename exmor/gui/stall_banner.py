@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from PySide6.QtWidgets import QWidget
 
-from exmor.gui.notice_bar import NoticeBar, escape_html as _escape
+from exmor.gui.notice_bar import NoticeBar, escape_html
 from exmor.gui.runner import Snapshot
 
 MAX_LISTED = 5
@@ -29,14 +29,14 @@ def stall_text(snap: Snapshot | None) -> str | None:
         if record.fired and record.fired.startswith("escape"):
             hint = "<br>The goal level escapes: it follows the obstacle's outline."
         words = record.stall[:1].upper() + record.stall[1:]
-        return f"<b>⚠ {_escape(words)}</b>{hint}"
+        return f"<b>⚠ {escape_html(words)}</b>{hint}"
     stalls = snap.result.extra.get("stalls") or []
     if not stalls:
         return None
     count = len(stalls)
     lines = [f"<b>This run was stuck {count} time{'s' * (count != 1)}:</b>"]
     for stall in stalls[:MAX_LISTED]:
-        lines.append(f"at {stall['start']:.1f} s, {_escape(stall['text'])}")
+        lines.append(f"at {stall['start']:.1f} s, {escape_html(stall['text'])}")
     if count > MAX_LISTED:
         lines.append(f"… and {count - MAX_LISTED} more (the run log lists them all)")
     return "<br>".join(lines)

@@ -335,8 +335,8 @@ def test_once_one_way_round_led_away_every_later_escape_to_that_goal_goes_the_ot
 
 
 def test_an_escape_that_leads_far_away_turns_back_and_the_next_may_lead_twice_as_far():
-    # Room 43016: the first way round a thin wall led round the whole room, 2000 mm, before
-    # the escape gave up; a way that leads 200 mm farther from the goal is left at once.
+    # Room 43016: the first way round a thin wall led round the whole room until the time
+    # limit; a way that leads 200 mm farther from the goal is left at once.
     escape = OutlineEscape(AlwaysLeft())
     t = escaping(escape, WALL_LEFT)
     first = escape.active
