@@ -176,3 +176,38 @@ def test_a_short_twisted_path_back_at_its_start_is_not_a_loop():
                         (-90, 100)):
         assert not _drive(tracker, pose, turn_deg=turn, ahead=ahead)
     assert not tracker.closed
+
+
+def _circle_left(tracker: LoopTracker, pose: list[float], radius: float) -> bool:
+    """Drive once round a circle of `radius` mm counter-clockwise, 1° a tick, back to the
+    same pose (a follower curving about in free space); True once the tracker was done."""
+    step = radius * math.radians(1)
+    for _ in range(360):
+        pose[2] += math.radians(0.5)
+        pose[0] += step * math.cos(pose[2])
+        pose[1] += step * math.sin(pose[2])
+        pose[2] += math.radians(0.5)
+        if tracker.update(*pose):
+            return True
+    return False
+
+
+def test_a_lap_with_circles_in_free_space_on_the_way_is_still_the_outer_wall():
+    # round a 1000 x 400 room clockwise (-360°), with two whole circles to the left where
+    # the follower lost a thin wall's tip (+720°): the turning says counter-clockwise, but
+    # the ring encloses the room, and a small circle only its own small area (room 63049
+    # with noise: such laps were taken for obstacles until the time limit)
+    pose = [0.0, 0.0, 0.0]
+    tracker = LoopTracker(tuple(pose))
+    assert not _drive(tracker, pose, ahead=700)
+    assert not _circle_left(tracker, pose, 40.0)
+    for turn, ahead in ((0, 300), (-90, 400), (-90, 500)):
+        assert not _drive(tracker, pose, turn_deg=turn, ahead=ahead)
+    assert not _circle_left(tracker, pose, 40.0)
+    for turn, ahead in ((0, 500), (-90, 400)):
+        assert not _drive(tracker, pose, turn_deg=turn, ahead=ahead)
+    assert _drive(tracker, pose, turn_deg=-90, ahead=100)  # at the start, turning east
+    assert tracker.closed and not tracker.overshot
+    assert math.degrees(tracker.turning) > 300  # two circles more than a lap
+    assert tracker.kind == OUTER_WALL
+

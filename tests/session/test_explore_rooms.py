@@ -84,3 +84,16 @@ def test_steps_blocked_on_the_way_get_one_more_try_before_the_end():
     report = result.extra["exploration"]
     assert any("step into the waypoint" in r["plan"] for r in report["recoveries"])
     assert report["complete"] and report["coverage"] >= 0.9, report
+
+
+def test_a_lap_that_circled_in_free_space_on_the_way_is_still_the_outer_wall():
+    # room 63049 with noise: where the follower lost the tips of thin walls jutting out of
+    # the outer wall it circled in free space, so its laps of the room turned +400° and were
+    # taken for obstacles met first, one after another, until the 1200 s limit (the map
+    # complete all along); the area a lap encloses says clockwise
+    _, result = explore_room(63049, ideal=False)
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
+    assert outer["kind"] == "outer wall" and outer["turning_deg"] > 0
+    assert report["time"] < 300 and report["coverage"] >= 0.9, report

@@ -164,8 +164,20 @@ class LoopTracker:
 
     @property
     def kind(self) -> str:
-        """What the loop went round, by its turning: an obstacle (counter-clockwise, the
-        wall on the robot's left) or the outer wall (clockwise)."""
+        """What the loop went round: an obstacle (counter-clockwise, the wall on the robot's
+        left) or the outer wall (clockwise).
+
+        A loop that closed after turning at least `close_turn_deg` either way went round
+        something, and the sign of the area its ring encloses says which way: the follower
+        may have circled in free space on the way (where it lost a thin wall's tip), and
+        each such circle adds a whole turn to the turning but only its own small area (room
+        63049 with noise: laps of the room turned +400°, were taken for obstacles met first
+        one after another, and the exploration ran to its time limit). Any other loop (not
+        closed, overshot, or a twisted lap closed by its length) has only its turning.
+        """
+        if self.closed and not self.overshot \
+                and abs(self.turning) >= math.radians(self.close_turn_deg):
+            return OBSTACLE if signed_area(self.ring()) > 0 else OUTER_WALL
         return OBSTACLE if self.turning > 0 else OUTER_WALL
 
     def summary(self) -> dict[str, object]:
@@ -174,6 +186,17 @@ class LoopTracker:
                 "closed": self.closed, "overshot": self.overshot, "rejoined": self.rejoined,
                 "abandoned": self.abandoned, "lost": self.lost,
                 "contact_mm": round(self.contact_length, 1)}
+
+
+def signed_area(points: list[tuple[float, float]]) -> float:
+    """mm², positive when the closed polyline `points` runs counter-clockwise (the shoelace
+    formula): each part of the plane counts as often as the path winds round it, so a small
+    circle the follower drove in free space adds only its own small area."""
+    if len(points) < 3:
+        return 0.0
+    xy = np.asarray(points, dtype=float)
+    x, y = xy[:, 0], xy[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
 def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
