@@ -211,3 +211,33 @@ def test_a_lap_with_circles_in_free_space_on_the_way_is_still_the_outer_wall():
     assert math.degrees(tracker.turning) > 300  # two circles more than a lap
     assert tracker.kind == OUTER_WALL
 
+
+
+def _lap_lost_at_the_end(offset: float) -> LoopTracker:
+    """Clockwise round a 1000 x 400 room with the wall in sight, back up its west side
+    `offset` mm west of the start with the wall out of sight for the last 300 mm (a black
+    wall's tip the sensors miss, just before the start)."""
+    tracker = LoopTracker((0.0, 0.0, 0.0))
+    x = y = 0.0
+    legs = ((1, 0, 1000), (0, -1, 400), (-1, 0, 1000 + offset), (0, 1, 450))
+    for dx, dy, length in legs:
+        heading = math.atan2(dy, dx)
+        for _ in range(int(length)):
+            x, y = x + dx, y + dy
+            if tracker.update(x, y, heading, wall_seen=not (dy > 0 and y > -300)):
+                return tracker
+    return tracker
+
+
+def test_a_lap_that_loses_its_wall_just_before_its_start_closes_there():
+    # the e-puck in room 63017: each lap of the room lost the black wall's tip 51-63 mm
+    # from where it began, was taken for a follower gone astray, and after four new tries
+    # the exploration ended incomplete with the map complete
+    tracker = _lap_lost_at_the_end(60.0)
+    assert tracker.closed and not tracker.lost
+    assert tracker.kind == OUTER_WALL
+
+
+def test_a_lap_that_loses_its_wall_farther_from_its_start_is_lost():
+    tracker = _lap_lost_at_the_end(150.0)
+    assert tracker.lost and not tracker.closed

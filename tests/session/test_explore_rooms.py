@@ -6,6 +6,7 @@ import pytest
 
 from exmor.khepera.twin.rooms import generate_room
 from exmor.session.experiment import Experiment, build_session
+from exmor.session.options import Options, RobotOptions
 from exmor.session.records import Outcome
 
 ROOMS = (0, 1, 2, 4, 5, 12, 20, 48, 4719, 6206, 7033, 8040, 11010)
@@ -21,10 +22,11 @@ wall were taken for obstacles and the room inside given up: coverage 0.85), 1101
 the twin held on the end of a polygon's edge for 42 s (coverage 0.40)."""
 
 
-def explore_room(seed: int, *, ideal: bool):
+def explore_room(seed: int, *, ideal: bool, model: str = "khepera1"):
     """Room `seed` explored (noise seed = room seed): the session and its result."""
+    options = Options(robot=RobotOptions(model=model))
     session = build_session(Experiment(level="explore", world=generate_room(seed), ideal=ideal,
-                                       seed=seed, max_time=None))
+                                       seed=seed, max_time=None, options=options))
     try:
         return session, session.run()
     finally:
@@ -97,3 +99,16 @@ def test_a_lap_that_circled_in_free_space_on_the_way_is_still_the_outer_wall():
     outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
     assert outer["kind"] == "outer wall" and outer["turning_deg"] > 0
     assert report["time"] < 300 and report["coverage"] >= 0.9, report
+
+
+def test_a_lap_that_loses_a_black_walls_tip_just_before_its_start_closes_there():
+    # the e-puck in room 63017, ideal: each lap of the room lost the tip of a black wall
+    # (its sensors see black only very near) 51-63 mm before its start; four laps in a row
+    # were taken for a follower gone astray, and after seeking other walls the exploration
+    # ended incomplete at 938 s with the map complete
+    _, result = explore_room(63017, ideal=True, model="epuck")
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
+    assert outer["closed"] and outer["kind"] == "outer wall"
+    assert report["time"] < 400 and report["coverage"] >= 0.9, report

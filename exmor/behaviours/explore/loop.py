@@ -20,7 +20,11 @@ turns), marking it `overshot`: not one and a half, for a wall that juts out of t
 wall turns the loop half a turn more before it is back (along the jut, round its tip, back
 along its other side). It gives up when the path gets longer than `max_length` (`abandoned`): either way the run goes on and never loops
 forever. A follower that lost its wall (nothing on the left for `lost_after` mm: it curves
-about in free space) ends the loop as `lost`, which is not a loop round anything.
+about in free space) ends the loop as `lost`, which is not a loop round anything, unless it
+has had a wall in sight for `untwisted_length` mm and loses it within `rejoin_radius` of its
+start: a lap that lost a wall the sensors barely see (a black wall's tip) just before it
+was back, closed there (the e-puck in room 63017 lost four laps so, 51-63 mm from their
+starts, and the exploration gave up with the map complete).
 
 A lap can also be twisted, turning a whole turn each way: following the outer wall, the
 robot leaves it at an obstacle close beside it, goes round that (+360°) and back onto the
@@ -117,7 +121,10 @@ class LoopTracker:
         elif self.length > self.max_length:
             self.abandoned = True
         elif self._unseen > self.lost_after:
-            self.lost = True
+            if self.contact_length >= self.untwisted_length and away <= self.rejoin_radius:
+                self.closed = True  # a lap lost just before its start: closed there
+            else:
+                self.lost = True
         return self.done
 
     def _going_its_way(self, x: float, y: float, heading: float) -> bool:
