@@ -28,6 +28,7 @@ FLOOR = QColor(246, 246, 242)
 FLOOR_UNDER_MAP = QColor(214, 214, 210)
 WALL = QColor(70, 70, 70)
 OBSTACLE = QColor(150, 150, 150)
+OUTLINE_OVER_MAP = QColor(90, 90, 90, 200)  # the obstacles' true outlines over a grid map
 TRUE_COLOUR = QColor(20, 130, 60)  # the twin's true pose and path: solid green
 ODOMETRY_COLOUR = QColor(30, 90, 220)  # the robot's belief: dashed blue
 GOAL_COLOUR = QColor(210, 30, 30)
@@ -52,10 +53,19 @@ def draw_arena(painter: QPainter, world: World, *, under_map: bool = False) -> N
     painter.setPen(Qt.PenStyle.NoPen)
     painter.setBrush(FLOOR_UNDER_MAP if under_map else FLOOR)
     painter.drawRect(QRectF(0, 0, world.width, world.height))
-    painter.save()
-    painter.setClipRect(QRectF(0, 0, world.width, world.height))  # as the twin sees them
     painter.setBrush(OBSTACLE)
     painter.setPen(pen(WALL, 1.0))
+    _draw_obstacles(painter, world)
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+    painter.setPen(pen(WALL, 4.0))
+    painter.drawRect(QRectF(0, 0, world.width, world.height))
+
+
+def _draw_obstacles(painter: QPainter, world: World) -> None:
+    """Every obstacle with the painter's pen and brush, clipped to the arena as the twin
+    sees them."""
+    painter.save()
+    painter.setClipRect(QRectF(0, 0, world.width, world.height))
     for obstacle in world.obstacles:
         shape = obstacle.primitive()
         if isinstance(shape, Circle):
@@ -63,8 +73,15 @@ def draw_arena(painter: QPainter, world: World, *, under_map: bool = False) -> N
         else:
             painter.drawPolygon(QPolygonF([QPointF(x, y) for x, y in shape.points]))
     painter.restore()
+
+
+def draw_obstacle_outlines(painter: QPainter, world: World) -> None:
+    """Every obstacle's outline and the arena's alone, in the world frame: drawn over a grid
+    map, so that what the robot believes can be told from what is there (the map's
+    confident cells would otherwise hide the obstacles under them)."""
     painter.setBrush(Qt.BrushStyle.NoBrush)
-    painter.setPen(pen(WALL, 4.0))
+    painter.setPen(pen(OUTLINE_OVER_MAP, 1.2))
+    _draw_obstacles(painter, world)
     painter.drawRect(QRectF(0, 0, world.width, world.height))
 
 

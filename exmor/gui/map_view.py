@@ -308,6 +308,10 @@ class MapView(MapOverlay, MapMouse, QWidget):
                 self._map_source = grid
                 self._map_image = paint.map_qimage(grid.prob)
             paint.draw_map_image(painter, self._map_image, grid.x0, grid.y0, grid.cell)
+            if self.world is not None:  # the truth over the belief
+                painter.setTransform(scene)
+                paint.draw_obstacle_outlines(painter, self.world)
+                painter.setTransform(self.start_transform() * scene)
         exploration = snap.exploration if snap is not None else None
         if exploration is not None and exploration.sectors is not None:
             done = exploration.phase is Phase.DONE  # nothing is headed for any more

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from types import SimpleNamespace
 
@@ -13,6 +14,7 @@ from PySide6.QtWidgets import QFileDialog
 
 from exmor.behaviours.percept import Goal
 from exmor.gui.map_paint import map_qimage
+from exmor.maps.base import MapImage
 from exmor.session.session import State
 from tests.gui.conftest import WAIT_MS, WORLDS, run_until
 
@@ -249,3 +251,26 @@ def test_a_run_towards_a_refused_goal_does_not_start(qtbot, window, host):
     host.start()
     assert host.state() is State.IDLE
     assert "not started" in window.status.error.text()
+
+
+def test_obstacles_stay_visible_over_a_confident_grid_map(qtbot, window, host):
+    # a map sure that the box's place is free floor would hide the box under white cells:
+    # its true outline is drawn over the map, so belief and truth can be compared
+    assert host.connect_twin(WORLDS / "one_obstacle.toml")  # a box x 200-400, y 150-300
+    assert host.set_mapping("elfes")
+    run_until(qtbot, host, 2)
+    qtbot.waitUntil(lambda: window.map_view.snapshot is not None, timeout=WAIT_MS)
+    view = window.map_view
+    everywhere_free = MapImage(np.zeros((300, 300)), -1500.0, -1500.0, 10.0)
+    view.set_snapshot(dataclasses.replace(view.snapshot, map_image=everywhere_free))
+    image = view.grab().toImage()
+
+    def darkest(x: float, y: float) -> int:  # world mm; the darkest pixel within 2 px
+        p = view.scene_transform().map(QPointF(x, y)).toPoint()
+        return min(image.pixelColor(p.x() + dx, p.y() + dy).lightness()
+                   for dx in range(-2, 3) for dy in range(-2, 3))
+
+    inside = darkest(300, 225)
+    assert inside > 200  # the confident free cells cover the box's fill
+    assert darkest(200, 225) < inside - 60  # but not its left edge
+    assert darkest(300, 150) < inside - 60  # nor its lower one
