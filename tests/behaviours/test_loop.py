@@ -241,3 +241,19 @@ def test_a_lap_that_loses_its_wall_just_before_its_start_closes_there():
 def test_a_lap_that_loses_its_wall_farther_from_its_start_is_lost():
     tracker = _lap_lost_at_the_end(150.0)
     assert tracker.lost and not tracker.closed
+
+
+def test_only_a_loop_closed_round_a_counter_clockwise_ring_surely_went_round_an_obstacle():
+    round_it = LoopTracker((100.0, 0.0, math.pi / 2))
+    drive_circle(round_it, cx=0, cy=0, r=100, turns=2)
+    assert round_it.closed and round_it.round_its_inside
+
+    room = LoopTracker((300.0, 0.0, -math.pi / 2))
+    drive_circle(room, cx=0, cy=0, r=300, turns=2, ccw=False)
+    assert room.closed and not room.round_its_inside
+
+    # two turns without coming back: its turning says obstacle, but it has no ring to
+    # be sure by (a lap with circles in free space may turn so, room 4719)
+    overshot = LoopTracker((100.0, 0.0, math.pi / 2), close_radius=1.0, rejoin_length=0.0)
+    drive_circle(overshot, cx=-5, cy=0, r=110, turns=3)
+    assert overshot.overshot and overshot.kind == OBSTACLE and not overshot.round_its_inside

@@ -116,25 +116,62 @@ def closed_ccw_loop(radius: float, cx: float = 0.0, cy: float = 0.0) -> LoopTrac
     return tracker
 
 
-def test_after_four_loops_the_obstacles_way_the_longest_is_taken_for_the_outer_wall():
+def overshot_ccw_loop(radius: float, cx: float = 0.0, cy: float = 0.0) -> LoopTracker:
+    """Two turns counter-clockwise without coming back to the start (it is passed 5 mm
+    off): closed as overshot, its way round told by its turning alone, as a lap of the
+    room with circles in free space on the way may be."""
+    tracker = LoopTracker((cx + radius, cy, math.pi / 2), close_radius=1.0, rejoin_length=0.0)
+    ox, r = cx - 5.0, radius + 10.0
+    for k in range(1, 800):
+        a = math.radians(k)
+        if tracker.update(ox + r * math.cos(a), cy + r * math.sin(a), a + math.pi / 2):
+            break
+    assert tracker.overshot and tracker.kind == "obstacle" and not tracker.round_its_inside
+    return tracker
+
+
+def after_three_loops(make) -> ExploreLevel:
+    """Following the outer wall after three loops the obstacle's way, made by `make`."""
     level = level_in(Phase.OUTER)
     level.grid = None
     for radius, cx, cy in ((100.0, 0, 0), (300.0, 1000, 0), (150.0, 0, 1000)):
-        loop = closed_ccw_loop(radius, cx, cy)
+        loop = make(radius, cx, cy)
         level._early_trackers.append(loop)
         level._early_loops.append(loop.ring())
-    level.follower.tracker = closed_ccw_loop(120.0, 1000, 1000)
+    return level
+
+
+def test_after_four_loops_the_obstacles_way_the_longest_is_taken_for_the_outer_wall():
+    level = after_three_loops(overshot_ccw_loop)
+    level.follower.tracker = overshot_ccw_loop(120.0, 1000, 1000)
     level.propose(percept(pose=Pose(1120.0, 1000.0, math.pi / 2), time=100.0))
     assert level.phase is Phase.NAVIGATE and level.grid is not None
     assert level.grid.columns * level.grid.size >= 600  # built from the 300 mm loop
     assert "longest" in level.recoveries[-1]["plan"]
 
 
+def test_loops_closed_round_counter_clockwise_rings_are_never_taken_for_the_room():
+    # the e-puck in room 25014 went round one polygon again and again, and the longest of
+    # those loops was taken for the room (coverage 0.43): now it seeks other walls, and
+    # after four tries the exploration ends saying why
+    level = after_three_loops(closed_ccw_loop)
+    for k in range(5):
+        level.phase = Phase.OUTER
+        level.follower.tracker = closed_ccw_loop(120.0 + k, 1000, 1000)
+        level.propose(percept(pose=Pose(1120.0 + k, 1000.0, math.pi / 2), time=100.0 + k))
+        assert level.grid is None
+        assert (level.phase is Phase.SEEK) == (k < 4), k
+    assert level.phase is Phase.DONE and not level.complete
+    assert "found no outer wall" in level.finished
+    assert [r["plan"] for r in level.recoveries].count("give up") == 1
+
+
 def test_a_loop_round_an_obstacle_gone_round_before_does_not_count_towards_the_four():
     # met again from a cul-de-sac, one obstacle gone round four times is one obstacle: the
     # robot seeks on (room 12053 with noise went round a small dark pillar twice, and the
-    # longest of four loops, 614 mm, was taken for the room); at eight loops in all the
-    # longest is taken anyway, so seeking ends
+    # longest of four loops, 614 mm, was taken for the room); only at eight loops in all
+    # does it conclude that it found no outer wall (and, each loop closed round a
+    # counter-clockwise ring, none is taken for it: it seeks another wall)
     level = level_in(Phase.OUTER)
     level.grid = None
     loops = [closed_ccw_loop(radius) for radius in (100.0, 105.0, 110.0, 115.0, 120.0,
@@ -142,9 +179,10 @@ def test_a_loop_round_an_obstacle_gone_round_before_does_not_count_towards_the_f
     for k, loop in enumerate(loops):
         level.phase, level.follower.tracker = Phase.OUTER, loop  # following, this loop closed
         level.propose(percept(pose=Pose(loop.start[0], 0.0, math.pi / 2), time=1.0 * k))
-        assert (level.phase is Phase.SEEK and level.grid is None) == (k < 7), k
-    assert level.phase is Phase.NAVIGATE
-    assert any("longest" in r["plan"] for r in level.recoveries) and level.revisits == 7
+        assert level.phase is Phase.SEEK and level.grid is None, k
+        concluded = any("found no outer wall" in r["why"] for r in level.recoveries)
+        assert concluded == (k == 7), k
+    assert level.revisits == 7
 
 
 def test_readings_that_only_jitter_with_the_sensor_noise_while_the_wheels_turn_are_pushing():

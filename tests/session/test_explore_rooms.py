@@ -112,3 +112,19 @@ def test_a_lap_that_loses_a_black_walls_tip_just_before_its_start_closes_there()
     outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
     assert outer["closed"] and outer["kind"] == "outer wall"
     assert report["time"] < 400 and report["coverage"] >= 0.9, report
+
+
+def test_loops_round_one_obstacle_are_never_taken_for_the_room():
+    # the e-puck in room 25014, ideal: it went round a polygon beside the wall (a passage
+    # of 113 mm for its 70 mm body) nine times and never round the room, and the longest
+    # of those counter-clockwise loops (603 mm) was taken for the outer wall: "complete"
+    # at coverage 0.43. Now it seeks other walls and, finding none it can follow round,
+    # says so: a run claims complete only with a map worth the word
+    _, result = explore_room(25014, ideal=True, model="epuck")
+    report = result.extra["exploration"]
+    assert report["time"] < 600
+    if report["complete"]:
+        assert report["coverage"] >= 0.9, report
+    else:
+        assert result.outcome is Outcome.STOPPED
+        assert "found no outer wall" in report["reason"], report["reason"]

@@ -182,10 +182,21 @@ class LoopTracker:
         one after another, and the exploration ran to its time limit). Any other loop (not
         closed, overshot, or a twisted lap closed by its length) has only its turning.
         """
-        if self.closed and not self.overshot \
-                and abs(self.turning) >= math.radians(self.close_turn_deg):
+        if self._ring_tells:
             return OBSTACLE if signed_area(self.ring()) > 0 else OUTER_WALL
         return OBSTACLE if self.turning > 0 else OUTER_WALL
+
+    @property
+    def _ring_tells(self) -> bool:
+        return self.closed and not self.overshot \
+            and abs(self.turning) >= math.radians(self.close_turn_deg)
+
+    @property
+    def round_its_inside(self) -> bool:
+        """Whether the loop surely went round an obstacle: it closed round a counter-clockwise
+        ring (`kind` told by the ring). Going round the room runs clockwise, so such a loop
+        is never the outer wall, however long."""
+        return self._ring_tells and self.kind == OBSTACLE
 
     def summary(self) -> dict[str, object]:
         return {"kind": self.kind, "length_mm": round(self.length, 1),

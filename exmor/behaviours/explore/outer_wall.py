@@ -73,6 +73,7 @@ SEEK_ELSEWHERE_TURN_DEG = 72.0
 """Each new try turns this much farther than the last (180°, 252°, 324°, ...)."""
 
 SEEK_ELSEWHERE_PLAN = "turn away and seek another wall"
+NO_ROOM_PLAN = "each went round an obstacle: turn away and seek another wall"
 
 SEEK_LIMIT_S = 45.0
 """Seeking straight ahead longer than this finds no wall in any room of a few metres: the
@@ -152,9 +153,16 @@ class OuterWall:
             return Proposal(STOP, fired="explore: that was an obstacle")
         if tracker.kind == OBSTACLE:  # loop after loop, and none the outer wall's way round
             loops = [*self._early_trackers, tracker]
-            if tracker is not max(loops, key=lambda t: t.length):
+            # a loop that closed round a counter-clockwise ring went round an obstacle,
+            # however long (the e-puck in room 25014, ideal, went nine times round a polygon
+            # beside the wall, and the longest loop, 603 mm, was taken for the room:
+            # complete at coverage 0.43); one the turning alone told may be the room
+            rooms = [t for t in loops if not t.round_its_inside]
+            if not rooms:  # every one went round an obstacle: the room is still to be found
+                return self._no_room_yet(percept, tracker, len(loops))
+            if tracker is not max(rooms, key=lambda t: t.length):
                 self.loops.append(tracker.summary())  # the earlier ones are listed already
-            tracker = max(loops, key=lambda t: t.length)
+            tracker = max(rooms, key=lambda t: t.length)
             self.recoveries.append({
                 "time": round(percept.time, 1), "phase": Phase.SEEK.value,
                 "why": f"went round {len(loops)} obstacles and found no outer wall",
@@ -163,6 +171,16 @@ class OuterWall:
         self._build_grid(tracker, percept.time)
         self.phase = Phase.NAVIGATE
         return Proposal(STOP, fired="explore: outer wall done")
+
+    def _no_room_yet(self, percept: Percept, tracker: LoopTracker, loops: int) -> Proposal:
+        """Loop after loop round an obstacle (each closed round a counter-clockwise ring):
+        seek another wall."""
+        self.loops.append(tracker.summary())
+        self._early_loops.append(tracker.ring())
+        self._early_trackers.append(tracker)
+        return self._seek_another_wall(percept, f"went round {loops} obstacles and found no "
+                                       "outer wall", NO_ROOM_PLAN, "",
+                                       "explore: that was an obstacle", tracker.points)
 
     def _build_grid(self, tracker: LoopTracker, now: float) -> None:
         """Steps 3-6, and the obstacles met before the outer wall."""
@@ -192,22 +210,33 @@ class OuterWall:
 
     def _seek_elsewhere(self, percept: Percept) -> Proposal:
         """Loops round nothing, `LOST_IN_A_ROW` at one place or `LOST_ANYWHERE` wherever:
-        turn away and seek another wall."""
-        tries = sum(1 for r in self.recoveries if r.get("plan") == SEEK_ELSEWHERE_PLAN)
+        seek another wall."""
         why = (f"lost the wall it followed {self._lost_in_a_row} times in a row at one place"
                if self._lost_in_a_row >= LOST_IN_A_ROW else
                f"lost the walls it followed {self._lost_since_kept} times in a row")
         self._lost_in_a_row = self._lost_since_kept = 0
+        return self._seek_another_wall(percept, why, SEEK_ELSEWHERE_PLAN,
+                                       "no wall could be followed round: ",
+                                       "explore: wall lost again, seek another")
+
+    def _seek_another_wall(self, percept: Percept, why: str, plan: str, ending: str,
+                           fired: str, loop: list[tuple[float, float]] | None = None
+                           ) -> Proposal:
+        """Turn away (from `loop`'s middle, else from what is ahead) and seek another wall,
+        each time in another direction, at most `SEEK_ELSEWHERE_TRIES` times for one
+        `plan`; then end the exploration saying why."""
+        tries = sum(1 for r in self.recoveries if r.get("plan") == plan)
         if tries >= SEEK_ELSEWHERE_TRIES:
             self.recoveries.append({"time": round(percept.time, 1), "phase": Phase.OUTER.value,
                                     "why": why, "plan": "give up"})
-            return self._finish(percept, False, f"no wall could be followed round: {why}, "
-                                f"after seeking {tries} other walls")
+            return self._finish(percept, False,
+                                f"{ending}{why}, after seeking {tries} other walls")
         self.recoveries.append({"time": round(percept.time, 1), "phase": Phase.OUTER.value,
-                                "why": why, "plan": SEEK_ELSEWHERE_PLAN})
-        self._escape(percept)
+                                "why": why, "plan": plan})
+        self._escape(percept, loop)
         self._escape_heading += math.radians(SEEK_ELSEWHERE_TURN_DEG * tries)
-        return Proposal(STOP, fired="explore: wall lost again, seek another")
+        self.phase = Phase.SEEK
+        return Proposal(STOP, fired=fired)
 
     def _escape(self, percept: Percept, loop: list[tuple[float, float]] | None = None) -> None:
         """Turn away from the obstacle gone round (`loop`; else the one ahead), then seek."""
