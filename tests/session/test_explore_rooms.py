@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from exmor.khepera.twin.rooms import generate_room
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import Options, RobotOptions
 from exmor.session.records import Outcome
+
+WORLDS = Path(__file__).resolve().parents[2] / "examples" / "worlds"
 
 ROOMS = (0, 1, 2, 4, 5, 12, 20, 48, 4719, 6206, 7033, 8040, 11010)
 """A fixed set: 4 is the issue's livelock (turning away between an obstacle and a wall
@@ -128,3 +132,20 @@ def test_loops_round_one_obstacle_are_never_taken_for_the_room():
     else:
         assert result.outcome is Outcome.STOPPED
         assert "found no outer wall" in report["reason"], report["reason"]
+
+
+def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning():
+    # the shipped labyrinth with noise seed 2: the lap runs along both sides of every wall
+    # and its ring encloses next to nothing (240 mm² for 3.1 m), so the sign of that area
+    # is noise; read as counter-clockwise, the lap was taken for an obstacle met first and
+    # the exploration took 123 s instead of 71 s
+    session = build_session(Experiment(level="explore", world=WORLDS / "labyrinth.toml",
+                                       ideal=False, seed=2, max_time=None))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    report = result.extra["exploration"]
+    first = report["loops"][0]
+    assert first["kind"] == "outer wall" and "sectors" in first, report["loops"]
+    assert report["complete"] and report["time"] < 100, report

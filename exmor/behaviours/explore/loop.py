@@ -45,6 +45,10 @@ import numpy as np
 
 OBSTACLE, OUTER_WALL = "obstacle", "outer wall"
 
+RING_AREA_SHARE = 0.01
+"""A ring that encloses less than this share of its length squared tells nothing by the
+sign of its area (a room's lap encloses about 0.05 of it, a square 1/16, a circle 1/4π)."""
+
 START_HEADING_DEG = 90.0
 """Coming back within `close_radius` of the start closes a loop only going within this of
 a heading the loop had there: a start at the mouth of a pocket behind a thin wall is passed
@@ -182,21 +186,30 @@ class LoopTracker:
         one after another, and the exploration ran to its time limit). Any other loop (not
         closed, overshot, or a twisted lap closed by its length) has only its turning.
         """
-        if self._ring_tells:
-            return OBSTACLE if signed_area(self.ring()) > 0 else OUTER_WALL
+        area = self._ring_area()
+        if area is not None:
+            return OBSTACLE if area > 0 else OUTER_WALL
         return OBSTACLE if self.turning > 0 else OUTER_WALL
 
-    @property
-    def _ring_tells(self) -> bool:
-        return self.closed and not self.overshot \
-            and abs(self.turning) >= math.radians(self.close_turn_deg)
+    def _ring_area(self) -> float | None:
+        """The signed area of the ring when it tells the way round: the loop closed after
+        turning at least `close_turn_deg`, and the ring encloses at least `RING_AREA_SHARE`
+        of its length squared. A lap of a labyrinth runs along both sides of every wall
+        and encloses next to nothing (240 mm² for a 3.1 m lap), and its sign is noise."""
+        if not self.closed or self.overshot \
+                or abs(self.turning) < math.radians(self.close_turn_deg):
+            return None
+        ring = self.ring()
+        area = signed_area(ring)
+        return area if abs(area) >= RING_AREA_SHARE * path_length(ring) ** 2 else None
 
     @property
     def round_its_inside(self) -> bool:
         """Whether the loop surely went round an obstacle: it closed round a counter-clockwise
         ring (`kind` told by the ring). Going round the room runs clockwise, so such a loop
         is never the outer wall, however long."""
-        return self._ring_tells and self.kind == OBSTACLE
+        area = self._ring_area()
+        return area is not None and area > 0
 
     def summary(self) -> dict[str, object]:
         return {"kind": self.kind, "length_mm": round(self.length, 1),
