@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from exmor.behaviours.explore.loop import OBSTACLE, OUTER_WALL, LoopTracker, encloses, inside_by
+from exmor.behaviours.explore.loop import (OBSTACLE, OUTER_WALL, LoopTracker, encloses, inside_by,
+                                           runs_clockwise)
 
 
 def drive_circle(tracker: LoopTracker, *, cx: float, cy: float, r: float, turns: float,
@@ -257,3 +258,11 @@ def test_only_a_loop_closed_round_a_counter_clockwise_ring_surely_went_round_an_
     overshot = LoopTracker((100.0, 0.0, math.pi / 2), close_radius=1.0, rejoin_length=0.0)
     drive_circle(overshot, cx=-5, cy=0, r=110, turns=3)
     assert overshot.overshot and overshot.kind == OBSTACLE and not overshot.round_its_inside
+
+
+def test_runs_clockwise_needs_a_ring_that_encloses_something():
+    square = [(0.0, 0.0), (0.0, 400.0), (400.0, 400.0), (400.0, 0.0)]  # clockwise
+    assert runs_clockwise(square) and not runs_clockwise(square[::-1])
+    # along both sides of a wall and back: clockwise, but enclosing next to nothing
+    sliver = [(0.0, 0.0), (0.0, 2.0), (1000.0, 2.0), (1000.0, 0.0)]
+    assert not runs_clockwise(sliver)

@@ -149,3 +149,14 @@ def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning()
     first = report["loops"][0]
     assert first["kind"] == "outer wall" and "sectors" in first, report["loops"]
     assert report["complete"] and report["time"] < 100, report
+
+
+def test_laps_taken_for_obstacles_give_up_nothing_inside_them():
+    # room 96019, ideal: each lap of the room lost a black wall's tip just before its start
+    # and circled in free space there (turning +20-35°), so the laps were taken for
+    # obstacles met first; the longest was then taken for the room, and the insides of the
+    # others, the whole room, became unreachable ("complete" at coverage 0.72)
+    _, result = explore_room(96019, ideal=True)
+    report = result.extra["exploration"]
+    assert any(r["why"].endswith("runs the room's way round") for r in report["recoveries"])
+    assert report["complete"] and report["coverage"] >= 0.9, report

@@ -230,6 +230,12 @@ def signed_area(points: list[tuple[float, float]]) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+def runs_clockwise(points: list[tuple[float, float]]) -> bool:
+    """Whether the closed polyline `points` runs clockwise, as a lap of the room does with
+    the wall on the left, enclosing at least `RING_AREA_SHARE` of its length squared."""
+    return signed_area(points) <= -RING_AREA_SHARE * path_length(points) ** 2
+
+
 def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
     """Whether the closed polyline `points` goes round the point (x, y) (even-odd rule):
     a loop that closed without enclosing the obstacle it set out to circle went round

@@ -13,7 +13,8 @@ import math
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.following import WALL_SEEN_MM
 from exmor.behaviours.explore.labels import labelled
-from exmor.behaviours.explore.loop import OBSTACLE, LoopTracker, encloses, middle, path_length
+from exmor.behaviours.explore.loop import (OBSTACLE, LoopTracker, encloses, middle, path_length,
+                                           runs_clockwise)
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import Proposal
@@ -195,12 +196,18 @@ class OuterWall:
             if not sectors:
                 continue
             if spans_room(grid, sectors) and path_length(early) >= tracker.length:
-                self.recoveries.append({
-                    "time": round(now, 1), "phase": Phase.SEEK.value,
-                    "why": "a loop taken for an obstacle met first spans the room",
-                    "plan": "it went along the outer wall: nothing inside it is given up"})
+                why = "a loop taken for an obstacle met first spans the room"
+            elif runs_clockwise(early):
+                # its turning said obstacle, its ring the room's way round (room 96019,
+                # ideal: laps of the room lost a black wall's tip and circled in free space
+                # there; the other laps' insides, the whole room, became unreachable)
+                why = "a loop taken for an obstacle met first runs the room's way round"
+            else:
+                grid.enclose_obstacle(sectors)
                 continue
-            grid.enclose_obstacle(sectors)
+            self.recoveries.append({
+                "time": round(now, 1), "phase": Phase.SEEK.value, "why": why,
+                "plan": "it went along the outer wall: nothing inside it is given up"})
         self.grid = grid
         self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
         if tracker.overshot:
