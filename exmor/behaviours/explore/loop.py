@@ -6,9 +6,11 @@ change summed tick by tick, so a full turn is 360 degrees, not 0), notes when th
 left the start, and calls the loop closed when it comes back within `close_radius` of the
 start after turning at least `close_turn_deg` (225 degrees: a loop is back at its start
 about three quarters round, before its last corner, while a U-turn past the start, as a
-follower of the other side makes, turns only half a turn). The sign of the turning says what was followed:
-with the wall on the robot's left, going round an obstacle turns counter-clockwise
-(+360 degrees) and going round the inside of the outer wall turns clockwise (-360).
+follower of the other side makes, turns only half a turn). Which way it went round says
+what was followed: with the wall on the robot's left, going round an obstacle runs
+counter-clockwise (+360 degrees) and going round the inside of the outer wall clockwise
+(-360); a closed loop tells by the sign of the area its ring encloses, any other by the
+sign of its turning (`kind`).
 
 Odometry drifts: the robot may pass its start too far away to recognise it, which is the
 paper's known weakness ("the robot sometimes surrounds already visited obstacles or the
@@ -184,7 +186,8 @@ class LoopTracker:
         each such circle adds a whole turn to the turning but only its own small area (room
         63049 with noise: laps of the room turned +400°, were taken for obstacles met first
         one after another, and the exploration ran to its time limit). Any other loop (not
-        closed, overshot, or a twisted lap closed by its length) has only its turning.
+        closed, overshot, a twisted lap closed by its length, or one whose ring is too thin
+        to tell, see `_ring_area`) has only its turning.
         """
         area = self._ring_area()
         if area is not None:
