@@ -202,9 +202,7 @@ class LoopTracker:
         if not self.closed or self.overshot \
                 or abs(self.turning) < math.radians(self.close_turn_deg):
             return None
-        ring = self.ring()
-        area = signed_area(ring)
-        return area if abs(area) >= RING_AREA_SHARE * path_length(ring) ** 2 else None
+        return telling_area(self.ring())
 
     @property
     def round_its_inside(self) -> bool:
@@ -233,10 +231,18 @@ def signed_area(points: list[tuple[float, float]]) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)))
 
 
+def telling_area(points: list[tuple[float, float]]) -> float | None:
+    """`signed_area` of the closed polyline `points` when it is at least `RING_AREA_SHARE`
+    of its length squared, so that its sign tells the way round; else None."""
+    area = signed_area(points)
+    return area if abs(area) >= RING_AREA_SHARE * path_length(points) ** 2 else None
+
+
 def runs_clockwise(points: list[tuple[float, float]]) -> bool:
     """Whether the closed polyline `points` runs clockwise, as a lap of the room does with
     the wall on the left, enclosing at least `RING_AREA_SHARE` of its length squared."""
-    return signed_area(points) <= -RING_AREA_SHARE * path_length(points) ** 2
+    area = telling_area(points)
+    return area is not None and area < 0
 
 
 def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
