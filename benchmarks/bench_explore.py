@@ -20,14 +20,18 @@ from pathlib import Path
 
 from exmor.khepera.twin.world import World
 from exmor.session.experiment import Experiment, build_session
+from exmor.session.options import Options, RobotOptions
 
 WORLDS = Path(__file__).resolve().parents[1] / "examples" / "worlds"
 
 
-def explore(world: Path | World, *, ideal: bool, seed: int) -> tuple[dict, float]:
-    """One exploration of `world` (a file or a World): its report and the wall time."""
+def explore(world: Path | World, *, ideal: bool, seed: int,
+            robot: str = "khepera1") -> tuple[dict, float]:
+    """One exploration of `world` (a file or a World) by the `robot` model's twin: its
+    report and the wall time."""
     session = build_session(Experiment(level="explore", world=world, ideal=ideal, seed=seed,
-                                       max_time=None))
+                                       max_time=None,
+                                       options=Options(robot=RobotOptions(model=robot))))
     t0 = time.perf_counter()
     try:
         result = session.run()

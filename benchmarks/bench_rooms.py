@@ -1,8 +1,10 @@
 """Exploration on generated rooms: the share that completes with coverage >= 0.9.
 
 Run on demand: `python benchmarks/bench_rooms.py [--first N] [--count K] [--workers W]
-[--mode ideal|noisy|both]`. Each seed's room (`exmor.khepera.twin.rooms.generate_room`) is
-explored with ideal sensors and/or the twin's default noise (noise seed = room seed).
+[--mode ideal|noisy|both] [--robot khepera1|khepera2|epuck]`. Each seed's room
+(`exmor.khepera.twin.rooms.generate_room`) is explored by the robot's twin (a Khepera I
+unless `--robot` says otherwise) with ideal sensors and/or the twin's default noise (noise
+seed = room seed).
 Prints, per mode, the share of rooms explored completely with coverage of at least 0.9,
 the median and largest simulated times, and every failure's seed, coverage, time and
 reason; asserts nothing. The issue's targets: ideal >= 98 %, noisy >= 95 %.
@@ -17,16 +19,19 @@ import time
 
 from bench_explore import explore  # benchmarks/ is the script's folder
 
+from exmor.khepera.profiles import PROFILES
 from exmor.khepera.twin.rooms import generate_room
 
 GOOD_COVERAGE = 0.9
 
 
-def explore_room(job: tuple[int, bool]) -> dict:
-    """One exploration of room `seed`; what the benchmark prints of it."""
-    seed, ideal = job
+def explore_room(job: tuple[int, bool] | tuple[int, bool, str]) -> dict:
+    """One exploration of room `seed` (by a Khepera I, or the model named third); what the
+    benchmark prints of it."""
+    seed, ideal, *robot = job
     room = generate_room(seed)
-    report, wall = explore(room, ideal=ideal, seed=seed)
+    report, wall = explore(room, ideal=ideal, seed=seed,
+                           robot=robot[0] if robot else "khepera1")
     return {"seed": seed, "ideal": ideal, "complete": report["complete"],
             "coverage": report["coverage"] or 0.0, "time": report["time"] or 0.0,
             "reason": report["reason"], "wall": wall,
@@ -64,15 +69,17 @@ def main() -> None:
     parser.add_argument("--count", type=int, default=100, help="rooms (default 100)")
     parser.add_argument("--workers", type=int, default=2, help="processes (default 2)")
     parser.add_argument("--mode", choices=("ideal", "noisy", "both"), default="both")
+    parser.add_argument("--robot", choices=sorted(PROFILES), default="khepera1",
+                        help="the twin's robot model (default khepera1)")
     args = parser.parse_args()
     seeds = range(args.first, args.first + args.count)
     modes = [m for m in ("ideal", "noisy") if args.mode in (m, "both")]
-    jobs = [(seed, mode == "ideal") for mode in modes for seed in seeds]
+    jobs = [(seed, mode == "ideal", args.robot) for mode in modes for seed in seeds]
     t0 = time.perf_counter()
     with multiprocessing.Pool(args.workers) as pool:
         runs = pool.map(explore_room, jobs, chunksize=1)
-    print(f"rooms {args.first}..{args.first + args.count - 1}, {time.perf_counter() - t0:.0f} s "
-          f"wall on {args.workers} workers")
+    print(f"rooms {args.first}..{args.first + args.count - 1} ({args.robot}), "
+          f"{time.perf_counter() - t0:.0f} s wall on {args.workers} workers")
     for mode in modes:
         print("\n".join(summary(mode, [r for r in runs if r["ideal"] == (mode == "ideal")])))
 

@@ -133,3 +133,41 @@ def test_a_target_whose_centre_a_sensor_sees_occupied_is_marked_obstacle_at_once
                                   distances={2: 57.0, 3: 57.0})).fired
     assert fired == "explore: target seen occupied"
     assert level.grid.state((1, 0)) is SectorState.OBSTACLE
+
+
+def in_a_pocket(jump_failed: bool) -> ExploreLevel:
+    """A robot at (360, 120) among wall sectors (columns 2-4), the unmarked region beyond
+    them (columns 0-1); it came along y = 20 from the region's side and up to where it is."""
+    level = ExploreLevel(GoalLevel(says(40, 0, fired="1"), Goal(0, 0)), silent())
+    grid = level.grid = SectorGrid(0.0, 0.0, 80.0, 5, 3)
+    grid.mark([(i, j) for i in (2, 3, 4) for j in (0, 1, 2)], SectorState.OBSTACLE)
+    level.phase = Phase.NAVIGATE
+    for x in range(200, 361, 2):
+        level.trail.add(float(x), 20.0)
+    for y in range(20, 121, 2):
+        level.trail.add(360.0, float(y))
+    if jump_failed:
+        level._jumps_failed.add((3, 2))  # a straight drive out of wall sectors failed once
+    return level
+
+
+def test_among_wall_sectors_the_robot_first_drives_straight_to_the_nearest_free_one():
+    level = in_a_pocket(jump_failed=False)
+    level.propose(percept(pose=Pose(360.0, 120.0, math.pi), time=0.0))
+    assert level._retrace == []
+    assert (level.goal_level.goal.x, level.goal_level.goal.y) == level.grid.centre((1, 1))
+
+
+def test_once_a_straight_drive_failed_the_robot_goes_back_the_way_it_came():
+    level = in_a_pocket(jump_failed=True)
+    level.propose(percept(pose=Pose(360.0, 120.0, math.pi), time=0.0))
+    assert level._retrace, "no way back planned"
+    assert level.goal_level.goal.x == 360.0 and level.goal_level.goal.y < 120.0  # down first
+    back = [Pose(360.0, float(y), -math.pi / 2) for y in range(120, 19, -4)] + \
+           [Pose(float(x), 20.0, math.pi) for x in range(360, 235, -4)]
+    fired = [level.propose(percept(pose=pose, time=0.1 * (k + 1))).fired
+             for k, pose in enumerate(back)]
+    assert "explore: back along its path" in fired
+    assert level._retrace == [] and level._target == (1, 0)  # into the region beside it
+    level.propose(percept(pose=back[-1], time=0.1 * (len(back) + 1)))
+    assert (level.goal_level.goal.x, level.goal_level.goal.y) == level.grid.centre((1, 0))

@@ -160,3 +160,16 @@ def test_laps_taken_for_obstacles_give_up_nothing_inside_them():
     report = result.extra["exploration"]
     assert any(r["why"].endswith("runs the room's way round") for r in report["recoveries"])
     assert report["complete"] and report["coverage"] >= 0.9, report
+
+
+def test_a_robot_in_a_pocket_behind_a_thin_wall_goes_back_the_way_it_came():
+    # room 81043, ideal: the outer wall's lap ran into the pocket between a black wall and
+    # the arena's wall and out again round the black wall's tip. Every sector there was a
+    # wall sector, so the planner drove straight at the free sectors beyond the black wall,
+    # or stepped across its sectors: 46 targets given up in 600 s at that wall, the middle
+    # of the room never seen (coverage 0.82). Once a straight drive failed, the robot goes
+    # back along its own path, round the tip.
+    _, result = explore_room(81043, ideal=True)
+    report = result.extra["exploration"]
+    assert report["complete"] and report["coverage"] >= 0.9, report
+    assert report["targets_given_up"] <= 2 and report["time"] < 300, report

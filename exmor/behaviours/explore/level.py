@@ -46,6 +46,7 @@ from exmor.behaviours.explore.progress import FRONT_PAIR, ProgressWatch
 from exmor.behaviours.explore.recovery import Recovery
 from exmor.behaviours.explore.sectors import SectorGrid
 from exmor.behaviours.explore.settings import ExploreSettings
+from exmor.behaviours.explore.trail import Trail
 from exmor.behaviours.levels import GoalLevel, Proposal
 from exmor.behaviours.percept import Percept, Pose
 from exmor.body import KHEPERA_I, Body
@@ -116,6 +117,11 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._tried: dict[tuple[int, int], int] = {}  # targets given up, times
         self._dithered: set[tuple[int, int]] = set()  # targets backed off from once
         self._jumps_failed: set[tuple[int, int]] = set()  # no straight way out of these
+        self.trail = Trail()  # the robot's own path: a way back where sectors only guess
+        self._retrace: list[tuple[float, float]] = []  # the route along it being driven
+        self._retrace_since = 0.0  # when its last point was reached
+        self._retrace_failures = 0
+        self._retrace_into: tuple[int, int] | None = None  # the sector stepped into at its end
         self._steps_retried = False  # the blocked steps were opened again once
         self._rerouted: set[tuple[int, int]] = set()  # targets kept once for a new way
         self._proposed: MotionCommand | None = None  # navigating: the goal level's, last tick
@@ -143,6 +149,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
             self._seek_since = percept.time
             self.watch.reset()
         pose = percept.pose
+        self.trail.add(pose.x, pose.y)
         straight = self.phase is Phase.SEEK or (self.phase is Phase.CIRCLE
                                                 and self.follower.tracker is None)
         near = SIDES_AND_FRONT if straight else FRONT_PAIR  # no wall held parallel

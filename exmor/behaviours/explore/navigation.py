@@ -2,7 +2,9 @@
 the goal level, marking each sector entered "free" (`Navigation`, a part of `ExploreLevel`).
 
 A target that cannot be reached in time, or towards which the robot makes no progress, is
-given up (marked unreachable) and gets one more try when nothing else is left.
+given up (marked unreachable) and gets one more try when nothing else is left. Once a
+straight drive out of wall sectors has failed, the robot goes back the way it came
+(`Trail`) instead, to where it can step into a region holding an unmarked sector.
 """
 
 from __future__ import annotations
@@ -36,6 +38,25 @@ DITHER_WHY = (f"the goal and avoid levels took turns {DITHER_SWITCHES} times in 
               f"no nearer the waypoint")
 
 
+MAX_RETRACE_FAILURES = 2
+"""Going back the way it came failed this often (see `RETRACE_PATIENCE_S`): it is not
+tried again."""
+
+RETRACE_MIN_REGION = 3
+"""A region of passable sectors smaller than this is a corner of a wall's staircase, not a
+place to retrace to (as in `SectorGrid.path_through_walls`)."""
+
+RETRACE_REACH_MM = 20.0
+RETRACE_LOOKAHEAD = 4
+"""A route's point is reached within this distance; any of the next few reached counts."""
+
+RETRACE_PATIENCE_S = 8.0
+"""A way back that reaches no point of its route (30 mm apart) in this many seconds has
+failed: the goal and avoid levels take turns at a wall, or the odometry drifted off the
+old path. Waiting the navigation's whole `stall_timeout` (20 s) only lost time (room 31028:
+the robot slid along a wall away from the way back's first point for 20 s)."""
+
+
 class Navigation:
     """The navigate phase of `ExploreLevel`; its state is the level's (set in its
     `__init__`)."""
@@ -49,11 +70,16 @@ class Navigation:
             grid.set_state(here, SectorState.FREE)  # step 7: visited
         seen = self._unknown_obstacle_ahead(percept)
         if seen is not None:
+            self._retrace = []
             return self._start_circle(percept, seen)
+        if self._retrace:
+            return self._follow_retrace(percept)
         if self._target is None or grid.state(self._target) is not SectorState.UNMARKED:
             if not self._plan(here, percept.time) and not self._retry(here, percept.time):
                 grid.mark_unreachable_from(here)  # what no path reaches: every sector marked
                 return self._finish(percept, True, "every sector is marked")
+            if self._retrace:
+                return self._follow_retrace(percept)
         if percept.time - self._target_since > self.settings.target_timeout:
             return self._give_up_target(percept, "explore: target given up")
         while len(self._waypoints) > 1 and self._waypoints[0] == here:
@@ -130,6 +156,8 @@ class Navigation:
         assert grid is not None
         way_in = self._way_in(here)
         path = None
+        if way_in != here and self._jumps_failed and self._start_retrace(now):
+            return True
         if way_in != here and here in self._jumps_failed:
             # driving straight out of these wall sectors to the nearest passable one failed
             # once: across them sector by sector instead, so a wrong step can be blocked
@@ -146,6 +174,80 @@ class Navigation:
         self._progress = (None, math.inf, now)
         self._dither = None
         return True
+
+    def _start_retrace(self, now: float) -> bool:
+        """Plan a way back along the robot's own path (`Trail`) to where it can step into a
+        region of passable sectors that holds an unmarked one: the way out of wall sectors
+        where a straight drive failed. False when there is none, or going back failed
+        `MAX_RETRACE_FAILURES` times already."""
+        grid = self.grid
+        assert grid is not None
+        if self._retrace_failures >= MAX_RETRACE_FAILURES or len(self.trail) < 2:
+            return False
+        regions = grid.unmarked_regions(RETRACE_MIN_REGION)
+        if not regions:
+            return False
+
+        def way_into(point: tuple[float, float]) -> tuple[int, int] | None:
+            """The sector of such a region that the robot at `point` steps into."""
+            sector = grid.sector_of(*point)
+            if sector is None or sector in regions:
+                return sector
+            i, j = sector
+            return next((n for n in ((i + 1, j), (i, j + 1), (i - 1, j), (i, j - 1))
+                         if n in regions and not grid.step_blocked(sector, n)), None)
+
+        route = self.trail.route(self.trail.points[-1], lambda p: way_into(p) is not None)
+        if route is None:
+            return False
+        self._retrace = route
+        self._retrace_into = way_into(route[-1])
+        self._retrace_since = now
+        self._target = None
+        self._waypoints = []
+        return True
+
+    def _follow_retrace(self, percept: Percept) -> Proposal:
+        """Drive point by point along the route `_start_retrace` planned; at its end the
+        sector planner takes over. No point reached in `RETRACE_PATIENCE_S` ends it."""
+        pose = percept.pose
+        route = self._retrace
+        ahead = [k for k in range(min(RETRACE_LOOKAHEAD, len(route)))
+                 if math.hypot(route[k][0] - pose.x, route[k][1] - pose.y) <= RETRACE_REACH_MM]
+        if ahead:
+            del route[:ahead[-1] + 1]
+            self._retrace_since = percept.time
+            if not route:
+                return self._step_into_region(percept.time)
+        if percept.time - self._retrace_since > RETRACE_PATIENCE_S:
+            self._retrace = []
+            self._retrace_failures += 1
+            return Proposal(STOP, fired="explore: no way back along its path")
+        self.goal_level.goal = Goal(*route[0])
+        proposal = self.goal_level.propose(percept)
+        if proposal is None or proposal.fired == ARRIVED:
+            del route[0]
+            if not route:
+                return self._step_into_region(percept.time)
+            return Proposal(STOP, fired="explore: back along its path")
+        return labelled(proposal, "goal")
+
+    def _step_into_region(self, now: float) -> Proposal:
+        """At the end of a way back: the plan goes on from the region's sector beside it
+        (a way back that leads nowhere counts as failed: the next plan must not be the same
+        way back again, for ever)."""
+        grid = self.grid
+        assert grid is not None and self._retrace_into is not None
+        path = grid.path_to_nearest_unmarked(self._retrace_into)
+        if path is None:
+            self._retrace_failures += 1
+        else:
+            self._target = path[-1]
+            self._waypoints = path
+            self._target_since = now
+            self._progress = (None, math.inf, now)
+            self._dither = None
+        return Proposal(STOP, fired="explore: back along its path")
 
     def _retry(self, here: tuple[int, int], now: float) -> bool:
         """Nothing left to plan for: the targets given up once get one more try, from

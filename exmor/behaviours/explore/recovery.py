@@ -78,6 +78,11 @@ class Recovery:
             return self._start_moves(percept, "stuck following the wall")
         grid = self.grid
         assert grid is not None
+        if self._retrace:  # the old path is off where the odometry has it now
+            self._retrace = []
+            self._retrace_failures += 1
+            event["plan"] = "leave the way back along its path, navigate on"
+            return self._start_moves(percept, "stuck navigating", back_only=dither)
         if phase is Phase.CIRCLE:  # cannot get round: what was followed is one obstacle
             event["plan"] = "mark the obstacle as far as it was followed, navigate on"
             tracker = self.follower.tracker

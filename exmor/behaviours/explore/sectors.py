@@ -303,6 +303,20 @@ class SectorGrid:
             path.append(step)
         return path[::-1]
 
+    def unmarked_regions(self, min_region: int = 1) -> set[Sector]:
+        """The passable sectors of every region (4-connected through passable sectors) that
+        holds an unmarked sector and has at least `min_region` sectors."""
+        regions: set[Sector] = set()
+        seen: set[Sector] = set()
+        for seed in ((i, j) for j in range(self._rows) for i in range(self._columns)):
+            if seed in seen or self.state(seed) is not SectorState.UNMARKED:
+                continue
+            region = set(self._flood([seed], self.passable))
+            seen |= region
+            if len(region) >= min_region:
+                regions |= region
+        return regions
+
     def path_through_walls(self, start: Sector, wall_cost: float = 8.0,
                            min_region: int = 3) -> list[Sector] | None:
         """Step 7 when no passable way is left: the cheapest way to the nearest unmarked
