@@ -168,6 +168,7 @@ def test_once_a_straight_drive_failed_the_robot_goes_back_the_way_it_came():
     fired = [level.propose(percept(pose=pose, time=0.1 * (k + 1))).fired
              for k, pose in enumerate(back)]
     assert "explore: back along its path" in fired
+    assert "way back: 1" in fired  # the window's rule line says what the goal level is for
     assert level._retrace == [] and level._target == (1, 0)  # into the region beside it
     level.propose(percept(pose=back[-1], time=0.1 * (len(back) + 1)))
     assert (level.goal_level.goal.x, level.goal_level.goal.y) == level.grid.centre((1, 0))

@@ -230,7 +230,7 @@ class Navigation:
             if not route:
                 return self._step_into_region(percept.time)
             return Proposal(STOP, fired="explore: back along its path")
-        return labelled(proposal, "goal")
+        return labelled(proposal, "way back")
 
     def _step_into_region(self, now: float) -> Proposal:
         """At the end of a way back: the plan goes on from the region's sector beside it
