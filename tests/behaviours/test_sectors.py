@@ -577,3 +577,22 @@ def test_blocked_steps_open_again_all_at_once():
     assert grid.path_to_nearest_unmarked((0, 0)) is None
     assert grid.unblock_steps() == 1 and grid.unblock_steps() == 0
     assert grid.path_to_nearest_unmarked((0, 0)) == [(0, 0), (1, 0)]
+
+
+def test_unmarked_regions_are_the_passable_regions_that_hold_an_unmarked_sector():
+    grid = grid_from("""
+        ff#..
+        ff#.#
+        ff#x#
+        ##.#f
+    """)
+    # the free region on the left holds no unmarked sector; the three at the top right do,
+    # and the lone one at the bottom is a corner of a staircase
+    assert grid.unmarked_regions() == cells("""
+        ...##
+        ...#.
+        .....
+        ..#..
+    """, "#")
+    assert grid.unmarked_regions(3) == {(3, 3), (4, 3), (3, 2)}
+    assert grid.unmarked_regions(4) == set()
