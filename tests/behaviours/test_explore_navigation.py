@@ -172,3 +172,51 @@ def test_once_a_straight_drive_failed_the_robot_goes_back_the_way_it_came():
     assert level._retrace == [] and level._target == (1, 0)  # into the region beside it
     level.propose(percept(pose=back[-1], time=0.1 * (len(back) + 1)))
     assert (level.goal_level.goal.x, level.goal_level.goal.y) == level.grid.centre((1, 0))
+
+
+def test_stuck_at_one_place_target_after_target_the_robot_walks_along_the_wall_first():
+    # the goal and avoid levels take turns at one spot whatever the target: after the
+    # third recovery there the robot first goes along the wall (the wall follower; here a
+    # silent one, so straight on) for 300 mm, then on to its target from there
+    level = ExploreLevel(GoalLevel(says(40, 0, fired="1"), Goal(0, 0)), silent())
+    level.grid = SectorGrid(0.0, 0.0, 80.0, 8, 2)  # targets (1, 0), then (0, 1)
+    level.phase = Phase.NAVIGATE
+    fired, k = [], 0
+    while len(level.recoveries) < 3 and k < 600:
+        fired.append(level.propose(percept(pose=Pose(40.0 - (k % 2), 40.0, 0.0), time=0.1 * k,
+                                           command=overridden_every(3, k))).fired)
+        k += 1
+    plans = [r["plan"] for r in level.recoveries]
+    assert plans[:2] == ["back off, try on", "the target is given up"]  # (1, 0)
+    # the third recovery, for the next target: its own plan, and then the walk
+    assert plans[2] == ("back off, try on; stuck here 3 times: first follow the wall on the "
+                        "left for 300 mm")
+    given_up = level.given_up
+    walked = [level.propose(percept(pose=Pose(40.0 + 4.0 * n, 40.0, 0.0),
+                                    time=0.1 * (k + n))).fired for n in range(100)]
+    assert "explore: wall walk" in walked
+    end = walked.index("explore: walked along the wall")
+    assert 74 <= end <= 76  # 300 mm from where it was stuck, at 4 mm a tick
+    assert level._walk is None and level.given_up == given_up  # the walk gave nothing up
+
+
+def test_a_walk_along_the_wall_is_taken_once_from_one_place_and_four_times_at_most():
+    level = navigating()
+    here, there = Pose(40.0, 40.0, 0.0), Pose(200.0, 40.0, 0.0)
+
+    def stuck(pose: Pose, *targets: tuple[int, int]) -> list[bool]:
+        """A recovery at `pose` for each target in turn: whether each starts a walk."""
+        answers = []
+        for target in targets:
+            level._target = target
+            answers.append(level._stuck_here_again(pose))
+        return answers
+
+    a, b = (1, 0), (2, 0)
+    assert stuck(here, a, a, a) == [False, False, False]  # one target's own recoveries
+    assert stuck(here, b) == [True]  # the third in a row at one place, for two targets
+    level._walked_from.append((here.x, here.y))
+    assert not any(stuck(here, a, b, a, b, a, b))  # walked from here once already
+    assert stuck(there, a, b, a) == [False, False, True]
+    level._walked_from += [(1000.0, 0.0), (2000.0, 0.0), (3000.0, 0.0)]  # four walks made
+    assert not any(stuck(Pose(5000.0, 0.0, 0.0), a, b, a, b, a, b))

@@ -173,3 +173,14 @@ def test_a_robot_in_a_pocket_behind_a_thin_wall_goes_back_the_way_it_came():
     report = result.extra["exploration"]
     assert report["complete"] and report["coverage"] >= 0.9, report
     assert report["targets_given_up"] <= 2 and report["time"] < 300, report
+
+
+def test_stuck_at_one_place_target_after_target_the_robot_walks_along_the_wall():
+    # the e-puck in room 25002 with noise: wedged between a black pillar it sees only very
+    # near and the wall, it gave up 20 targets there one after another (200 s, coverage
+    # 0.85); after the third recovery at one place it now goes 300 mm along the wall first
+    _, result = explore_room(25002, ideal=False, model="epuck")
+    report = result.extra["exploration"]
+    assert any("stuck here 3 times" in r["plan"] for r in report["recoveries"])
+    assert report["complete"] and report["coverage"] >= 0.9, report
+    assert report["targets_given_up"] <= 5, report

@@ -122,6 +122,10 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._retrace_since = 0.0  # when its last point was reached
         self._retrace_failures = 0
         self._retrace_into: tuple[int, int] | None = None  # the sector stepped into at its end
+        self._stuck_spots: list[tuple[float, float, tuple[int, int] | None]] = []  # the last
+        # recoveries: where, for which target
+        self._walk: tuple[float, float, tuple[float, float]] | None = None  # since, mm, last
+        self._walked_from: list[tuple[float, float]] = []  # where each walk began
         self._steps_retried = False  # the blocked steps were opened again once
         self._rerouted: set[tuple[int, int]] = set()  # targets kept once for a new way
         self._proposed: MotionCommand | None = None  # navigating: the goal level's, last tick

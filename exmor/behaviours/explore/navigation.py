@@ -71,7 +71,10 @@ class Navigation:
         seen = self._unknown_obstacle_ahead(percept)
         if seen is not None:
             self._retrace = []
+            self._walk = None
             return self._start_circle(percept, seen)
+        if self._walk is not None:
+            return self._wall_walk(percept)
         if self._retrace:
             return self._follow_retrace(percept)
         if self._target is None or grid.state(self._target) is not SectorState.UNMARKED:

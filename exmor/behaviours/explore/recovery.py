@@ -31,6 +31,23 @@ turning on the spot or driving on leaves it touching), then a quarter turn to th
 starts somewhere else."""
 
 
+STUCK_SPOT_COUNT = 3
+STUCK_SPOT_MM = 60.0
+"""Navigating, this many recoveries in a row within this distance of one place, for more
+than one target: the way from there is blocked by something the sectors do not show (an
+e-puck, 70 mm wide, wedged between a black pillar it sees only very near and the wall, room
+25002 with noise: 20 targets given up there one after another, 200 s). One target's own
+recoveries do not count so: in the labyrinth the Khepera's three for its last target were
+followed by a walk that made the exploration 24 s longer."""
+
+WALK_MM = 300.0
+WALK_S = 30.0
+MAX_WALKS = 4
+"""Then the wall follower takes the robot this far along the wall (at most this long), once
+from one place and at most this many times in one exploration (in the labyrinth the
+e-puck, too large for many ways among 80 mm sectors, came back to where it walked from
+and walked again, four times: 125 s to 198 s)."""
+
 CLEAR_MM = 45.0
 """A recovery's move passes the avoid level only while nothing is seen nearer than this in
 its direction: farther than the 1 s of backing off (40 mm) goes."""
@@ -83,6 +100,10 @@ class Recovery:
             self._retrace_failures += 1
             event["plan"] = "leave the way back along its path, navigate on"
             return self._start_moves(percept, "stuck navigating", back_only=dither)
+        if self._walk is not None:
+            self._walk = None
+            event["plan"] = "leave the walk along the wall, navigate on"
+            return self._start_moves(percept, "stuck navigating", back_only=dither)
         if phase is Phase.CIRCLE:  # cannot get round: what was followed is one obstacle
             event["plan"] = "mark the obstacle as far as it was followed, navigate on"
             tracker = self.follower.tracker
@@ -99,12 +120,16 @@ class Recovery:
             self.phase = Phase.NAVIGATE
             self._target = None
             return self._start_moves(percept, "stuck circling")
+        # target after target failing at one place: what blocks the way from there is
+        # something the sectors do not show; after this recovery's own plan the wall
+        # follower takes the robot elsewhere first (`_walk_on`)
+        walk = phase is Phase.NAVIGATE and self._stuck_here_again(pose)
         if dither and self._target is not None and self._target not in self._dithered:
             # sliding along a wall towards a target behind it, or wedged at a vertex: back
             # off and try on; the second time the target is given up
             self._dithered.add(self._target)
             event["plan"] = "back off, try on"
-            return self._start_moves(percept, "stuck navigating", back_only=True)
+            return self._walk_on(percept, event, walk, back_only=True)
         # navigating: the waypoint it cannot get to is a gap too narrow to pass only where
         # a sensor shows something; else the avoid level kept it off a wall nearby
         event["plan"] = "the target is given up"
@@ -138,11 +163,61 @@ class Recovery:
             if keep:
                 self._rerouted.add(self._target)
                 self._target = None
-        self._start_moves(percept, "stuck navigating", back_only=dither)
+        self._walk_on(percept, event, walk, back_only=dither)
         if self._target is None:
             return Proposal(STOP, fired="explore: no progress")
         self.stalled += 1
         return self._give_up_target(percept, "explore: no progress, target given up")
+
+    def _stuck_here_again(self, pose: Pose) -> bool:
+        """Whether this recovery is the `STUCK_SPOT_COUNT`-th in a row of the navigate phase
+        within `STUCK_SPOT_MM` of one place, for more than one target (one target's
+        recoveries, backing off and trying another way, are its own business), no walk
+        along the wall began there before, and fewer than `MAX_WALKS` did anywhere."""
+        spots = self._stuck_spots
+        spots.append((pose.x, pose.y, self._target))
+        del spots[:-STUCK_SPOT_COUNT]
+        if len(spots) < STUCK_SPOT_COUNT or len(self._walked_from) >= MAX_WALKS:
+            return False
+        here = (pose.x, pose.y)
+        if any(math.dist(spot[:2], here) > STUCK_SPOT_MM for spot in spots):
+            return False
+        if len({spot[2] for spot in spots}) < 2:
+            return False
+        if any(math.dist(spot, here) <= STUCK_SPOT_MM for spot in self._walked_from):
+            return False  # a walk from here led back here: it does not help at this place
+        spots.clear()
+        return True
+
+    def _walk_on(self, percept: Percept, event: dict[str, object], walk: bool,
+                 back_only: bool) -> Proposal:
+        """The recovery's moves; when `walk`, only backing off, then the walk along the
+        wall (and the event says so)."""
+        if not walk:
+            return self._start_moves(percept, "stuck navigating", back_only=back_only)
+        pose = percept.pose
+        self._walked_from.append((pose.x, pose.y))
+        self._walk = (percept.time, 0.0, (pose.x, pose.y))
+        event["plan"] = (f"{event['plan']}; stuck here {STUCK_SPOT_COUNT} times: first "
+                         f"follow the wall on the left for {WALK_MM:g} mm")
+        return self._start_moves(percept, "stuck navigating", back_only=True)
+
+    def _wall_walk(self, percept: Percept) -> Proposal:
+        """Follow the wall on the left (the exploration's wall follower) for `WALK_MM`, or
+        `WALK_S` seconds at most; then the plan starts afresh from where it ends."""
+        assert self._walk is not None
+        since, walked, (x, y) = self._walk
+        pose = percept.pose
+        walked += math.hypot(pose.x - x, pose.y - y)
+        if walked >= WALK_MM or percept.time - since > WALK_S:
+            self._walk = None
+            return Proposal(STOP, fired="explore: walked along the wall")
+        self._walk = (since, walked, (pose.x, pose.y))
+        proposal = Proposal.of(self.follower.controller.decide(percept.inputs()))
+        if proposal is None:  # a silent follower: on straight until a wall turns up
+            return Proposal(MotionCommand(self.forward_speed, 0.0), fired="explore: wall walk")
+        return Proposal(proposal.command, fired=f"wall walk: {proposal.fired}",
+                        visited=proposal.visited)
 
     def _straight_limit(self) -> float | None:
         """How far a wall follower may drive straight: farther than the room's longest
