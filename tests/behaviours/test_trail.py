@@ -33,7 +33,7 @@ def test_the_way_back_round_a_thin_wall_goes_round_its_tip_not_across_it():
     # up the left side of a wall at x = 0 (tip at y = 300), round the tip, down the right
     # side: the two sides are 70 mm apart, the wall between them
     trail = walked((-35, 0), (-35, 330), (35, 330), (35, 0))
-    route = trail.route(trail.points[-1], lambda p: p[0] < -30 and p[1] < 20)
+    route = trail.route(lambda p: p[0] < -30 and p[1] < 20)
     assert route is not None
     assert max(y for _, y in route) >= 320  # round the tip
     assert all(math.dist(a, b) <= ROUTE_STEP_MM + trail.spacing for a, b in zip(route, route[1:]))
@@ -44,7 +44,7 @@ def test_where_the_path_crossed_itself_the_way_back_takes_the_short_cut():
     # a figure with a crossing at (100, 0): out along y = 0, a loop up and round, back
     # through (100, 0) going down
     trail = walked((0, 0), (300, 0), (300, 200), (100, 200), (100, -200))
-    route = trail.route(trail.points[-1], lambda p: p[0] < 5 and abs(p[1]) < 5)
+    route = trail.route(lambda p: p[0] < 5 and abs(p[1]) < 5)
     length = sum(math.dist(a, b) for a, b in zip(route, route[1:]))
     assert length < 400  # down to the crossing and left: 300 mm, not the 1,000 mm loop
     assert all(abs(y) <= JOIN_MM or x == 100 for x, y in route)
@@ -54,10 +54,10 @@ def test_a_jump_in_the_odometry_is_no_way_to_go():
     trail = walked((0, 0), (200, 0))
     for x, y in polyline((200, 100), (400, 100)):  # a pose correction moved it 100 mm
         trail.add(x, y)
-    assert trail.route(trail.points[-1], lambda p: p[0] < 5) is None
+    assert trail.route(lambda p: p[0] < 5) is None
 
 
 def test_no_way_back_when_no_point_of_the_path_will_do():
     trail = walked((0, 0), (200, 0))
-    assert trail.route(trail.points[-1], lambda p: p[1] > 50) is None
-    assert Trail().route((0, 0), lambda p: True) is None
+    assert trail.route(lambda p: p[1] > 50) is None
+    assert Trail().route(lambda p: True) is None

@@ -185,7 +185,7 @@ class Navigation:
         `MAX_RETRACE_FAILURES` times already."""
         grid = self.grid
         assert grid is not None
-        if self._retrace_failures >= MAX_RETRACE_FAILURES or len(self.trail) < 2:
+        if self._retrace_failures >= MAX_RETRACE_FAILURES:
             return False
         regions = grid.unmarked_regions(RETRACE_MIN_REGION)
         if not regions:
@@ -200,7 +200,7 @@ class Navigation:
             return next((n for n in ((i + 1, j), (i, j + 1), (i - 1, j), (i, j - 1))
                          if n in regions and not grid.step_blocked(sector, n)), None)
 
-        route = self.trail.route(self.trail.points[-1], lambda p: way_into(p) is not None)
+        route = self.trail.route(lambda p: way_into(p) is not None)
         if route is None:
             return False
         self._retrace = route

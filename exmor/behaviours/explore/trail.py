@@ -1,10 +1,10 @@
 """The way the robot came: its own path (odometry) as a graph it can find a route back along.
 
-Where the sector planner has only guesses left (the robot stands among wall sectors with no
-passable neighbour, or every unmarked region is cut off by wall sectors), the places the
-robot has been are the one thing known to be passable: a route along its own path gets
-round a thin wall's tip that a straight drive or a step across the wall's sectors pushes
-into (room 81043: 600 s spent at a black wall, 46 targets given up).
+Where the sector planner has only guesses left (the robot stands among wall sectors, and a
+straight drive out of them has failed before), the places the robot has been are the one
+thing known to be passable: a route along its own path gets round a thin wall's tip that a
+straight drive or a step across the wall's sectors pushes into (room 81043: 600 s spent at
+a black wall, 46 targets given up).
 """
 
 from __future__ import annotations
@@ -68,17 +68,14 @@ class Trail:
                         out.append(m)
         return out
 
-    def route(self, start: Point, arrive: Callable[[Point], bool]) -> list[Point] | None:
-        """The shortest way along the path, from its point nearest `start`, to the nearest
+    def route(self, arrive: Callable[[Point], bool]) -> list[Point] | None:
+        """The shortest way along the path from its end (where the robot is) to the nearest
         point `arrive` says yes to, thinned to about `ROUTE_STEP_MM` (its last point kept).
-        None when no point it can reach will do, or no point lies within `BREAK_MM` of
-        `start`."""
+        None when no point it can reach will do."""
         if not self.points:
             return None
-        first = min(range(len(self.points)), key=lambda k: math.dist(self.points[k], start))
-        if math.dist(self.points[first], start) > BREAK_MM:
-            return None
         points = self.points
+        first = len(points) - 1
         best = {first: 0.0}
         came: dict[int, int | None] = {first: None}
         queue = [(0.0, first)]
