@@ -170,10 +170,11 @@ class Recovery:
         return self._give_up_target(percept, "explore: no progress, target given up")
 
     def _stuck_here_again(self, pose: Pose) -> bool:
-        """Whether this recovery is the `STUCK_SPOT_COUNT`-th in a row of the navigate phase
-        within `STUCK_SPOT_MM` of one place, for more than one target (one target's
-        recoveries, backing off and trying another way, are its own business), no walk
-        along the wall began there before, and fewer than `MAX_WALKS` did anywhere."""
+        """Note this recovery's place and target; whether it is the `STUCK_SPOT_COUNT`-th
+        in a row of the navigate phase within `STUCK_SPOT_MM` of one place, for more than
+        one target (one target's recoveries, backing off and trying another way, are its
+        own business), no walk along the wall began there before, and fewer than
+        `MAX_WALKS` did anywhere."""
         spots = self._stuck_spots
         spots.append((pose.x, pose.y, self._target))
         del spots[:-STUCK_SPOT_COUNT]
