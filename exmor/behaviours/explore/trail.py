@@ -26,8 +26,8 @@ BREAK_MM = 40.0
 """Successive points farther apart than this are not joined: the odometry was corrected in
 between (a recovery's pose correction), and nothing says the robot went the straight way.
 The exploration notes no point during a recovery's moves either, so most recoveries break
-the path too (noting them was tried: on 480 runs of both robots it changed 35, and the
-mean times by +1 s, the good runs not at all)."""
+the path too (noting them was tried: of 720 runs of the Khepera I and the e-puck it
+changed 42, the mean times by up to +1.3 s, the good runs not at all)."""
 
 ROUTE_STEP_MM = 30.0
 """A route's points are thinned to about this spacing: the goal level drives point to point."""
