@@ -22,6 +22,11 @@ def test_a_follower_may_start_with_the_wall_on_its_left_not_ahead_or_on_its_righ
     ahead = list(left)
     ahead[2] = 40.0
     assert not wall_on_left(tuple(ahead), 60.0)  # met head on: turn first
+    in_sight = list(far)
+    in_sight[1], in_sight[2] = 67.0, 65.0  # seen, but beyond what the follower reacts to
+    assert not wall_on_left(tuple(in_sight), 60.0)  # it would curve left along that wall
+    in_sight[0] = 45.0
+    assert wall_on_left(tuple(in_sight), 60.0)  # the wall near on the left: it follows
 
 
 def test_a_small_loop_with_the_wall_out_of_sight_is_no_obstacle_met_first():
@@ -61,3 +66,17 @@ def test_a_short_loop_the_outer_walls_way_round_is_a_pocket_not_the_room():
     assert level.phase is Phase.SEEK and level.grid is None  # no sector array over it
     loop = level.loops[-1]
     assert loop["closed"] and loop["kind"] == "outer wall" and loop["length_mm"] < 300
+
+
+def test_a_wall_still_in_sight_ahead_is_turned_past_before_the_follower_starts():
+    # an e-puck sees a wall ahead at 65 mm, beyond `seek` (60) but within sight: started
+    # there, the follower (which ignores it) curved left along it with the wall on the right
+    # and circled in free space (room 25014); the robot turns on until its front is clear
+    level = ExploreLevel(GoalLevel(says(40, 0), Goal(0, 0)), says(40, -30, fired="6"))
+    met = level.propose(percept(distances={1: 67.0, 2: 55.0}, time=0.0))
+    assert level.phase is Phase.OUTER and met.fired == "explore: wall on the left"
+    still_ahead = level.propose(percept(distances={1: 67.0, 2: 65.0}, time=0.1))
+    assert still_ahead.fired == "explore: wall on the left"
+    assert still_ahead.command.v == 0 and still_ahead.command.phi > 0  # turning right
+    clear = level.propose(percept(distances={0: 60.0, 1: 67.0}, time=0.2))
+    assert clear.fired == "outer wall: 6"  # the follower drives from here

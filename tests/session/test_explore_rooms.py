@@ -118,20 +118,18 @@ def test_a_lap_that_loses_a_black_walls_tip_just_before_its_start_closes_there()
     assert report["time"] < 400 and report["coverage"] >= 0.9, report
 
 
-def test_loops_round_one_obstacle_are_never_taken_for_the_room():
+def test_a_wall_in_sight_ahead_is_not_followed_with_it_on_the_right():
     # the e-puck in room 25014, ideal: it went round a polygon beside the wall (a passage
     # of 113 mm for its 70 mm body) nine times and never round the room, and the longest
     # of those counter-clockwise loops (603 mm) was taken for the outer wall: "complete"
-    # at coverage 0.43. Now it seeks other walls and, finding none it can follow round,
-    # says so: a run claims complete only with a map worth the word
+    # at coverage 0.43; then it said honestly that it found no outer wall. The loops came
+    # from its follower starting with a wall 60-67 mm ahead, beyond what the follower
+    # reacts to: it curved left along that wall with it on the right. Now the robot turns
+    # past it first (loops round one obstacle never taken for the room: test_progress.py)
     _, result = explore_room(25014, ideal=True, model="epuck")
     report = result.extra["exploration"]
-    assert report["time"] < 600
-    if report["complete"]:
-        assert report["coverage"] >= 0.9, report
-    else:
-        assert result.outcome is Outcome.STOPPED
-        assert "found no outer wall" in report["reason"], report["reason"]
+    assert report["complete"] and report["coverage"] >= 0.9, report
+    assert report["time"] < 200, report
 
 
 def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning():
@@ -155,10 +153,14 @@ def test_laps_taken_for_obstacles_give_up_nothing_inside_them():
     # room 96019, ideal: each lap of the room lost a black wall's tip just before its start
     # and circled in free space there (turning +20-35°), so the laps were taken for
     # obstacles met first; the longest was then taken for the room, and the insides of the
-    # others, the whole room, became unreachable ("complete" at coverage 0.72)
+    # others, the whole room, became unreachable ("complete" at coverage 0.72). Those laps
+    # are now told by the room's way round or, the longest of them, by spanning the room
+    # (which one depends on the laps' exact paths)
     _, result = explore_room(96019, ideal=True)
     report = result.extra["exploration"]
-    assert any(r["why"].endswith("runs the room's way round") for r in report["recoveries"])
+    told = [r for r in report["recoveries"] if r["why"].startswith("a loop taken for an "
+                                                                   "obstacle met first")]
+    assert len(told) >= 5 and all("nothing inside it is given up" in r["plan"] for r in told)
     assert report["complete"] and report["coverage"] >= 0.9, report
 
 
@@ -175,12 +177,13 @@ def test_a_robot_in_a_pocket_behind_a_thin_wall_goes_back_the_way_it_came():
     assert report["targets_given_up"] <= 2 and report["time"] < 300, report
 
 
-def test_stuck_at_one_place_target_after_target_the_robot_walks_along_the_wall():
+def test_an_epuck_between_a_black_pillar_and_the_wall_does_not_give_target_after_target_up():
     # the e-puck in room 25002 with noise: wedged between a black pillar it sees only very
     # near and the wall, it gave up 20 targets there one after another (200 s, coverage
-    # 0.85); after the third recovery at one place it now goes 300 mm along the wall first
+    # 0.85). Walking along the wall after the third recovery at one place got it out; since
+    # a wall in sight ahead is turned past before following, its run takes another course
+    # and it is not wedged there at all (the walk's own tests: test_explore_navigation.py)
     _, result = explore_room(25002, ideal=False, model="epuck")
     report = result.extra["exploration"]
-    assert any("stuck here 3 times" in r["plan"] for r in report["recoveries"])
     assert report["complete"] and report["coverage"] >= 0.9, report
     assert report["targets_given_up"] <= 5, report

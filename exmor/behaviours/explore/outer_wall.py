@@ -31,7 +31,8 @@ not on its right only (at most this long: two thirds of a turn), so the wall is 
 left when following starts: met head on or on the right, the left-hand follower (or the
 avoid level) would turn it left, the wall would end up on its right and the follower curve
 about in free space looking for a wall on its left. Turning right takes a wall on the right
-past the front sensors to the left, in sight all the way."""
+past the front sensors to the left, in sight all the way. With nothing near on the left,
+the front is clear only when it sees no wall at all (`wall_on_left`)."""
 
 WALL_CONTACT_SHARE = 0.5
 """A loop along a wall (the outer wall, or an obstacle met first) has it in sight for most
@@ -292,12 +293,15 @@ def spans_room(grid: SectorGrid, loop: list[tuple[int, int]]) -> bool:
     return columns >= ROOM_SPAN * grid.columns and rows >= ROOM_SPAN * grid.rows
 
 
-def wall_on_left(distances: tuple[float, ...], front_clear: float) -> bool:
-    """Whether a left-hand follower can start here: nothing within `front_clear` mm of the
-    front pair, and a wall in sight on the left (90° or 45°) unless none is on the right
-    either (then the follower finds one on the left by itself)."""
+def wall_on_left(distances: tuple[float, ...], near: float) -> bool:
+    """Whether a left-hand follower can start here: nothing within `near` mm of the front
+    pair, nor in sight ahead while nothing is that near on the left (the follower, finding
+    no wall on its left, would curve left along the one ahead), and a wall in sight on the
+    left (90° or 45°) unless none is on the right either (then the follower finds one on
+    the left by itself)."""
     d = distances
-    if min(d[2], d[3]) < front_clear:
+    ahead, left = min(d[2], d[3]), min(d[0], d[1])
+    if ahead < near or (left > near and ahead <= WALL_SEEN_MM):
         return False
-    return min(d[0], d[1]) <= WALL_SEEN_MM or min(d[4], d[5]) > WALL_SEEN_MM
+    return left <= WALL_SEEN_MM or min(d[4], d[5]) > WALL_SEEN_MM
 
