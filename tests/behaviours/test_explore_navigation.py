@@ -220,3 +220,35 @@ def test_a_walk_along_the_wall_is_taken_once_from_one_place_and_four_times_at_mo
     assert stuck(there, a, b, a) == [False, False, True]
     level._walked_from += [(1000.0, 0.0), (2000.0, 0.0), (3000.0, 0.0)]  # four walks made
     assert not any(stuck(Pose(5000.0, 0.0, 0.0), a, b, a, b, a, b))
+
+
+def lose_a_circle(level: ExploreLevel, seen: tuple[float, float], start: float) -> str:
+    """Start a circle for something seen at `seen` and lose it: the robot curves left
+    (as a follower that sees no wall does) with nothing in sight for 400 mm."""
+    level._start_circle(percept(pose=Pose(40.0, 40.0, 0.0), time=start,
+                                distances={0: 40.0}), seen)
+    fired = ""
+    for k in range(1, 200):
+        a = math.radians(0.5 * k)
+        pose = Pose(40.0 + 200.0 * math.sin(a), 240.0 - 200.0 * math.cos(a), a)
+        fired = level.propose(percept(pose=pose, time=start + 0.1 * k)).fired
+        if level.phase is not Phase.CIRCLE:
+            break
+    return fired
+
+
+def test_what_two_lost_circles_saw_is_explained_even_on_the_outer_walls_ring():
+    # the e-puck in room 95010 with noise: the thing it set out to circle lay in a sector
+    # of the outer wall's ring, well inside the ring's path, and the circle was lost 40
+    # times in 650 s (the sector was marked obstacle after two, but a ring sector did not
+    # explain a sighting inside the ring), until the time limit
+    level = navigating()
+    level._ring_sectors = {(2, 0)}
+    level._outer_ring = [(-200.0, -200.0), (-200.0, 300.0), (600.0, 300.0), (600.0, -200.0)]
+    seen = (200.0, 40.0)  # in sector (2, 0), 160 mm inside the ring's path
+    assert level._unexplained(*seen)
+    assert lose_a_circle(level, seen, 0.0) == "explore: obstacle lost"
+    assert level._unexplained(*seen)  # once may be a fluke
+    assert lose_a_circle(level, seen, 30.0) == "explore: obstacle lost"
+    assert level.grid.state((2, 0)) is SectorState.OBSTACLE
+    assert not level._unexplained(*seen)  # no third circle for it

@@ -76,6 +76,7 @@ class Circling:
                 self._failed[where] = self._failed.get(where, 0) + 1
                 if self._failed[where] >= 2:
                     grid.set_state(where, SectorState.OBSTACLE)
+                    self._ring_sectors.discard(where)  # explained from now on
             return Proposal(STOP, fired="explore: obstacle lost")
         seen_before = set(loop) & self._circled
         revisit = tracker.kind != OBSTACLE or tracker.overshot or (
