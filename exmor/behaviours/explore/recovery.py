@@ -7,6 +7,7 @@ from __future__ import annotations
 import math
 
 from exmor.behaviours.command import STOP, MotionCommand
+from exmor.behaviours.explore.labels import labelled
 from exmor.behaviours.explore.navigation import DITHER_WHY
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorState
@@ -217,8 +218,7 @@ class Recovery:
         proposal = Proposal.of(self.follower.controller.decide(percept.inputs()))
         if proposal is None:  # a silent follower: on straight until a wall turns up
             return Proposal(MotionCommand(self.forward_speed, 0.0), fired="explore: wall walk")
-        return Proposal(proposal.command, fired=f"wall walk: {proposal.fired}",
-                        visited=proposal.visited)
+        return labelled(proposal, "wall walk")
 
     def _straight_limit(self) -> float | None:
         """How far a wall follower may drive straight: farther than the room's longest
