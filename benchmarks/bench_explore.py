@@ -25,13 +25,16 @@ from exmor.session.options import Options, RobotOptions
 WORLDS = Path(__file__).resolve().parents[1] / "examples" / "worlds"
 
 
-def explore(world: Path | World, *, ideal: bool, seed: int,
-            robot: str = "khepera1") -> tuple[dict, float]:
-    """One exploration of `world` (a file or a World) by the `robot` model's twin: its
-    report and the wall time."""
+def explore(world: Path | World, *, ideal: bool, seed: int, robot: str = "khepera1",
+            time_limit: float | None = None) -> tuple[dict, float]:
+    """One exploration of `world` (a file or a World) by the `robot` model's twin (giving
+    up after the options' explore.time_limit, or `time_limit` s): its report and the wall
+    time."""
+    options = Options(robot=RobotOptions(model=robot))
+    if time_limit is not None:
+        options = options.replace(explore=options.explore.replace(time_limit=time_limit))
     session = build_session(Experiment(level="explore", world=world, ideal=ideal, seed=seed,
-                                       max_time=None,
-                                       options=Options(robot=RobotOptions(model=robot))))
+                                       max_time=None, options=options))
     t0 = time.perf_counter()
     try:
         result = session.run()

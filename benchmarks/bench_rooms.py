@@ -1,7 +1,10 @@
 """Exploration on generated rooms: the share that completes with coverage >= 0.9.
 
 Run on demand: `python benchmarks/bench_rooms.py [--first N] [--count K] [--workers W]
-[--mode ideal|noisy|both] [--robot khepera1|khepera2|epuck]`. Each seed's room
+[--mode ideal|noisy|both] [--robot khepera1|khepera2|epuck] [--width LOW HIGH] [--height
+LOW HIGH] [--obstacles LOW HIGH] [--time-limit S]` (the last four: rooms of another size
+than the generator's default, 500-1000 x 400-800 mm with 0-4 obstacles, such as a class's
+own arena, and how long an exploration may take). Each seed's room
 (`exmor.khepera.twin.rooms.generate_room`) is explored by the robot's twin (a Khepera I
 unless `--robot` says otherwise) with ideal sensors and/or the twin's default noise (noise
 seed = room seed).
@@ -20,18 +23,21 @@ import time
 from bench_explore import explore  # benchmarks/ is the script's folder
 
 from exmor.khepera.profiles import PROFILES
-from exmor.khepera.twin.rooms import generate_room
+from exmor.khepera.twin.rooms import RoomSpec, generate_room
 
 GOOD_COVERAGE = 0.9
 
 
-def explore_room(job: tuple[int, bool] | tuple[int, bool, str]) -> dict:
-    """One exploration of room `seed` (by a Khepera I, or the model named third); what the
-    benchmark prints of it."""
-    seed, ideal, *robot = job
-    room = generate_room(seed)
-    report, wall = explore(room, ideal=ideal, seed=seed,
-                           robot=robot[0] if robot else "khepera1")
+def explore_room(job: tuple) -> dict:
+    """One exploration of room `seed`: (seed, ideal[, robot model[, RoomSpec[, time
+    limit]]]), by a Khepera I in a room of the generator's default spec unless said
+    otherwise; what the benchmark prints of it."""
+    seed, ideal, *rest = job
+    robot = rest[0] if rest else "khepera1"
+    spec = rest[1] if len(rest) > 1 else RoomSpec()
+    room = generate_room(seed, spec)
+    report, wall = explore(room, ideal=ideal, seed=seed, robot=robot,
+                           time_limit=rest[2] if len(rest) > 2 else None)
     return {"seed": seed, "ideal": ideal, "complete": report["complete"],
             "coverage": report["coverage"] or 0.0, "time": report["time"] or 0.0,
             "reason": report["reason"], "wall": wall,
@@ -71,14 +77,33 @@ def main() -> None:
     parser.add_argument("--mode", choices=("ideal", "noisy", "both"), default="both")
     parser.add_argument("--robot", choices=sorted(PROFILES), default="khepera1",
                         help="the twin's robot model (default khepera1)")
+    default = RoomSpec()
+    for name in ("width", "height", "obstacles"):
+        low, high = getattr(default, name)
+        parser.add_argument(f"--{name}", type=type(low), nargs=2, metavar=("LOW", "HIGH"),
+                            default=(low, high), help=f"the rooms' {name} range (default "
+                            f"{low:g} {high:g}{'' if name == 'obstacles' else ' mm'})")
+    parser.add_argument("--time-limit", type=float, default=None,
+                        help="s before an exploration gives up (default: the options' "
+                             "explore.time_limit, 1200)")
     args = parser.parse_args()
+    try:
+        spec = RoomSpec(width=tuple(args.width), height=tuple(args.height),
+                        obstacles=tuple(args.obstacles))
+    except ValueError as exc:
+        parser.error(str(exc))
     seeds = range(args.first, args.first + args.count)
     modes = [m for m in ("ideal", "noisy") if args.mode in (m, "both")]
-    jobs = [(seed, mode == "ideal", args.robot) for mode in modes for seed in seeds]
+    jobs = [(seed, mode == "ideal", args.robot, spec, args.time_limit)
+            for mode in modes for seed in seeds]
     t0 = time.perf_counter()
     with multiprocessing.Pool(args.workers) as pool:
         runs = pool.map(explore_room, jobs, chunksize=1)
-    print(f"rooms {args.first}..{args.first + args.count - 1} ({args.robot}), "
+    shape = "" if spec == default else (
+        f", {spec.width[0]:g}-{spec.width[1]:g} x {spec.height[0]:g}-{spec.height[1]:g} mm, "
+        f"{spec.obstacles[0]}-{spec.obstacles[1]} obstacles")
+    limit = "" if args.time_limit is None else f", time limit {args.time_limit:g} s"
+    print(f"rooms {args.first}..{args.first + args.count - 1} ({args.robot}{shape}{limit}), "
           f"{time.perf_counter() - t0:.0f} s wall on {args.workers} workers")
     for mode in modes:
         print("\n".join(summary(mode, [r for r in runs if r["ideal"] == (mode == "ideal")])))

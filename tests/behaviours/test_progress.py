@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from exmor.behaviours import Goal, Pose
 from exmor.behaviours.explore.level import ExploreLevel, Phase
 from exmor.behaviours.explore.loop import LoopTracker
@@ -251,6 +253,31 @@ def test_driving_straight_on_too_far_says_where_the_heading_was_last_changed():
              for k, (x, y, h) in enumerate(poses)]
     assert True in fired and "straight on" in watch.why
     assert watch.pushed_from == (100.0, 0.0)
+
+
+def test_following_a_long_wall_with_the_heading_held_is_not_pushing():
+    # room 220002 (1851 x 1544 mm), ideal sensors: the follower held its heading exactly
+    # along a 1.85 m wall, the wall's distance drifting from 49 to 44.5 mm; counting the
+    # odometry alone that was pushing, and the odometry was taken back 1.4 m
+    watch = ProgressWatch()
+    along = [(49.0 - 0.0032 * 4 * k, 69.0) + (math.inf,) * 6 for k in range(500)]
+    fired = [watch.update(4.0 * k, 0.0, 0.0, 0.04 * k, r, straight_limit=1500.0)
+             for k, r in enumerate(along)]
+    assert not any(fired)
+    # the same stretch with every reading as it was from x = 800 on: pushing since there
+    frozen = along[:200] + [along[200]] * 500
+    watch = ProgressWatch()
+    fired = [watch.update(4.0 * k, 0.0, 0.0, 0.04 * k, r, straight_limit=1500.0)
+             for k, r in enumerate(frozen)]
+    assert True in fired and "straight on" in watch.why
+    assert 4.0 * fired.index(True) == pytest.approx(800.0 + 1500.0, abs=8.0)
+    assert watch.pushed_from == (800.0, 0.0)
+    # with noisy sensors, a reading moving back and forth within the noise is none
+    watch = ProgressWatch()
+    jitter = [(45.0 + (1.0 if k % 2 else -1.0), 66.0) + (math.inf,) * 6 for k in range(500)]
+    fired = [watch.update(4.0 * k, 0.0, 0.0, 0.04 * k, r, straight_limit=1500.0)
+             for k, r in enumerate(jitter)]
+    assert 4.0 * fired.index(True) == pytest.approx(1500.0, abs=8.0)
 
 
 def test_frozen_readings_say_where_they_froze():

@@ -115,6 +115,7 @@ def test_exploration_gives_up_at_its_time_limit_with_the_reason():
     report = result.extra["exploration"]
     assert result.outcome is Outcome.STOPPED and not report["complete"]
     assert "gave up after 10 s" in result.message and "follow the outer wall" in result.message
+    assert "explore.time_limit" in result.message  # what to change for a larger room
     assert result.sim_time < 11
     assert session.link.robot.port.device.transcript[-1].command == STOP
 

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from exmor.khepera.twin.rooms import generate_room
+from exmor.khepera.twin.rooms import RoomSpec, generate_room
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import Options, RobotOptions
 from exmor.session.records import Outcome
@@ -187,3 +187,23 @@ def test_an_epuck_between_a_black_pillar_and_the_wall_does_not_give_target_after
     report = result.extra["exploration"]
     assert report["complete"] and report["coverage"] >= 0.9, report
     assert report["targets_given_up"] <= 5, report
+
+
+@pytest.mark.parametrize("seed, ideal", [(1, True), (3, False)])
+def test_a_wall_longer_than_a_metre_and_a_half_is_followed_to_its_end(seed, ideal):
+    # an empty 1800 x 600 mm room, larger than the generator's default rooms: the follower
+    # drove straight along a long wall farther than 1.5 m and was taken for pushing into a
+    # vertex, its odometry taken back to where its heading last changed, three times, and
+    # the exploration ended (coverage 0.63 ideal, 0.71 with noise). Along a wall the
+    # readings change; pushing, none does.
+    spec = RoomSpec(width=(1800.0, 1800.0), height=(600.0, 600.0), obstacles=(0, 0))
+    session = build_session(Experiment(level="explore", world=generate_room(seed, spec),
+                                       ideal=ideal, seed=seed, max_time=None))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    assert report["coverage"] >= 0.9, report
+    assert not [r for r in report["recoveries"] if "straight on" in r["why"]]

@@ -145,7 +145,8 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
             marked = "" if self.grid is None else \
                 f", {self.grid.counts()['unmarked']} sectors still unmarked"
             return self._finish(percept, False, f"gave up after {self.settings.time_limit:g} s "
-                                f"({self.phase.value}{marked})")
+                                f"({self.phase.value}{marked}; a larger room needs a longer "
+                                "explore.time_limit)")
         if self._moves:
             return self._recovery_move(percept)
         if self.phase is not self._watched_phase:

@@ -21,12 +21,14 @@ than at 45°, and the 45° reading of a wall passed parallel by is as steady as 
 (rooms 2253 ideal and 2237 with noise: 43 mm at 90°, 64 mm at 45°, the front clear; the
 odometry taken back 62 mm for nothing, coverage 0.89 and 0.87). And
 pushing into a vertex between the cones shows nothing at all to the sensors; then the
-follower's odometry runs straight on, farther than any wall is long (`straight_limit`);
-then the robot has not moved since its heading last changed at all (a follower along a
-real wall corrects its heading by a degree or more every few hundred mm, one pushing holds
-it exactly). Either way `pushed_from` says where the robot has been all the while (where
-the readings froze, where the heading was last changed), and the caller may take its
-odometry back there.
+follower's odometry runs straight on with every reading as it was, farther than any wall
+is long (`straight_limit`); then the robot has not moved since its heading, or a reading,
+last changed. A follower along a real wall long enough, even one that holds its heading
+exactly (with ideal sensors along a 1.85 m wall, room 220002 of 1851 x 1544 mm), sees the
+wall's distance change by a millimetre or more every few hundred mm; counting the odometry
+alone, it was taken for pushing and its odometry taken back 1.4 m. Either way
+`pushed_from` says where the robot has been all the while (where the readings froze, where
+the heading was last changed), and the caller may take its odometry back there.
 `ProgressWatch` sees all three, tick by tick, so each phase can switch to a recovery of its
 own instead of retrying the same move.
 """
@@ -69,6 +71,10 @@ class ProgressWatch:
                             tuple[float, float]] | None = None  # readings, x, y, mm, since
         self._straight: tuple[float, float, float, float] | None = None  # heading, x, y, mm
         self._held: tuple[float, float, float] | None = None  # heading, x, y: held since
+        self._still: tuple[tuple[float, ...], float, float, float] | None = None
+        # the readings as they were since x, y (the stretch's mm driven by then)
+        self._jitter = Jitter()  # whether the readings are noisy
+        self._held_later = False  # the heading last changed after the readings did
         self.pushed_from: tuple[float, float] | None = None  # once stuck driving straight
 
     def reset(self) -> None:
@@ -77,6 +83,7 @@ class ProgressWatch:
         self._frozen = None
         self._straight = None
         self._held = None
+        self._still = None
         self.why = None
         self.pushed_from = None
 
@@ -93,10 +100,13 @@ class ProgressWatch:
             assert self._frozen is not None
             self.pushed_from = self._frozen[4]  # where the readings froze
             return True
-        if straight_limit is not None and self._straight_on(x, y, heading) > straight_limit:
+        if straight_limit is not None and \
+                self._straight_on(x, y, heading, readings) > straight_limit:
             self.why = f"drove straight on for more than {straight_limit:.0f} mm"
             assert self._held is not None
-            self.pushed_from = (self._held[1], self._held[2])
+            still = self._still
+            self.pushed_from = (self._held[1], self._held[2]) if still is None or \
+                self._held_later else (still[1], still[2])
             return True
         if self._anchor is None:
             self._anchor, self._heading, self._turned = (x, y, now), heading, 0.0
@@ -140,16 +150,68 @@ class ProgressWatch:
             return True
         return abs(before - now) < max(self.frozen_mm, self.frozen_share * min(before, now))
 
-    def _straight_on(self, x: float, y: float, heading: float) -> float:
-        """mm driven since the heading last left a 20° band either side."""
+    def _straight_on(self, x: float, y: float, heading: float,
+                     readings: tuple[float, ...] | None) -> float:
+        """mm driven since the heading last left a 20° band either side, and (given the
+        readings) since a reading last changed."""
         held = self._held
         if held is None or \
                 abs(math.remainder(heading - held[0], math.tau)) > math.radians(HELD_DEG):
             self._held = (heading, x, y)
+            self._held_later = True
         ref = self._straight
+        if readings is not None:
+            self._jitter.note(readings)
         if ref is None or abs(math.remainder(heading - ref[0], math.tau)) > math.radians(20):
             self._straight = (heading, x, y, 0.0)
+            if readings is not None:
+                self._still = (tuple(readings), x, y, 0.0)
+                self._held_later = held is not self._held  # changed here too: either
             return 0.0
         travel = ref[3] + math.hypot(x - ref[1], y - ref[2])
         self._straight = (ref[0], x, y, travel)
-        return travel
+        if readings is None:
+            return travel
+        still = self._still
+        if still is None or not self._unchanged(still[0], readings):
+            self._still = (tuple(readings), x, y, travel)
+            self._held_later = False
+            return 0.0
+        return travel - still[3]
+
+    def _unchanged(self, before: tuple[float, ...], now: tuple[float, ...]) -> bool:
+        """Whether no reading changed: within the noise once the sensors have shown noise,
+        else not at all. Ideal sensors do not jitter, and there every change is real,
+        however small: a follower holding its heading exactly along a wall nearly parallel
+        to it sees the wall's distance drift by 0.003 mm a mm, within the noise band
+        (`_same`) for more than a metre."""
+        if self._jitter.seen:
+            return all(self._same(a, b) for a, b in zip(before, now))
+        return tuple(before) == tuple(now)
+
+
+class Jitter:
+    """Whether the sensors are noisy: a reading has moved up and then down again, or down
+    and up, from one tick to the next (`seen`; it stays so)."""
+
+    __slots__ = ("seen", "_last", "_ways")
+
+    def __init__(self) -> None:
+        self.seen = False
+        self._last: tuple[float, ...] | None = None
+        self._ways: list[int] = []  # the way each reading last moved: +1, -1 or 0
+
+    def note(self, readings: tuple[float, ...]) -> None:
+        last, self._last = self._last, tuple(readings)
+        if self.seen:
+            return
+        if last is None or len(last) != len(readings):
+            self._ways = [0] * len(readings)
+            return
+        ways = self._ways
+        for k, (before, now) in enumerate(zip(last, readings)):
+            if now != before:
+                way = 1 if now > before else -1
+                if ways[k] == -way:
+                    self.seen = True
+                ways[k] = way

@@ -15,8 +15,9 @@ from exmor.behaviours.levels import Proposal
 from exmor.behaviours.percept import Percept, Pose
 
 STRAIGHT_LIMIT_MM = 1500.0
-"""Following the outer wall, driving straight (within 20°) farther than this is taken for
-pushing: longer than any wall of a Khepera arena (the generated rooms reach 1000 mm)."""
+"""Following the outer wall, driving straight (within 20°) farther than this with no reading
+changing is taken for pushing (the generated rooms' walls reach 1000 mm; along a longer
+wall the readings change, `ProgressWatch`)."""
 
 MAX_RECOVERIES = 3
 """A phase that had to recover this often gives up with its reason (the outer wall: the
