@@ -21,8 +21,9 @@ from PySide6.QtWidgets import (QCheckBox, QComboBox, QDialog, QDialogButtonBox, 
 from exmor.calibration import BUILTIN_LIGHTS
 from exmor.body import Body
 from exmor.khepera.profiles import PROFILES, RobotProfile
-from exmor.session.options import (SECTIONS, Options, OptionsError, SensorOptions, Setting,
-                                   forward_speed_problem, resolve_profile)
+from exmor.session.options import (AUTO_PROFILE, SECTIONS, Options, OptionsError,
+                                   SensorOptions, Setting, forward_speed_problem,
+                                   resolve_profile)
 from exmor.gui.host import SessionHost
 from exmor.gui.names_table import NamesEditor
 
@@ -32,6 +33,9 @@ CHOICE_TEXTS = {"robot.model": lambda name: f"{PROFILES[name].title} ({name})"}
 MODEL_FIGURES = {"robot.wheel_base": lambda body: body.wheel_base,
                  "robot.body_radius": lambda body: body.radius}
 """Settings where 0 means the chosen model's figure: the dialog shows that figure."""
+
+PROFILE_WORDS = (AUTO_PROFILE, *BUILTIN_LIGHTS)
+"""The calibration profiles named, not files: the choices the profile field lists."""
 
 TAB_TITLES = {"motor": "Motor", "goal": "Goal", "robot": "Robot", "link": "Link",
               "loop": "Control loop", "sensors": "Calibration", "map": "Map",
@@ -150,7 +154,7 @@ class SettingField:
         reason = self.setting.problem(value)
         if reason is None and self.setting.kind == "speed":
             reason = forward_speed_problem(value, names)
-        if reason is None and self.setting.kind == "profile" and value not in BUILTIN_LIGHTS:
+        if reason is None and self.setting.kind == "profile" and value not in PROFILE_WORDS:
             reason = _profile_problem(value, self.dialog.host.options_path)
         message = None if reason is None else f"{self.table}.{self.setting.key}: {reason}"
         self.problem.setText(message or "")
@@ -222,7 +226,7 @@ class OptionsDialog(QDialog):
                 field.model_figure.setMinimumWidth(widest + 8)  # the fields stay aligned
                 row.addWidget(field.model_figure)
             if setting.kind == "profile":
-                field.editor.addItems(list(BUILTIN_LIGHTS))
+                field.editor.addItems(list(PROFILE_WORDS))
                 field.editor.setEditText(_shown(getattr(section, setting.key)))
                 browse = QPushButton("File…")
                 browse.clicked.connect(lambda _=False, f=field: self._browse_profile(f))

@@ -25,7 +25,7 @@ from typing import Any
 from exmor.atomic import write_bytes_atomically
 from exmor.behaviours.percept import Goal
 from exmor.calibration import save_profile
-from exmor.session.experiment import Experiment, ExperimentError
+from exmor.session.experiment import Experiment, ExperimentError, twin_light
 from exmor.session.mapping import MapSettings
 from exmor.session.options import (SensorOptions, dump_options, load_options,
                                    resolve_profile)
@@ -71,7 +71,8 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
         files[name] = _read(source)
         described["controllers"][level] = name
     try:
-        profile = resolve_profile(exp.options, exp.options_path)
+        world_text = files.get("world.toml", b"").decode("utf-8", "replace") or None
+        profile = resolve_profile(exp.options, exp.options_path, twin_light(exp, world_text))
     except (OSError, ValueError) as exc:
         raise ExperimentError(str(exc)) from None
     with tempfile.TemporaryDirectory() as folder:

@@ -19,6 +19,10 @@ from exmor.maps import METHODS
 from exmor.problems import FileProblems
 from exmor.toml_text import show, toml_number
 
+AUTO_PROFILE = "auto"
+"""The calibration profile value that picks the shipped profile for the light the twin's
+world is lit by (a real robot's room is not known: darkness there)."""
+
 MAX_FORWARD_SPEED_MM_S = 1000.0
 """About 120 speed units: the Khepera's top speed is 127 units, about 1 m/s."""
 
@@ -47,7 +51,7 @@ class Setting:
         if self.kind == "choice":
             return ", ".join(show(c) for c in self.choices)
         if self.kind == "profile":
-            return '"darkness", "daylight" or the path of a profile file'
+            return '"auto", "darkness", "daylight" or the path of a profile file'
         if self.kind == "sensors":
             return "a list of distinct sensor numbers 0..7, at least one"
         if self.kind == "bool":
@@ -227,11 +231,13 @@ class LoopOptions(Section):
 
 @dataclass(frozen=True)
 class SensorOptions(Section):
-    profile: str = "darkness"
+    profile: str = AUTO_PROFILE
 
     TABLE = "sensors"
     SETTINGS = (Setting("profile", "profile", "",
-                        "IR calibration (a relative path starts at this file's folder)"),)
+                        "IR calibration: auto = the one shipped for the light of the twin's "
+                        "world (darkness on a robot); a relative path starts at this file's "
+                        "folder"),)
 
 
 @dataclass(frozen=True)

@@ -22,22 +22,22 @@ from exmor.calibration import (BUILTIN_LIGHTS, CalibrationError, CalibrationProf
 from exmor.language.limits import OutputLimits
 from exmor.language.names import DEFAULT_NAMES, NamedValues
 from exmor.language.names_file import NamesFileError, dump_names, parse_names
-from exmor.session.option_tables import (MAX_FORWARD_SPEED_MM_S, SECTIONS, ExploreOptions,
-                                         GoalOptions, LinkOptions, LoopOptions, MapOptions,
-                                         MotorOptions, OptionsError, RobotOptions,
-                                         SensorOptions, Setting, Section, suggest)
+from exmor.session.option_tables import (AUTO_PROFILE, MAX_FORWARD_SPEED_MM_S, SECTIONS,
+                                         ExploreOptions, GoalOptions, LinkOptions,
+                                         LoopOptions, MapOptions, MotorOptions, OptionsError,
+                                         RobotOptions, SensorOptions, Setting, Section,
+                                         suggest)
 from exmor.session.user_dirs import exmor_dir
 from exmor.toml_problems import TomlProblems, decode
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 from exmor.toml_text import show, toml_key, toml_number
 from exmor.units import KHEPERA_I_UNITS
 
-__all__ = ["MAX_FORWARD_SPEED_MM_S", "SECTIONS", "ExploreOptions", "GoalOptions", "LinkOptions",
-           "LoopOptions", "MapOptions", "MotorOptions", "Options", "OptionsError",
-           "RobotOptions", "SensorOptions", "Setting", "baud_problem", "default_options_path",
-           "dump_options",
-           "forward_speed_problem", "load_options", "parse_options", "resolve_profile",
-           "save_options"]
+__all__ = ["AUTO_PROFILE", "MAX_FORWARD_SPEED_MM_S", "SECTIONS", "ExploreOptions",
+           "GoalOptions", "LinkOptions", "LoopOptions", "MapOptions", "MotorOptions",
+           "Options", "OptionsError", "RobotOptions", "SensorOptions", "Setting",
+           "baud_problem", "default_options_path", "dump_options", "forward_speed_problem",
+           "load_options", "parse_options", "resolve_profile", "save_options"]
 
 
 @dataclass(frozen=True)
@@ -268,17 +268,20 @@ def save_options(path: str | os.PathLike[str], options: Options) -> None:
     write_text_atomically(path, dump_options(options))
 
 
-def resolve_profile(options: Options, options_path: str | os.PathLike[str] | None = None
-                    ) -> CalibrationProfile:
+def resolve_profile(options: Options, options_path: str | os.PathLike[str] | None = None,
+                    light: str | None = None) -> CalibrationProfile:
     """The calibration profile options name: built in (the one shipped for the options'
     robot), or a file (relative to the options), which must have been measured on that
-    robot model.
+    robot model. `auto` is the built-in one of `light`, the light of the twin's world
+    (None: a real robot, whose room's light is not known; darkness then).
 
     A bad or missing profile file, or one of another robot, raises CalibrationError (a
     ValueError) naming it.
     """
     value = options.sensors.profile
     model = options.robot.profile
+    if value == AUTO_PROFILE:
+        return builtin_profile(light if light in BUILTIN_LIGHTS else "darkness", model.name)
     if value in BUILTIN_LIGHTS:
         return builtin_profile(value, model.name)
     path = Path(value).expanduser()

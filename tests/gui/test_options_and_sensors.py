@@ -84,7 +84,7 @@ def test_every_table_of_the_options_file_has_a_tab(dialog):
     titles = [dialog.tabs.tabText(i) for i in range(dialog.tabs.count())]
     assert titles == ["Named values", "Motor", "Goal", "Robot", "Link", "Control loop",
                       "Calibration", "Map", "Exploration"]
-    assert dialog.field("sensors.profile").text() == "darkness"
+    assert dialog.field("sensors.profile").text() == "auto"
     assert dialog.field("link.baud").value() == 0  # the robot model's usual rate
 
 
@@ -120,6 +120,8 @@ def test_a_calibration_profile_file_is_checked_on_entry(dialog, tmp_path):
     assert "missing.toml" in field.problem.text()
     assert not dialog.ok_button.isEnabled()
     field.set_text("daylight")
+    assert field.problem.text() == "" and dialog.ok_button.isEnabled()
+    field.set_text("auto")  # the twin's world's light
     assert field.problem.text() == "" and dialog.ok_button.isEnabled()
 
 

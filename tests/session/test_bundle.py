@@ -94,3 +94,20 @@ def test_a_damaged_bundle_is_refused_naming_it(tmp_path, content, message):
     assert not (tmp_path / "evil.txt").exists()
     code, _, err = run("--from", str(bundle))
     assert code == 2 and str(bundle) in err
+
+
+def test_a_bundle_keeps_the_calibration_of_its_worlds_light(tmp_path):
+    # the default profile, auto, is the one of the twin's world's light: the bundle holds
+    # that one, so that the run from the bundle reads its IR as the run did
+    world = tmp_path / "daylight.toml"
+    world.write_text((WORLDS / "one_obstacle.toml").read_text().replace(
+        'light = "darkness"', 'light = "daylight"'))
+    bundle = tmp_path / "daylight.zip"
+    code, out, err = run("--world", str(world), "--goal", "260,-380", "--seed", "4",
+                         "--bundle", str(bundle), "--json")
+    assert code == 0, err
+    with zipfile.ZipFile(bundle) as archive:
+        assert 'light = "daylight"' in archive.read("calibration.toml").decode()
+    code, again, err = run("--from", str(bundle), "--json")
+    assert code == 0, err
+    assert json.loads(again)["pose"] == json.loads(out)["pose"]

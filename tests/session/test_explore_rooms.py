@@ -8,7 +8,7 @@ import pytest
 
 from exmor.khepera.twin.rooms import RoomSpec, generate_room
 from exmor.session.experiment import Experiment, build_session
-from exmor.session.options import Options, RobotOptions
+from exmor.session.options import Options, RobotOptions, SensorOptions
 from exmor.session.records import Outcome
 
 WORLDS = Path(__file__).resolve().parents[2] / "examples" / "worlds"
@@ -26,9 +26,16 @@ wall were taken for obstacles and the room inside given up: coverage 0.85), 1101
 the twin held on the end of a polygon's edge for 42 s (coverage 0.40)."""
 
 
-def explore_room(seed: int, *, ideal: bool, model: str = "khepera1"):
+FOUND_MISCALIBRATED = "darkness"
+"""Rooms lit by daylight whose rule was found while every run read its IR with the darkness
+profile (the default before `auto`): walls read nearer than they are. A robot whose
+calibration does not match the room's light is real (docs/calibration.md), so those rooms
+keep that profile and the situation that found their rule."""
+
+
+def explore_room(seed: int, *, ideal: bool, model: str = "khepera1", profile: str = "auto"):
     """Room `seed` explored (noise seed = room seed): the session and its result."""
-    options = Options(robot=RobotOptions(model=model))
+    options = Options(robot=RobotOptions(model=model), sensors=SensorOptions(profile=profile))
     session = build_session(Experiment(level="explore", world=generate_room(seed), ideal=ideal,
                                        seed=seed, max_time=None, options=options))
     try:
@@ -86,7 +93,7 @@ def test_steps_blocked_on_the_way_get_one_more_try_before_the_end():
     # room 8011 with noise: three steps blocked while the robot slid along a wall left the
     # last free region without a way in, and "every sector is marked" came at 108 s with
     # coverage 0.87; the blocked steps are opened once more, as targets given up are
-    _, result = explore_room(8011, ideal=False)
+    _, result = explore_room(8011, ideal=False, profile=FOUND_MISCALIBRATED)
     report = result.extra["exploration"]
     assert any("step into the waypoint" in r["plan"] for r in report["recoveries"])
     assert report["complete"] and report["coverage"] >= 0.9, report
@@ -156,7 +163,7 @@ def test_laps_taken_for_obstacles_give_up_nothing_inside_them():
     # others, the whole room, became unreachable ("complete" at coverage 0.72). Those laps
     # are now told by the room's way round or, the longest of them, by spanning the room
     # (which one depends on the laps' exact paths)
-    _, result = explore_room(96019, ideal=True)
+    _, result = explore_room(96019, ideal=True, profile=FOUND_MISCALIBRATED)
     report = result.extra["exploration"]
     told = [r for r in report["recoveries"] if r["why"].startswith("a loop taken for an "
                                                                    "obstacle met first")]

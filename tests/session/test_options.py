@@ -68,7 +68,7 @@ def test_the_defaults():
         0, 0.5, 2, "LF")
     assert o.baud() == 9600  # 0 means the model's usual rate
     assert (o.loop.period, o.loop.ambient_every, o.loop.watchdog) == (0.0, 10, 1.0)
-    assert o.sensors.profile == "darkness"
+    assert o.sensors.profile == "auto"
     assert o.forward_speed_mm_s() == 40.0
 
 
@@ -131,7 +131,7 @@ options_strategy = st.builds(
     loop=st.builds(LoopOptions, period=st.one_of(st.just(0.0), st.floats(0.01, 5)),
                    ambient_every=st.integers(0, 1000), watchdog=st.floats(0.1, 60)),
     sensors=st.builds(SensorOptions, profile=st.one_of(
-        st.sampled_from(["darkness", "daylight"]),
+        st.sampled_from(["auto", "darkness", "daylight"]),
         st.text(min_size=1).filter(lambda s: s.strip() and "\0" not in s))),
 )
 
@@ -188,9 +188,11 @@ RANGE_ERRORS = [
      "loop.ambient_every: -1 is outside the allowed range 0..1000 (ticks)"),
     ("loop", "watchdog", "0.05", "loop.watchdog: 0.05 is outside the allowed range 0.1..60 (s)"),
     ("sensors", "profile", '""',
-     'sensors.profile: expected "darkness", "daylight" or the path of a profile file, got ""'),
+     'sensors.profile: expected "auto", "darkness", "daylight" or the path of a profile '
+     'file, got ""'),
     ("sensors", "profile", "3",
-     'sensors.profile: expected "darkness", "daylight" or the path of a profile file, got 3'),
+     'sensors.profile: expected "auto", "darkness", "daylight" or the path of a profile '
+     'file, got 3'),
 ]
 
 
@@ -385,9 +387,18 @@ def test_the_default_path_on_windows_is_under_appdata():
 # --- the calibration profile --------------------------------------------------------------
 
 def test_a_builtin_profile_is_resolved_by_its_light():
-    assert resolve_profile(Options()) == builtin_profile("darkness")
+    assert resolve_profile(Options(sensors=SensorOptions(profile="darkness"))) == \
+        builtin_profile("darkness")
     daylight = Options(sensors=SensorOptions(profile="daylight"))
     assert resolve_profile(daylight, "/anywhere/options.toml") == builtin_profile("daylight")
+
+
+def test_auto_is_the_profile_of_the_twins_light_and_darkness_on_a_robot():
+    assert resolve_profile(Options(), light="daylight") == builtin_profile("daylight")
+    assert resolve_profile(Options(), light="darkness") == builtin_profile("darkness")
+    assert resolve_profile(Options()) == builtin_profile("darkness")  # a robot: not known
+    epuck = Options(robot=RobotOptions(model="epuck"))
+    assert resolve_profile(epuck, light="daylight") == builtin_profile("daylight", "epuck")
 
 
 def test_a_profile_path_is_resolved_relative_to_the_options_file(tmp_path):

@@ -12,7 +12,7 @@ import pytest
 from exmor.behaviours.arbitration import Arbiter
 from exmor.behaviours.percept import Goal
 from exmor.session.experiment import Experiment, ExperimentError, build_session
-from exmor.session.options import Options
+from exmor.session.options import Options, SensorOptions
 from exmor.session.records import Outcome
 from exmor.session.session import SessionError, State
 from tests.conftest import ROOT, WORLDS
@@ -400,3 +400,38 @@ def test_a_broken_forward_controller_is_refused_before_the_robot_moves(tmp_path)
     out = exmor("run", "--level", "forward", "--forward", str(broken), "--max-time", "1")
     assert out.returncode == 2
     assert f"{broken}:1:" in out.stderr and "clse" in out.stderr
+
+
+def test_the_calibration_follows_the_light_of_the_twins_world(tmp_path):
+    """`sensors.profile = "auto"` (the default) reads the IR with the profile shipped for
+    the world's light; a profile named outright is kept, whatever the light."""
+    daylight = tmp_path / "daylight.toml"
+    daylight.write_text((WORLDS / "empty.toml").read_text().replace(
+        'light = "darkness"', 'light = "daylight"'))
+    for world, options, light in ((daylight, Options(), "daylight"),
+                                  (WORLDS / "empty.toml", Options(), "darkness"),
+                                  (None, Options(), "darkness"),
+                                  (daylight, Options(sensors=SensorOptions(profile="darkness")),
+                                   "darkness")):
+        session = build_session(Experiment(world=world, options=options, max_time=1))
+        try:
+            assert session.profile.light == light, world
+        finally:
+            session.close()
+
+
+def test_a_goal_beside_two_walls_in_daylight_is_reached_when_the_light_is_calibrated():
+    # room 310097 (daylight): a goal 45 mm from the top wall and 60 mm from the right one.
+    # Read with the darkness profile the walls seemed 15-30 mm nearer than they were, the
+    # last approach saw them in the way, and the robot went round the room for 120 s.
+    from exmor.khepera.twin.rooms import generate_room
+
+    room, goal = generate_room(310097), Goal(-189, -308)
+    assert room.light == "daylight"
+    result, _ = run(level="goal", world=room, goal=goal, seed=310097, ideal=True,
+                    max_time=120)
+    assert result.outcome is Outcome.GOAL_REACHED, result.message
+    darkness = Options(sensors=SensorOptions(profile="darkness"))
+    miscalibrated, _ = run(level="goal", world=room, goal=goal, seed=310097, ideal=True,
+                           max_time=120, options=darkness)
+    assert miscalibrated.outcome is Outcome.TIME_LIMIT

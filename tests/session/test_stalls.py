@@ -29,16 +29,19 @@ LABYRINTH = WORLDS / "labyrinth.toml"
 WALLED_GOAL = Goal(114.6, -305.5)  # behind the labyrinth's first wall, 57 mm from another
 
 
-def options(escape: bool) -> Options:
+def options(escape: bool, profile: str = "auto") -> Options:
     o = Options()
-    return o.replace(goal=o.goal.replace(escape=escape))
+    return o.replace(goal=o.goal.replace(escape=escape),
+                     sensors=o.sensors.replace(profile=profile))
 
 
 def run(goal: Goal, *, escape: bool, world=SEVERAL, seed: int = 0, max_time: float = 60.0,
-        log: Path | None = None, rules: Path = SMOOTH, ideal: bool = False):
+        log: Path | None = None, rules: Path = SMOOTH, ideal: bool = False,
+        profile: str = "auto"):
     """A goal run; `world` a file or a World made in code."""
     session = build_session(Experiment(level="goal", world=world, goal=goal, seed=seed,
-                                       ideal=ideal, goal_file=rules, options=options(escape),
+                                       ideal=ideal, goal_file=rules,
+                                       options=options(escape, profile),
                                        max_time=max_time, log_path=log))
     try:
         return session.run()
@@ -210,20 +213,26 @@ def test_on_a_robot_a_stall_is_placed_by_its_odometry_position():
 ON_THE_SPOT = [(21007, Goal(-150.0, -492.0)), (22058, Goal(85.0, -274.0))]
 
 
-def room_run(seed: int, goal: Goal, *, escape: bool, max_time: float = 40.0):
+def room_run(seed: int, goal: Goal, *, escape: bool, max_time: float = 40.0,
+             profile: str = "auto"):
     """The shipped goal rules in generated room `seed`, ideal sensors."""
     from exmor.khepera.twin.rooms import generate_room
 
     return run(goal, escape=escape, world=generate_room(seed), seed=seed, max_time=max_time,
-               rules=default_rules("goal.rules"), ideal=True)
+               rules=default_rules("goal.rules"), ideal=True, profile=profile)
 
 
 @pytest.mark.parametrize("seed, goal", ON_THE_SPOT, ids=["beside a box", "past a vertex"])
 def test_a_robot_stuck_on_one_spot_near_the_goal_escapes_and_reaches_it(seed, goal):
-    stuck = room_run(seed, goal, escape=False)
+    # both rooms are lit by daylight, and the robot read its IR with the darkness profile
+    # (the default then): the obstacle beside it read nearer than it was, as with any
+    # robot calibrated in another light. Calibrated for the room's (`auto`), it reaches
+    # both goals too.
+    assert room_run(seed, goal, escape=True, max_time=60).outcome.value == "goal_reached"
+    stuck = room_run(seed, goal, escape=False, profile="darkness")
     assert stuck.outcome.value == "time_limit"
     assert any(s["kind"] == "dither" and s["duration"] > 20 for s in stuck.extra["stalls"])
-    result = room_run(seed, goal, escape=True)
+    result = room_run(seed, goal, escape=True, profile="darkness")
     assert result.outcome.value == "goal_reached" and result.collisions == 0
     near = [e for e in result.extra["escapes"] if e["rho_start"] < 100]
     assert near and near[-1]["outcome"] == "left the outline"
