@@ -45,6 +45,9 @@ def test_the_run_before_is_drawn_faded_with_its_own_legend_entry(qtbot, window, 
     first_path = list(host.session.true_path)
     window.frame()
     assert host.previous_run is None  # one run: nothing to compare
+    # the new run drives the same path: in real time it is paused a tick or two after the
+    # fifth, as fast as possible it ran on over the old path on a loaded machine
+    host.set_rate(1.0)
     window.controls.start.trigger()  # a new run from the start
     qtbot.waitUntil(lambda: host.session.ticks > 5, timeout=WAIT_MS)
     host.pause()
