@@ -214,3 +214,15 @@ def test_a_wall_longer_than_a_metre_and_a_half_is_followed_to_its_end(seed, idea
     assert result.outcome is Outcome.EXPLORED, result.message
     assert report["coverage"] >= 0.9, report
     assert not [r for r in report["recoveries"] if "straight on" in r["why"]]
+
+
+def test_a_circle_that_went_round_the_room_again_gives_up_nothing_inside_it():
+    # room 95056, ideal: a circle begun at a wall jutting out of the outer wall went round
+    # the room along its outer wall, closed by its length after turning +212°, and was
+    # taken for an obstacle: the room's inside, 20 sectors, was given up as its inside
+    _, result = explore_room(95056, ideal=True)
+    report = result.extra["exploration"]
+    assert report["complete"] and report["coverage"] >= 0.9, report
+    circles = [loop for loop in report["loops"][1:] if loop["length_mm"] > 2000]
+    assert circles and all(loop["revisit"] and not loop.get("unreachable")
+                           for loop in circles), report["loops"]

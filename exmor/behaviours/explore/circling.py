@@ -7,7 +7,7 @@ import math
 
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.labels import labelled
-from exmor.behaviours.explore.loop import OBSTACLE, encloses, inside_by
+from exmor.behaviours.explore.loop import OBSTACLE, encloses, inside_by, path_length
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorState
 from exmor.behaviours.levels import Proposal
@@ -23,6 +23,14 @@ obstacle: going round an obstacle with it on the left turns counter-clockwise, a
 the obstacle onto the left turns only about a quarter turn the other way. The circle is cut
 short there (a revisit) rather than going a lap and a half round the room."""
 
+ROOM_AGAIN_SHARE = 0.9
+"""A circle whose loop runs through the outer wall's sectors for at least this share of its
+own, and is at least this share of that wall's loop long, went round the room again, along
+its outer wall, whatever its turning says. Room 95056, ideal: a circle from a wall jutting
+out of the outer wall went the room's way round (2,144 mm, the outer loop 2,124 mm, all 31
+of its sectors the outer loop's), closed by its length after turning +212°, was taken for
+an obstacle, and the room's inside was given up as that obstacle's (coverage 0.84)."""
+
 RING_MARGIN_MM = 20.0
 """Seen this far inside the path round the outer wall, a thing is not that wall (the wall
 lies outside the path; the margin allows for the odometry's drift since)."""
@@ -34,6 +42,17 @@ FRONT_SENSORS = (1, 2, 3, 4)
 class Circling:
     """The circle phase of `ExploreLevel`; its state is the level's (set in its
     `__init__`)."""
+
+    def _round_the_room_again(self, loop: list[tuple[int, int]], length: float) -> bool:
+        """Whether a circle's loop (its sectors, its length in mm) went round the room along
+        the outer wall (`ROOM_AGAIN_SHARE`)."""
+        grid, ring = self.grid, self._outer_ring
+        if grid is None or not ring or not loop:
+            return False
+        sectors = set(loop)
+        on_ring = sectors & set(grid.sectors_on_path(ring))
+        return len(on_ring) >= ROOM_AGAIN_SHARE * len(sectors) and \
+            length >= ROOM_AGAIN_SHARE * path_length(ring)
 
     def _start_circle(self, percept: Percept, seen: tuple[float, float]) -> Proposal:
         """Step 8: an unknown obstacle seen at `seen`; get near it and go round it."""
@@ -79,12 +98,13 @@ class Circling:
                     self._ring_sectors.discard(where)  # explained from now on
             return Proposal(STOP, fired="explore: obstacle lost")
         seen_before = set(loop) & self._circled
-        revisit = tracker.kind != OBSTACLE or tracker.overshot or (
+        room_again = self._round_the_room_again(loop, tracker.length)
+        revisit = tracker.kind != OBSTACLE or tracker.overshot or room_again or (
             bool(loop) and len(seen_before) >= self.settings.revisit_share * len(set(loop)))
         if revisit:
             self.revisits += 1
         summary["revisit"] = bool(revisit)
-        if tracker.kind == OBSTACLE and not tracker.abandoned:
+        if tracker.kind == OBSTACLE and not tracker.abandoned and not room_again:
             summary["unreachable"] = len(grid.enclose_obstacle(loop)["unreachable"])
             if round_it and revisit:
                 # circled again for what it saw: that is this obstacle, also where the
