@@ -185,9 +185,13 @@ class ProgressWatch:
         however small: a follower holding its heading exactly along a wall nearly parallel
         to it sees the wall's distance drift by 0.003 mm a mm, within the noise band
         (`_same`) for more than a metre."""
-        if self._jitter.seen:
-            return all(self._same(a, b) for a, b in zip(before, now))
-        return tuple(before) == tuple(now)
+        if not self._jitter.seen:
+            return tuple(before) == tuple(now)
+        floor, share = self.frozen_mm, self.frozen_share  # `_same`, written out: every tick
+        for a, b in zip(before, now):
+            if a != b and abs(a - b) >= max(floor, share * min(a, b)):
+                return False
+        return True
 
 
 class Jitter:
