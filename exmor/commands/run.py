@@ -16,7 +16,8 @@ from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number
 from exmor.maps import METHODS, STORAGES
-from exmor.session.experiment import DEFAULT_MAX_TIME, Experiment, ExperimentError, build_session
+from exmor.session.experiment import (DEFAULT_MAX_TIME, Experiment, ExperimentError,
+                                      build_session, calibration_mismatch)
 from exmor.session.bundle import map_png_bytes, read_bundle, write_bundle
 from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
@@ -194,6 +195,9 @@ def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path,
     except (ExperimentError, OptionsError, OutputPlaceError) as exc:
         print(f"exmor run: {exc}", file=err)
         return EXIT_BAD_INPUT
+    mismatch = calibration_mismatch(session)
+    if mismatch is not None:
+        print(f"exmor run: warning: {mismatch}", file=err)
     try:
         signals.watch(session)
         result = session.run()

@@ -16,6 +16,7 @@ from exmor.behaviours.registry import ENTRY_POINT_CONTROLLERS
 from exmor.behaviours.arbitration import build_stack
 from exmor.behaviours.explore.level import ExploreSettings
 from exmor.behaviours.percept import Goal
+from exmor.calibration import BUILTIN_LIGHTS
 from exmor.clock import Clock
 from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
@@ -276,6 +277,20 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
     return Session(link, levels, options=options, profile=profile, max_time=exp.max_time,
                    runlog=runlog, controllers=controllers, map_sink=sink,
                    map_settings=exp.map)
+
+
+def calibration_mismatch(session: Session) -> str | None:
+    """Why the session's IR distances will be wrong, in words: its calibration profile was
+    measured in another light than the twin's world is lit by (None: they agree, the
+    profile's light is one ExmoR does not know, or a real robot's room)."""
+    world, light = session.link.world, session.profile.light
+    if world is None or light not in BUILTIN_LIGHTS or light == world.light:
+        return None
+    nearer = "nearer" if world.light == "daylight" else "farther"
+    return (f"the IR calibration {session.profile.name!r} was measured in {light}, but the "
+            f"world {world.name!r} is lit by {world.light}: distances will read {nearer} "
+            f"than they are (sensors.profile = \"auto\" takes the world's light; "
+            f"docs/calibration.md)")
 
 
 def twin_goal_problem(link: Link, exp: Experiment, goal: Goal | None = None,

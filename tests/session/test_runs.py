@@ -435,3 +435,19 @@ def test_a_goal_beside_two_walls_in_daylight_is_reached_when_the_light_is_calibr
     miscalibrated, _ = run(level="goal", world=room, goal=goal, seed=310097, ideal=True,
                            max_time=120, options=darkness)
     assert miscalibrated.outcome is Outcome.TIME_LIMIT
+
+
+def test_exmor_run_warns_when_the_calibration_was_measured_in_another_light(tmp_path):
+    daylight = tmp_path / "daylight.toml"
+    daylight.write_text((WORLDS / "empty.toml").read_text().replace(
+        'light = "darkness"', 'light = "daylight"'))
+    options = tmp_path / "options.toml"
+    options.write_text('[sensors]\nprofile = "darkness"\n')
+    args = [sys.executable, "-m", "exmor", "run", "--world", str(daylight), "--max-time", "1"]
+    warned = subprocess.run(args + ["--options", str(options)], capture_output=True,
+                            text=True, cwd=ROOT)
+    assert warned.returncode == 0, warned.stderr
+    assert "warning: the IR calibration 'twin, darkness' was measured in darkness, but the " \
+           "world" in warned.stderr and "nearer than they are" in warned.stderr
+    quiet = subprocess.run(args, capture_output=True, text=True, cwd=ROOT)  # auto
+    assert quiet.returncode == 0 and "warning" not in quiet.stderr
