@@ -197,7 +197,7 @@ def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path,
         return EXIT_BAD_INPUT
     mismatch = calibration_mismatch(session)
     if mismatch is not None:
-        print(f"exmor run: warning: {mismatch}", file=err)
+        print(f"exmor run: warning: {mismatch}".replace("\n", "\n  "), file=err)
     try:
         signals.watch(session)
         result = session.run()

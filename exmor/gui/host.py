@@ -21,7 +21,8 @@ from exmor.behaviours.percept import Goal
 from exmor.clock import PacedClock
 from exmor.language_registry import language_of
 from exmor.session.loop_commands import Command, NotServed, SetMaxTime, SetOptions
-from exmor.session.experiment import Experiment, ExperimentError, build_session
+from exmor.session.experiment import (Experiment, ExperimentError, build_session,
+                                      calibration_mismatch)
 from exmor.session.mapping import MapSettings
 from exmor.session.options import Options, OptionsError, load_options, save_options
 from exmor.session.robot_choice import choose_robot
@@ -186,6 +187,8 @@ class SessionHost(HostControllers, HostGoal, QObject):
         self._runner = SessionRunner(session)
         self.session_changed.emit()
         self.message.emit(f"connected: {session.link.description}")
+        if (mismatch := calibration_mismatch(session)) is not None:
+            self.error.emit(f"warning: {mismatch}")  # stays in the status bar, in full
         if log_problem:
             problems.insert(0, log_problem)
         for problem in problems:

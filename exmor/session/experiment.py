@@ -280,17 +280,18 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
 
 
 def calibration_mismatch(session: Session) -> str | None:
-    """Why the session's IR distances will be wrong, in words: its calibration profile was
-    measured in another light than the twin's world is lit by (None: they agree, the
-    profile's light is one ExmoR does not know, or a real robot's room)."""
+    """Why the session's IR distances will be wrong, in words (two lines: what, then what
+    it does and what to do): its calibration profile was measured in another light than
+    the twin's world is lit by (None: they agree, the profile's light is one ExmoR does not
+    know, or a real robot's room)."""
     world, light = session.link.world, session.profile.light
     if world is None or light not in BUILTIN_LIGHTS or light == world.light:
         return None
     nearer = "nearer" if world.light == "daylight" else "farther"
-    return (f"the IR calibration {session.profile.name!r} was measured in {light}, but the "
-            f"world {world.name!r} is lit by {world.light}: distances will read {nearer} "
-            f"than they are (sensors.profile = \"auto\" takes the world's light; "
-            f"docs/calibration.md)")
+    return (f"IR calibration of {light}, a world lit by {world.light}\nthe calibration "
+            f"{session.profile.name!r} was measured in {light}: distances will read {nearer} "
+            f"than they are; sensors.profile = \"auto\" takes the world's light "
+            f"(docs/calibration.md)")
 
 
 def twin_goal_problem(link: Link, exp: Experiment, goal: Goal | None = None,

@@ -11,7 +11,7 @@ from exmor.gui.options_dialog import OptionsDialog
 from exmor.gui.sensors_panel import named_band
 from exmor.language import DEFAULT_NAMES
 from exmor.session.options import load_options
-from tests.gui.conftest import WAIT_MS, run_until
+from tests.gui.conftest import WAIT_MS, WORLDS, run_until
 
 pytestmark = pytest.mark.gui
 
@@ -150,3 +150,19 @@ def test_map_settings_are_checked_saved_and_used_by_the_next_map(qtbot, dialog, 
     assert host.set_mapping("elfes")  # the chooser's method becomes the options' method
     assert load_options(options_path).map.method == "elfes"
     assert host.session.map_settings.cell == 10.0
+
+
+def test_the_window_is_told_when_the_calibration_was_measured_in_another_light(
+        qtbot, host, tmp_path):
+    daylight = tmp_path / "daylight.toml"
+    daylight.write_text((WORLDS / "empty.toml").read_text().replace(
+        'light = "darkness"', 'light = "daylight"'))
+    messages: list[str] = []
+    host.error.connect(messages.append)  # the status bar keeps it, its tooltip all of it
+    assert host.connect_twin(daylight)  # auto: the daylight profile, nothing to say
+    assert not [m for m in messages if m.startswith("warning:")]
+    host.apply_options(host.options.replace(
+        sensors=host.options.sensors.replace(profile="darkness")), save=False)
+    assert host.connect_twin(daylight)
+    assert "warning: IR calibration of darkness, a world lit by daylight" in \
+        [m.splitlines()[0] for m in messages], messages

@@ -447,7 +447,8 @@ def test_exmor_run_warns_when_the_calibration_was_measured_in_another_light(tmp_
     warned = subprocess.run(args + ["--options", str(options)], capture_output=True,
                             text=True, cwd=ROOT)
     assert warned.returncode == 0, warned.stderr
-    assert "warning: the IR calibration 'twin, darkness' was measured in darkness, but the " \
-           "world" in warned.stderr and "nearer than they are" in warned.stderr
+    assert "exmor run: warning: IR calibration of darkness, a world lit by daylight\n  the " \
+           "calibration 'twin, darkness' was measured in darkness: distances will read " \
+           "nearer than they are" in warned.stderr
     quiet = subprocess.run(args, capture_output=True, text=True, cwd=ROOT)  # auto
     assert quiet.returncode == 0 and "warning" not in quiet.stderr
