@@ -25,7 +25,10 @@ from typing import Any
 from exmor.atomic import write_bytes_atomically
 from exmor.behaviours.percept import Goal
 from exmor.calibration import save_profile
-from exmor.session.experiment import Experiment, ExperimentError, twin_light
+from exmor.khepera.twin.world import World
+from exmor.khepera.twin.world_file import parse_world
+from exmor.session.experiment import Experiment, ExperimentError
+from exmor.session.link import builtin_world
 from exmor.session.mapping import MapSettings
 from exmor.session.options import (SensorOptions, dump_options, load_options,
                                    resolve_profile)
@@ -72,7 +75,7 @@ def write_bundle(path: str | Path, exp: Experiment, result: RunResult, *,
         described["controllers"][level] = name
     try:
         world_text = files.get("world.toml", b"").decode("utf-8", "replace") or None
-        profile = resolve_profile(exp.options, exp.options_path, twin_light(exp, world_text))
+        profile = resolve_profile(exp.options, exp.options_path, _twin_light(exp, world_text))
     except (OSError, ValueError) as exc:
         raise ExperimentError(str(exc)) from None
     with tempfile.TemporaryDirectory() as folder:
@@ -146,6 +149,24 @@ def read_bundle(path: str | Path, folder: Path) -> Experiment:
         raise
     except (OSError, ValueError, KeyError, TypeError) as exc:
         raise ExperimentError(f"{source}: a damaged bundle: {exc}") from None
+
+
+def _twin_light(exp: Experiment, world_text: str | None = None) -> str | None:
+    """The light the twin's world of `exp` is lit by, for the `auto` calibration profile:
+    of `world_text` (the world file's text, read for the bundle), else of the World or the
+    built-in world; None on a robot."""
+    if exp.port is not None:
+        return None
+    if isinstance(exp.world, World):
+        return exp.world.light
+    if exp.world is None:
+        return builtin_world(exp.level).light
+    if world_text is None:
+        return None
+    try:
+        return parse_world(world_text, source=str(exp.world)).light
+    except ValueError:
+        return None
 
 
 def _read(path: Path) -> bytes:

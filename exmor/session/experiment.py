@@ -20,9 +20,8 @@ from exmor.calibration import BUILTIN_LIGHTS
 from exmor.clock import Clock
 from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
-from exmor.khepera.twin.world_file import parse_world
 from exmor.language_registry import language_of
-from exmor.session.link import Link, builtin_name, builtin_world, open_target, open_twin
+from exmor.session.link import Link, builtin_name, open_target, open_twin
 from exmor.session.mapping import MapSettings
 from exmor.session.options import AUTO_PROFILE, Options, resolve_profile
 from exmor.session.robot_choice import robot_json
@@ -66,25 +65,6 @@ def goal_problem(world: World, start_world_pose: tuple[float, float, float], goa
         return (f"goal {goal_text(goal)} cannot be reached: the robot (radius {radius:g} mm) "
                 f"standing on it, at {there}, would overlap {overlap}")
     return None
-
-
-def twin_light(exp: Experiment, world_text: str | None = None) -> str | None:
-    """The light the twin's world of `exp` is lit by (for the `auto` calibration profile):
-    of `world_text`, the world file's text when the caller has read it, else of the World
-    or the built-in world; None on a robot, or when it is not known without reading the
-    file again."""
-    if exp.port is not None:
-        return None
-    if isinstance(exp.world, World):
-        return exp.world.light
-    if exp.world is None:
-        return builtin_world(exp.level).light
-    if world_text is None:
-        return None
-    try:
-        return parse_world(world_text, source=str(exp.world)).light
-    except ValueError:
-        return None
 
 
 def default_rules(name: str) -> Path:
@@ -209,8 +189,9 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
     if exp.world is not None and exp.port is not None:
         raise ExperimentError("give a world (the twin) or a port (a robot), not both")
     options = exp.options
-    try:
-        profile = resolve_profile(options, exp.options_path, twin_light(exp))
+    try:  # `auto` (built in, it cannot fail) once the link's world says its light
+        profile = None if options.sensors.profile == AUTO_PROFILE else \
+            resolve_profile(options, exp.options_path)
     except (OSError, ValueError) as exc:
         raise ExperimentError(str(exc)) from None
     made = {level: _controller(path, level, options)
@@ -232,8 +213,9 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
         escape_follower = _controller(default_rules("wall_follow_left.rules"), "forward",
                                       options)
     link = _open_link(exp, clock)
-    if options.sensors.profile == AUTO_PROFILE and link.world is not None:
-        profile = resolve_profile(options, exp.options_path, link.world.light)
+    if profile is None:
+        profile = resolve_profile(options, exp.options_path,
+                                  None if link.world is None else link.world.light)
     if check_goal:
         problem = twin_goal_problem(link, exp)
         if problem is not None:

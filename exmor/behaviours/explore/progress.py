@@ -164,9 +164,8 @@ class ProgressWatch:
             self._jitter.note(readings)
         if ref is None or abs(math.remainder(heading - ref[0], math.tau)) > math.radians(20):
             self._straight = (heading, x, y, 0.0)
-            if readings is not None:
+            if readings is not None:  # the heading changed here too: either point
                 self._still = (tuple(readings), x, y, 0.0)
-                self._held_later = held is not self._held  # changed here too: either
             return 0.0
         travel = ref[3] + math.hypot(x - ref[1], y - ref[2])
         self._straight = (ref[0], x, y, travel)
