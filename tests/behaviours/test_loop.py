@@ -7,7 +7,7 @@ import math
 import pytest
 
 from exmor.behaviours.explore.loop import (OBSTACLE, OUTER_WALL, LoopTracker, encloses, inside_by,
-                                           runs_clockwise)
+                                           middle, runs_clockwise, same_path)
 
 
 def drive_circle(tracker: LoopTracker, *, cx: float, cy: float, r: float, turns: float,
@@ -266,3 +266,30 @@ def test_runs_clockwise_needs_a_ring_that_encloses_something():
     # along both sides of a wall and back: clockwise, but enclosing next to nothing
     sliver = [(0.0, 0.0), (0.0, 2.0), (1000.0, 2.0), (1000.0, 0.0)]
     assert not runs_clockwise(sliver)
+
+
+def pinched_ring(dx: float = 0.0, dy: float = 0.0) -> list[tuple[float, float]]:
+    """Two lobes joined by a narrow neck (a lap along a small room's walls that pinches in
+    round an obstacle), every 5 mm, shifted by (dx, dy)."""
+    corners = [(0, 0), (80, 0), (80, 30), (120, 30), (120, 0), (200, 0), (200, 150),
+               (120, 150), (120, 40), (80, 40), (80, 150), (0, 150)]
+    points = []
+    for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1]):
+        steps = max(1, int(math.dist((ax, ay), (bx, by)) // 5))
+        points += [(ax + (bx - ax) * k / steps + dx, ay + (by - ay) * k / steps + dy)
+                   for k in range(steps)]
+    return points
+
+
+def test_the_same_walls_followed_again_are_the_same_path_even_round_a_pinch():
+    ring, again = pinched_ring(), pinched_ring(12.0, -9.0)
+    assert not encloses(ring, *middle(again))  # its middle lies outside it, in the neck
+    assert same_path(again, ring, within=40.0, share=0.8)
+
+
+def test_a_path_along_other_walls_is_not_the_same_path():
+    ring = pinched_ring()
+    assert not same_path(pinched_ring(150.0, 0.0), ring, within=40.0, share=0.8)
+    half = [p for p in ring if p[0] <= 100]  # the other one along one lobe only
+    assert not same_path(half, ring, within=40.0, share=0.8)
+    assert not same_path([], ring, within=40.0, share=0.8)

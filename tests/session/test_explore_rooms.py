@@ -44,6 +44,21 @@ def explore_room(seed: int, *, ideal: bool, model: str = "khepera1", profile: st
         session.close()
 
 
+def explored_completely(seed: int, spec: RoomSpec, *, ideal: bool) -> dict:
+    """The report of room `seed` drawn from `spec` (rooms of other sizes), explored
+    completely with coverage of at least 0.9."""
+    session = build_session(Experiment(level="explore", world=generate_room(seed, spec),
+                                       ideal=ideal, seed=seed, max_time=None))
+    try:
+        result = session.run()
+    finally:
+        session.close()
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    assert report["coverage"] >= 0.9, report
+    return report
+
+
 @pytest.mark.parametrize("seed", ROOMS)
 def test_with_ideal_sensors_every_room_is_explored_completely(seed):
     session, result = explore_room(seed, ideal=True)
@@ -204,15 +219,7 @@ def test_a_wall_longer_than_a_metre_and_a_half_is_followed_to_its_end(seed, idea
     # the exploration ended (coverage 0.63 ideal, 0.71 with noise). Along a wall the
     # readings change; pushing, none does.
     spec = RoomSpec(width=(1800.0, 1800.0), height=(600.0, 600.0), obstacles=(0, 0))
-    session = build_session(Experiment(level="explore", world=generate_room(seed, spec),
-                                       ideal=ideal, seed=seed, max_time=None))
-    try:
-        result = session.run()
-    finally:
-        session.close()
-    report = result.extra["exploration"]
-    assert result.outcome is Outcome.EXPLORED, result.message
-    assert report["coverage"] >= 0.9, report
+    report = explored_completely(seed, spec, ideal=ideal)
     assert not [r for r in report["recoveries"] if "straight on" in r["why"]]
 
 
@@ -226,3 +233,15 @@ def test_a_circle_that_went_round_the_room_again_gives_up_nothing_inside_it():
     circles = [loop for loop in report["loops"][1:] if loop["length_mm"] > 2000]
     assert circles and all(loop["revisit"] and not loop.get("unreachable")
                            for loop in circles), report["loops"]
+
+
+@pytest.mark.parametrize("seed, ideal", [(210018, True), (210024, False)])
+def test_a_room_smaller_than_a_pocket_is_explored_as_the_room(seed, ideal):
+    # empty rooms of 332 x 255 and 304 x 280 mm: the lap along the walls (about 550 mm) is
+    # shorter than any room's, and was taken for a pocket five times over, in five
+    # directions; the exploration ended "no wall could be followed round" with its map
+    # complete. Found again from another direction, the short loop is the room.
+    spec = RoomSpec(width=(300.0, 500.0), height=(250.0, 400.0), obstacles=(0, 2))
+    report = explored_completely(seed, spec, ideal=ideal)
+    assert report["time"] < 100, report
+    assert [r for r in report["recoveries"] if "small room" in r["plan"]]

@@ -258,6 +258,18 @@ def encloses(points: list[tuple[float, float]], x: float, y: float) -> bool:
     return inside
 
 
+def same_path(points: list[tuple[float, float]], other: list[tuple[float, float]],
+              within: float, share: float) -> bool:
+    """Whether two paths run along each other: at least `share` of each one's points lie
+    within `within` mm of a point of the other. Unlike a middle inside a loop, it holds for
+    a loop that pinches in round an obstacle, whose middle lies outside it."""
+    a, b = np.asarray(points, dtype=float), np.asarray(other, dtype=float)
+    if not len(a) or not len(b):
+        return False
+    near = np.hypot(a[:, None, 0] - b[None, :, 0], a[:, None, 1] - b[None, :, 1]) <= within
+    return bool(near.any(axis=1).mean() >= share and near.any(axis=0).mean() >= share)
+
+
 def middle(points: list[tuple[float, float]]) -> tuple[float, float]:
     """The mean of a loop's points: where the robot turns away from, and what tells one
     obstacle's loops from another's."""

@@ -14,7 +14,7 @@ from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.explore.following import WALL_SEEN_MM
 from exmor.behaviours.explore.labels import labelled
 from exmor.behaviours.explore.loop import (OBSTACLE, LoopTracker, encloses, middle, path_length,
-                                           runs_clockwise)
+                                           runs_clockwise, same_path)
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import Proposal
@@ -44,6 +44,11 @@ MIN_OUTER_LOOP_MM = 600.0
 """A loop the outer wall's way round (clockwise) shorter than this went round a pocket
 between walls, not a room a Khepera explores (its path along the walls would enclose less
 than about 250 x 50 mm): it is no outer wall, and seeking goes on."""
+
+SAME_LOOP_MM = 40.0
+SAME_LOOP_SHARE = 0.8
+"""A loop too short for a room runs along one found before when this share of each one's
+points lies within this distance of the other's: the same walls, followed again."""
 
 MAX_EARLY_LOOPS = 4
 """Loops gone round the obstacle's way before any went round the outer wall's: at this
@@ -125,8 +130,11 @@ class OuterWall:
         if tracker.abandoned:
             return self._finish(percept, False, f"the loop along the outer wall did not close "
                                 f"within {tracker.max_length / 1000:g} m")
+        short = (not tracker.lost and tracker.kind != OBSTACLE
+                 and tracker.length < MIN_OUTER_LOOP_MM
+                 and tracker.contact_length >= WALL_CONTACT_SHARE * tracker.length)
         if tracker.lost or tracker.contact_length < WALL_CONTACT_SHARE * tracker.length or (
-                tracker.kind != OBSTACLE and tracker.length < MIN_OUTER_LOOP_MM):
+                short and not self._short_loop_again(percept, tracker)):
             # it curved off into free space: no loop round anything, seek on
             self.loops.append(tracker.summary())
             self.phase = Phase.SEEK
@@ -136,7 +144,7 @@ class OuterWall:
             self._lost_at = start
             self._lost_since_kept += 1
             if self._lost_in_a_row >= LOST_IN_A_ROW or self._lost_since_kept >= LOST_ANYWHERE:
-                return self._seek_elsewhere(percept)
+                return self._seek_elsewhere(percept, short)
             return Proposal(STOP, fired="explore: wall lost")
         self._lost_in_a_row, self._lost_at, self._lost_since_kept = 0, None, 0
         again = tracker.kind == OBSTACLE and gone_round_before(tracker.ring(), self._early_loops)
@@ -173,6 +181,25 @@ class OuterWall:
         self._build_grid(tracker, percept.time)
         self.phase = Phase.NAVIGATE
         return Proposal(STOP, fired="explore: outer wall done")
+
+    def _short_loop_again(self, percept: Percept, tracker: LoopTracker) -> bool:
+        """Whether a loop too short for a room (`MIN_OUTER_LOOP_MM`) went round one found
+        before seeking in another direction: every way out led back along the same walls,
+        so they are the room's (rooms 210018 and 210024, about 330 x 255 and 300 x 280 mm,
+        ended "no wall could be followed round" with their maps complete). Else it is
+        remembered, with the try it was found in."""
+        ring = tracker.ring()
+        tries = sum(1 for r in self.recoveries if r.get("plan") == SEEK_ELSEWHERE_PLAN)
+        if any(earlier < tries and same_path(ring, loop, SAME_LOOP_MM, SAME_LOOP_SHARE)
+               for earlier, loop in self._short_loops):
+            self.recoveries.append({
+                "time": round(percept.time, 1), "phase": Phase.OUTER.value,
+                "why": f"a loop of {tracker.length:.0f} mm along the walls was found again "
+                       "from another direction",
+                "plan": "it is taken for the outer wall of a small room"})
+            return True
+        self._short_loops.append((tries, ring))
+        return False
 
     def _no_room_yet(self, percept: Percept, tracker: LoopTracker, loops: int) -> Proposal:
         """Loop after loop round an obstacle (each closed round a counter-clockwise ring):
@@ -216,10 +243,12 @@ class OuterWall:
         # a loop round an obstacle is never longer than twice the outer wall's
         self.follower.max_length = 2 * tracker.length + 500.0
 
-    def _seek_elsewhere(self, percept: Percept) -> Proposal:
+    def _seek_elsewhere(self, percept: Percept, short: bool) -> Proposal:
         """Loops round nothing, `LOST_IN_A_ROW` at one place or `LOST_ANYWHERE` wherever:
-        seek another wall."""
-        why = (f"lost the wall it followed {self._lost_in_a_row} times in a row at one place"
+        seek another wall. `short`: the last closed, but too short for a room."""
+        lost = (f"went round a loop shorter than {MIN_OUTER_LOOP_MM:g} mm" if short
+                else "lost the wall it followed")
+        why = (f"{lost} {self._lost_in_a_row} times in a row at one place"
                if self._lost_in_a_row >= LOST_IN_A_ROW else
                f"lost the walls it followed {self._lost_since_kept} times in a row")
         self._lost_in_a_row = self._lost_since_kept = 0
