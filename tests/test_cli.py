@@ -7,7 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from exmor.cli import build_parser
+import pytest
+
+from exmor.cli import build_parser, main
 from exmor.coordinate_options import ExmorArgumentParser
 from exmor.gui.arguments import add_arguments, to_argv
 from tests.conftest import ROOT
@@ -320,3 +322,36 @@ def test_ctrl_c_while_the_process_shuts_down_keeps_the_commands_exit_status(tmp_
     assert out.returncode == 1, out.stderr
     assert "bad.rules:1:" in out.stdout
     assert "KeyboardInterrupt" not in out.stderr and "Traceback" not in out.stderr
+
+
+# -- file names: an empty one, or one that names a folder, is refused by the option's name --
+
+@pytest.mark.parametrize("argv, option, says", [
+    (["run", "--log", ""], "--log", "an empty file name"),
+    (["run", "--log", "."], "--log", "'.' is a folder"),
+    (["run", "--log", "/"], "--log", "'/' is a folder"),  # was a traceback (sidecar name)
+    (["run", "--world", ""], "--world", "an empty file name"),  # was "." is a directory
+    (["run", "--goal-controller", "", "--goal", "100,0"], "--goal-controller", "empty"),
+    (["compare", "a.rules", "--csv", ""], "--csv", "an empty file name"),  # was a traceback
+    (["compare", "a.rules", "--csv", "/"], "--csv", "'/' is a folder"),
+    (["compare", "a.rules", "--logs", ""], "--logs", "an empty file name"),  # filled "."
+    (["compare", ""], "FILE", "an empty file name"),
+    (["calibrate", "--out", "."], "--out", "'.' is a folder"),
+    (["replay", ""], "log", "an empty file name"),
+    (["check", "--names", "", "a.rules"], "--names", "an empty file name"),  # was ignored
+    (["gui", "--world", ""], "--world", "an empty file name"),
+])
+def test_a_file_option_without_a_file_name_is_refused_by_its_name(argv, option, says, capsys):
+    with pytest.raises(SystemExit) as stopped:
+        main(argv)
+    assert stopped.value.code == 2
+    err = capsys.readouterr().err
+    assert f"argument {option}: " in err and says in err, err
+
+
+def test_check_says_an_empty_file_name_is_one_and_checks_the_other_files():
+    out = run("check", "", "examples/rules/avoid.rules")
+    assert out.returncode == 1
+    assert "an empty file name" in out.stdout + out.stderr
+    assert "Is a directory" not in out.stdout + out.stderr
+    assert "avoid.rules: ok" in out.stdout

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 from typing import TextIO
 
 from exmor.commands import SUMMARIES
@@ -18,6 +17,7 @@ from exmor.calibration.measure import calibrate, check_distances
 from exmor.calibration.profile import BUILTIN_LIGHTS
 from exmor.calibration.profile_file import save_profile
 from exmor.calibration.twin import FAR_AWAY, distances_for, twin_driver, twin_placer
+from exmor.file_options import file_name, output_file
 from exmor.khepera import ports
 from exmor.khepera.driver import Khepera
 from exmor.khepera.errors import KheperaError
@@ -38,10 +38,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "twin the program places the robot; on a real robot it tells you where "
                     "to put it, step by step.")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--world", type=Path, help="on the twin, with the light of this world")
+    where.add_argument("--world", type=file_name, help="on the twin, with the light of this world")
     where.add_argument("--port", help="a real robot's serial device (or a ksim:// URL)")
     add_robot_option(p, "measured, on the twin or on the port")
-    p.add_argument("--out", type=Path, required=True, help="the profile to write (TOML)")
+    p.add_argument("--out", type=output_file, required=True, help="the profile to write (TOML)")
     p.add_argument("--light", choices=BUILTIN_LIGHTS,
                    help="light condition (default: the world's, else darkness)")
     p.add_argument("--distances",

@@ -16,6 +16,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from exmor.commands import SUMMARIES
+from exmor.file_options import file_name
 from exmor.language.diagnostics import Diagnostic, render_all
 from exmor.language.header import declared_level
 from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
@@ -41,7 +42,7 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser.add_argument("files", nargs="+", metavar="FILE", help="rule files (.rules) and fuzzy controllers (.fcl)")
     parser.add_argument("--format", action="store_true",
                         help="print each file in canonical form (comments kept)")
-    parser.add_argument("--names", metavar="OPTIONS.toml",
+    parser.add_argument("--names", metavar="OPTIONS.toml", type=file_name,
                         help="named values to use instead of the defaults")
     parser.add_argument("--level", choices=list(LEVELS_WITH_GOAL), help=_LEVEL_HELP)
     parser.set_defaults(func=run_check)
@@ -98,7 +99,7 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
     return 1 if failed else 0
 
 
-def _limits_of(options_path: str) -> OutputLimits:
+def _limits_of(options_path: Path) -> OutputLimits:
     """What the wheels drive by the options file (its robot model, [motor] speed_limit and
     [robot] wheel_base); a file with problems gives what it sets right, the defaults for
     the rest (the options loader reports the problems)."""
@@ -108,7 +109,7 @@ def _limits_of(options_path: str) -> OutputLimits:
         return _partial_limits(options_path)
 
 
-def _partial_limits(options_path: str) -> OutputLimits:
+def _partial_limits(options_path: Path) -> OutputLimits:
     """The limits of an options file the loader refuses: its [motor] speed_limit and
     [robot] wheel_base where they are right, the defaults for the rest."""
     try:

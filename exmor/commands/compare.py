@@ -27,6 +27,7 @@ from typing import TextIO
 from exmor.commands import SUMMARIES
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number, number_list
+from exmor.file_options import file_name, output_file
 from exmor.session.compare_checks import check_file
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.compare_csv import summary_path, write_csvs
@@ -70,13 +71,13 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "path; --level follow-wall ranks wall followers by loops closed, then "
                     "the shortest time. A file that does not compile is listed with its "
                     "first errors and the others are ranked (exit status 1).")
-    p.add_argument("files", nargs="+", type=Path, metavar="FILE",
+    p.add_argument("files", nargs="+", type=file_name, metavar="FILE",
                    help="controller files (rules or .fcl) of the exercise's level, or "
                         "folders: every .rules and .fcl file under one (hidden ones "
                         "skipped)")
     p.add_argument("--level", choices=sorted(EXERCISES), default="goal",
                    help="the exercise: goal (default), avoid or follow-wall")
-    p.add_argument("--world", type=Path, help="world TOML file (default: the built-in open "
+    p.add_argument("--world", type=file_name, help="world TOML file (default: the built-in open "
                    "arena for --level goal, the built-in empty box for the others)")
     p.add_argument("--goals", nargs="+", type=number_list, metavar="X,Y[,H]",
                    default=list(DEFAULT_GOALS),
@@ -86,17 +87,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--max-time", type=finite_number, default=None,
                    help="simulated seconds per trial (default 60; 120 for follow-wall)")
-    p.add_argument("--avoid", type=Path,
+    p.add_argument("--avoid", type=file_name,
                    help="rule file for the avoid level (not with --level avoid)")
-    p.add_argument("--options", type=Path, help="options file")
+    p.add_argument("--options", type=file_name, help="options file")
     p.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
                    help="processes in parallel (default: the number of cores)")
-    p.add_argument("--csv", type=Path, help="write every trial to this CSV file, and one "
+    p.add_argument("--csv", type=output_file, help="write every trial to this CSV file, and one "
                    "row per file to NAME.summary.csv beside it")
-    p.add_argument("--report", type=Path, metavar="OUT.html",
+    p.add_argument("--report", type=output_file, metavar="OUT.html",
                    help="write a self-contained HTML report: the ranking, and per file "
                         "its results and a picture of its paths")
-    p.add_argument("--logs", type=Path, metavar="DIR",
+    p.add_argument("--logs", type=file_name, metavar="DIR",
                    help="keep every trial's run log under DIR (for exmor replay)")
     p.set_defaults(func=compare_command)
 

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from exmor.commands import SUMMARIES
 from exmor.coordinate_options import finite_number
+from exmor.file_options import file_name, output_file
 
 
 def add_parser(subparsers: argparse._SubParsersAction) -> None:
@@ -16,10 +16,10 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
         description="Open a run log (`exmor run --log`, or the window's runs folder) with a "
                     "time slider and Play: the pose, the paths, the sensors, the level and "
                     "rule, and the map as it was.")
-    p.add_argument("log", type=Path, help="the run log, a .csv (its .json beside it)")
+    p.add_argument("log", type=file_name, help="the run log, a .csv (its .json beside it)")
     p.add_argument("--at", type=finite_number, metavar="SECONDS",
                    help="with --screenshot: the moment to show (default: the end)")
-    p.add_argument("--screenshot", type=Path, metavar="FILE.png",
+    p.add_argument("--screenshot", type=output_file, metavar="FILE.png",
                    help="save the window at --at as a picture and quit")
     p.set_defaults(func=replay_command)
 

@@ -15,6 +15,7 @@ from exmor.commands import SUMMARIES
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number
+from exmor.file_options import file_name, output_file
 from exmor.maps import METHODS, STORAGES
 from exmor.session.experiment import (DEFAULT_MAX_TIME, Experiment, ExperimentError,
                                       build_session, calibration_mismatch)
@@ -43,7 +44,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "(143 when SIGTERM) stopped it; the motors are stopped and the log "
                     "finished in every case.")
     where = p.add_mutually_exclusive_group()
-    where.add_argument("--world", type=Path, help="world TOML file: run on the twin "
+    where.add_argument("--world", type=file_name, help="world TOML file: run on the twin "
                        "(default: the built-in open arena for the goal level, the built-in "
                        "empty box for the others)")
     where.add_argument("--port", help="a robot's serial device, or a ksim:// URL")
@@ -53,13 +54,14 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
                    help="the level to run, with all below it (default: goal when a goal is "
                         "given, else forward)")
-    p.add_argument("--avoid", type=Path, help="rule file (.rules) or fuzzy controller (.fcl) "
+    p.add_argument("--avoid", type=file_name, help="rule file (.rules) or fuzzy controller (.fcl) "
                    "for the avoid level, or the name of a controller a plugin registered")
-    p.add_argument("--forward", type=Path, metavar="FILE",
+    p.add_argument("--forward", type=file_name, metavar="FILE",
                    help="rule file or fuzzy controller (.fcl) for the forward level (e.g. a "
                    "wall follower); default: drive straight")
-    p.add_argument("--goal-controller", type=Path, help="rule file or fuzzy controller (.fcl) for "
-                   "the goal level, or a registered controller's name")
+    p.add_argument("--goal-controller", type=file_name,
+                   help="rule file or fuzzy controller (.fcl) for the goal level, or a "
+                   "registered controller's name")
     p.add_argument("--add-level", action="append", default=[], metavar="NAME",
                    help="a level a plugin registered, stacked on top (may be repeated)")
     p.add_argument("--goal", help="X,Y[,HEADING]: mm ahead, mm to the left of the start, and "
@@ -81,16 +83,17 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    "options file's [map], else 0..5")
     m.add_argument("--cell", type=finite_number,
                    help="cell size in mm; default: the options file's [map], else 5")
-    m.add_argument("--map-out", type=Path,
+    m.add_argument("--map-out", type=output_file,
                    help="save the map: .png (a picture), .pgm (+ .yaml for ROS) or .npz")
-    p.add_argument("--options", type=Path, help="options file (default: the one in your "
+    p.add_argument("--options", type=file_name, help="options file (default: the one in your "
                    f"config folder, {default_options_path()}, if it exists)")
-    p.add_argument("--log", type=Path, help="CSV log, one row per tick (+ a JSON beside it)")
+    p.add_argument("--log", type=output_file,
+                   help="CSV log, one row per tick (+ a JSON beside it)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
-    p.add_argument("--bundle", type=Path, metavar="OUT.zip",
+    p.add_argument("--bundle", type=output_file, metavar="OUT.zip",
                    help="after the run, write one zip with the world, seed, options, "
                    "controller files, calibration, the log, the map and a summary")
-    p.add_argument("--from", dest="from_bundle", type=Path, metavar="BUNDLE.zip",
+    p.add_argument("--from", dest="from_bundle", type=file_name, metavar="BUNDLE.zip",
                    help="run the experiment of a bundle again (its world, seed, options and "
                    "files; the other experiment flags are ignored)")
     p.set_defaults(func=run_command)

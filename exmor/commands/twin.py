@@ -7,9 +7,9 @@ import argparse
 import logging
 import signal
 import sys
-from pathlib import Path
 
 from exmor.commands import SUMMARIES
+from exmor.file_options import file_name
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 
 
@@ -17,7 +17,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p = subparsers.add_parser("twin", help=SUMMARIES["twin"])
     p.add_argument("--pty", action="store_true", required=True,
                    help="serve on a new pseudo-terminal; its path is printed first")
-    p.add_argument("--world", type=Path, help="world TOML file (default: an empty box)")
+    p.add_argument("--world", type=file_name, help="world TOML file (default: an empty box)")
     p.add_argument("--robot", choices=tuple(PROFILES), default=DEFAULT_ROBOT,
                    help="the robot the twin is: khepera1 (default), khepera2 or epuck; its "
                         "commands, units, body and sensors (docs/robots.md)")

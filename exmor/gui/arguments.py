@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 
 from exmor.coordinate_options import finite_number
+from exmor.file_options import file_name, output_file
 from exmor.session.robot_choice import add_robot_option
 
 
@@ -14,7 +15,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """--world | --port, --robot, --baud, --options, and the presets (level, rules, goal,
     start)."""
     where = parser.add_mutually_exclusive_group()
-    where.add_argument("--world", type=Path, help="world TOML file for the twin "
+    where.add_argument("--world", type=file_name, help="world TOML file for the twin "
                        "(default: the built-in open arena for the goal level, the built-in "
                        "empty box for the others)")
     where.add_argument("--port", metavar="DEVICE",
@@ -23,17 +24,17 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                      "changes it)")
     parser.add_argument("--baud", type=int, default=None,
                         help="the robot's baud rate (default: the options file's)")
-    parser.add_argument("--options", type=Path, default=None,
+    parser.add_argument("--options", type=file_name, default=None,
                         help="options file (default: the one in your config folder)")
     parser.add_argument("--level", choices=("avoid", "forward", "map", "goal", "explore"),
                         help="the level to run")
-    parser.add_argument("--rules", type=Path,
+    parser.add_argument("--rules", type=file_name,
                         help="rule file (or .fcl) for the chosen level's controller")
     parser.add_argument("--goal", metavar="X,Y[,H]", help="the goal, relative to the start")
     parser.add_argument("--start", action="store_true", help="start the run at once")
     parser.add_argument("--run-for", type=finite_number, metavar="SECONDS",
                         help="with --screenshot: how long to run first (simulated seconds)")
-    parser.add_argument("--screenshot", type=Path, metavar="FILE.png",
+    parser.add_argument("--screenshot", type=output_file, metavar="FILE.png",
                         help="run headless for --run-for seconds, save the window as a "
                              "picture and quit (for docs, handouts and tests)")
 

@@ -18,6 +18,9 @@ def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list
     """The text of a controller file, or diagnostics: unreadable, or not UTF-8 (with its
     place)."""
     source = str(path)
+    if not source.strip():  # Path("") would read the folder ".", and say so
+        return None, [Diagnostic(source, 0, 0, 0, ERROR, "an empty file name: give the file's "
+                                 "name", code="unreadable")]
     try:
         data = Path(path).read_bytes()
     except OSError as exc:
