@@ -5,7 +5,8 @@ its bundle or its report has lost the experiment. So each command lists its outp
 option, the path, and any file derived from it, such as a run log's JSON sidecar) and
 `check_places` answers before anything moves, in words naming the option and the path: a
 folder in the way, a folder that cannot be written, a device where a file would be
-replaced, or two outputs that are one file (`--log out.json`, whose sidecar is out.json).
+replaced, a file of another kind where a run log would be written (`--log goal.rules`),
+or two outputs that are one file (`--log out.json`, whose sidecar is out.json).
 
 A missing parent folder is no problem: every output creates its folders when it is
 written (`make_parent`, also done by `exmor.atomic`), as `--log` always did, so every
@@ -38,6 +39,9 @@ class OutputPlace:
     A `streamed` file is opened and written in place (a run log row by row), so a device
     such as /dev/null will do; any other file is replaced whole (exmor.atomic), which must
     never swap a device for a plain file. A `folder` output is a folder the command fills.
+    A file of a `kind` that always `begins` alike (a run log's header) replaces only a file
+    that is empty or begins so: a name whose suffix says nothing (`--log goal.rules`, typed
+    for `--goal-controller`) must not cost a student the rule file.
     """
 
     option: str
@@ -46,6 +50,8 @@ class OutputPlace:
     role: str = ""
     streamed: bool = False
     folder: bool = False
+    kind: str = ""
+    begins: bytes = b""
 
     @property
     def target(self) -> Path:
@@ -104,7 +110,26 @@ def place_problem(place: OutputPlace) -> str | None:
             return _device_problem(target)
         if place.streamed and not _can_open_for_writing(target):
             return "is read-only"
+        if place.begins:
+            problem = _other_content(target, place)
+            if problem:
+                return problem
     return _folder_problem(_nearest_folder(target))
+
+
+def _other_content(target: Path, place: OutputPlace) -> str | None:
+    """Why an existing plain file is not one `place` may replace: it holds something else
+    (its first line is quoted), or None."""
+    try:
+        with open(target, "rb") as file:
+            start = file.read(200)
+    except OSError as exc:
+        return f"cannot be read to see what it holds: {exc.strerror or exc}"
+    if not start or start.startswith(place.begins):
+        return None
+    first = start.splitlines()[0][:40].decode("utf-8", "replace") if start.strip() else ""
+    return (f"holds something else than a {place.kind} (it begins {first!r}) and would be "
+            "replaced: give another name, or delete the file first")
 
 
 def make_parent(path: str | os.PathLike[str]) -> None:

@@ -21,6 +21,7 @@ import os
 import sys
 import tempfile
 from contextlib import ExitStack
+from dataclasses import replace
 from pathlib import Path
 from typing import TextIO
 
@@ -232,8 +233,9 @@ def output_places(csv: Path | None, report: Path | None,
     """What compare writes, checked before minutes of trials."""
     places = []
     if csv is not None:
-        trials = OutputPlace("--csv", csv)
-        places += [trials, derived(trials, summary_path(csv), "per-file summary")]
+        trials = OutputPlace("--csv", csv, kind="table of trials", begins=b"file,goal,seed,")
+        summary = derived(trials, summary_path(csv), "per-file summary")
+        places += [trials, replace(summary, kind="summary of files", begins=b"rank,name,")]
     if report is not None:
         places.append(OutputPlace("--report", report))
     if logs is not None:

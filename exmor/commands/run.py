@@ -25,7 +25,7 @@ from exmor.session.options import OptionsError, Options, default_options_path, l
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.records import Outcome, RunResult, pose_json
 from exmor.session.robot_choice import add_robot_option, choose_robot
-from exmor.session.runlog import sectors_path, write_problem
+from exmor.session.runlog import COLUMNS, sectors_path, write_problem
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 # A run ended by a signal exits 128 + its number, as shells report it: 130 for Ctrl-C
@@ -168,7 +168,8 @@ def output_places(args: argparse.Namespace, experiment: Experiment) -> list[Outp
     """Every file the run will write, with the option that asked for it."""
     places: list[OutputPlace] = []
     if experiment.log_path is not None and getattr(args, "log", None) is not None:
-        log = OutputPlace("--log", experiment.log_path, streamed=True)
+        log = OutputPlace("--log", experiment.log_path, streamed=True, kind="run log",
+                          begins=",".join(COLUMNS[:2]).encode() + b",")
         places += [log, derived(log, experiment.log_path.with_suffix(".json"), "JSON sidecar")]
         if experiment.level == "explore":
             places.append(derived(log, sectors_path(experiment.log_path), "sector log"))

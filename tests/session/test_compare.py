@@ -170,6 +170,30 @@ def test_an_output_place_that_cannot_be_written_is_refused_before_any_run(tmp_pa
         assert "Traceback" not in out.stderr and "trials done" not in out.stderr
 
 
+def test_the_csv_and_its_summary_replace_no_other_file(tmp_path):
+    # `--csv` takes any name; a rule file given there was replaced by the table of trials
+    rules = tmp_path / "goal.rules"
+    rules.write_text("// my solution\n0: alpha>pos_small; v=0, phi=r_fast; v=fast, phi=0\n")
+    notes = tmp_path / "trials.summary.csv"
+    for target, shown, what in ((rules, f"--csv {rules}", "a table of trials"),
+                                (notes, f"--csv {tmp_path / 'trials.csv'} (its per-file "
+                                        f"summary {notes})", "a summary of files")):
+        notes.write_text("my notes on the class\n")
+        out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--csv",
+                    str(rules if target == rules else tmp_path / "trials.csv"))
+        assert out.returncode == 2
+        assert f"exmor compare: {shown}: holds something else than {what}" in out.stderr
+        assert "trials done" not in out.stderr
+    assert rules.read_text().startswith("// my solution")
+    assert notes.read_text() == "my notes on the class\n"
+    notes.unlink()
+    for _ in range(2):  # its own table and summary are replaced run after run
+        out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--csv",
+                    str(tmp_path / "trials.csv"))
+        assert out.returncode == 0, out.stderr
+    assert (tmp_path / "trials.csv").read_text().startswith("file,goal,seed,")
+
+
 def test_the_csv_and_its_summary_may_not_be_the_report(tmp_path):
     report = tmp_path / "class.html"
     out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--csv",

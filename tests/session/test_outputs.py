@@ -62,6 +62,26 @@ def test_a_log_named_json_would_be_overwritten_by_its_sidecar_and_is_refused(tmp
     assert not (tmp_path / "out.json").exists()
 
 
+def test_a_log_named_after_a_rule_file_does_not_replace_it(tmp_path):
+    # `--log goal.rules`, typed for `--goal-controller goal.rules`: the run log replaced the
+    # student's rule file; an older run log (or an empty file) is replaced as before
+    rules = tmp_path / "goal.rules"
+    rules.write_text("0: alpha>pos_small; v=0, phi=r_fast; v=fast, phi=0\n")
+    out = exmor("run", *QUICK, "--log", str(rules))
+    assert out.returncode == 2
+    assert (f"exmor run: --log {rules}: holds something else than a run log (it begins "
+            "'0: alpha>pos_small; v=0, phi=r_fast; v=f') and would be replaced" in out.stderr)
+    assert rules.read_text().startswith("0: alpha>pos_small")
+    assert not rules.with_suffix(".json").exists()
+    log = tmp_path / "run.csv"
+    for _ in range(2):
+        assert exmor("run", *QUICK, "--log", str(log)).returncode == 0
+        assert whole_rows(log)
+    log.write_text("")
+    assert exmor("run", *QUICK, "--log", str(log)).returncode == 0
+    assert whole_rows(log)
+
+
 def test_two_options_naming_one_file_are_refused(tmp_path):
     out = exmor("run", *QUICK, "--log", str(tmp_path / "run.csv"), "--bundle",
                 str(tmp_path / "run.json"))
