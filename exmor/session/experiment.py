@@ -236,8 +236,9 @@ def build_session(exp: Experiment, *, clock: Clock | None = None,
         distance_tolerance=options.goal.distance_tolerance,
         heading_tolerance=options.goal.heading_tolerance,
         forward_controller=forward_controller, wall_follower=forward_controller,
-        explore_settings=ExploreSettings(sector=options.explore.sector,
-                                         time_limit=options.explore.time_limit),
+        explore_settings=ExploreSettings(
+            sector=options.explore.sector, time_limit=options.explore.time_limit,
+            time_per_sector=options.explore.time_per_sector),
         escape_follower=escape_follower, escape=options.goal.escape, body=options.robot.body())
     try:
         added = _plugin_levels(exp.plugin_levels, levels)

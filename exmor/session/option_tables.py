@@ -264,6 +264,7 @@ class MapOptions(Section):
 class ExploreOptions(Section):
     sector: float = 80.0
     time_limit: float = 1200.0
+    time_per_sector: float = 8.0
 
     TABLE = "explore"
     SETTINGS = (
@@ -271,7 +272,11 @@ class ExploreOptions(Section):
                 "side of a virtual sector: smaller sectors, more to visit, a finer map",
                 30, 500),
         Setting("time_limit", "float", "s",
-                "the exploration gives up after this long (on the run's clock)", 10, 36000))
+                "the exploration gives up after this long (on the run's clock)", 10, 36000),
+        Setting("time_per_sector", "float", "s",
+                "once the outer wall is known, the limit is at least this much per sector "
+                "inside it, so a large room gets the time it needs (0: time_limit alone)",
+                1, 600, or_zero=True))
 
 
 SECTIONS: dict[str, type[Section]] = {cls.TABLE: cls for cls in (

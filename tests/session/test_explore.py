@@ -10,6 +10,7 @@ import sys
 import pytest
 
 from exmor.behaviours.explore.sectors import SectorState
+from exmor.behaviours.explore.settings import ExploreSettings
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.options import ExploreOptions, Options
 from exmor.session.records import Outcome
@@ -55,6 +56,30 @@ def test_an_exploration_cut_short_says_how_much_the_map_truly_covers_and_a_compl
                               f"{coverage:.0%} of the free area")
     result, _ = explore("empty")
     assert result.message == "exploration complete: every sector is marked"
+
+
+@pytest.mark.parametrize("per_sector, limit, says", [
+    (1.0, 29.0, "1 s for each of the 29 sectors inside the outer wall: "
+                "explore.time_per_sector"),
+    (0.0, 20.0, "a larger room needs a longer explore.time_limit")])
+def test_the_explorations_limit_grows_with_the_sectors_inside_the_outer_wall(per_sector, limit,
+                                                                           says):
+    # a room of 2 x 1.5 m (some 450 sectors) took up to 2,069 s, past the 1,200 s of
+    # time_limit; once the outer wall is known the limit is at least time_per_sector for
+    # each sector inside it. Figure 5's arena has 29 (the lap takes about 20 s, the whole
+    # exploration 60 s)
+    options = Options(explore=ExploreOptions(time_limit=20.0, time_per_sector=per_sector))
+    result, session = explore("one_obstacle", options=options)
+    report = result.extra["exploration"]
+    assert not report["complete"] and report["time_limit"] == limit
+    assert result.sim_time == pytest.approx(limit, abs=0.5)
+    assert f"gave up after {limit:g} s (" in result.message and says in result.message
+    assert session.link.robot.port.device.transcript[-1].command == STOP
+
+
+def test_the_explorations_settings_refuse_a_negative_time_per_sector():
+    with pytest.raises(ValueError, match="time_per_sector must be 0 or more"):
+        ExploreSettings(time_per_sector=-1.0)
 
 
 def test_the_papers_figure_5_world_is_explored_round_its_obstacle():

@@ -85,6 +85,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self.complete = False
         self.revisits = 0
         self.given_up = 0  # target sectors marked unreachable after the timeout
+        self.inside = 0  # sectors inside the outer wall, once it is known (the time limit)
         self.loops: list[dict[str, object]] = []
         self.finish_time: float | None = None
         self._target: tuple[int, int] | None = None
@@ -137,17 +138,31 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         """How the run ends once `finished` is set: explored, or stopped (gave up)."""
         return "explored" if self.complete else "stopped"
 
+    @property
+    def time_limit(self) -> float:
+        """s on the run's clock before the exploration gives up: `time_limit`, or once the
+        outer wall is known `time_per_sector` for each sector inside it if that is more (a
+        room of 2 x 1.5 m, some 450 sectors, took up to 2,069 s; the generator's rooms of
+        under 1 m, some 60, at most about 500 s)."""
+        return max(self.settings.time_limit, self.settings.time_per_sector * self.inside)
+
+    def _limit_why(self) -> str:
+        settings = self.settings
+        if settings.time_per_sector * self.inside > settings.time_limit:
+            return (f"{settings.time_per_sector:g} s for each of the {self.inside} sectors "
+                    "inside the outer wall: explore.time_per_sector")
+        return "a larger room needs a longer explore.time_limit"
+
     # -- each tick ------------------------------------------------------------------
 
     def propose(self, percept: Percept) -> Proposal:
         if self.finished is not None:
             return Proposal(STOP, fired="explored")
-        if percept.time >= self.settings.time_limit:
+        if percept.time >= self.time_limit:
             marked = "" if self.grid is None else \
                 f", {self.grid.counts()['unmarked']} sectors still unmarked"
-            return self._finish(percept, False, f"gave up after {self.settings.time_limit:g} s "
-                                f"({self.phase.value}{marked}; a larger room needs a longer "
-                                "explore.time_limit)")
+            return self._finish(percept, False, f"gave up after {self.time_limit:g} s "
+                                f"({self.phase.value}{marked}; {self._limit_why()})")
         if self._moves:
             return self._recovery_move(percept)
         if self.phase is not self._watched_phase:
@@ -196,6 +211,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         return {"complete": self.complete, "reason": self.finished or self.phase.value,
                 "time": None if self.finish_time is None else round(self.finish_time, 2),
                 "sector": self.settings.sector, "sectors": counts,
+                "time_limit": round(self.time_limit, 1),
                 "revisits": self.revisits, "targets_given_up": self.given_up,
                 "targets_stalled": self.stalled, "recoveries": list(self.recoveries),
                 "loops": list(self.loops)}

@@ -237,6 +237,7 @@ class OuterWall:
                 "time": round(now, 1), "phase": Phase.SEEK.value, "why": why,
                 "plan": "it went along the outer wall: nothing inside it is given up"})
         self.grid = grid
+        self.inside = grid.columns * grid.rows - grid.counts()["unreachable"]
         self.loops.append(dict(tracker.summary(), sectors=len(set(loop))))
         if tracker.overshot:
             self.revisits += 1

@@ -12,6 +12,7 @@ class ExploreSettings:
 
     sector: float = 80.0  # mm, the side of a virtual sector
     time_limit: float = 1200.0  # s on the run's clock, then the exploration gives up
+    time_per_sector: float = 8.0  # s per sector inside the outer wall: raises the limit
     detect: float = 60.0  # mm: an unknown obstacle this near ahead is circled
     approach: float = 45.0  # mm: before circling, get this near to it
     seek: float = 60.0  # mm: a wall this near on the left or ahead starts step 2
@@ -26,4 +27,7 @@ class ExploreSettings:
             if not (math.isfinite(value) and value > 0):
                 raise ValueError(f"the exploration's {name} must be a positive number, "
                                  f"got {value}")
+        if not (math.isfinite(self.time_per_sector) and self.time_per_sector >= 0):
+            raise ValueError("the exploration's time_per_sector must be 0 or more seconds, "
+                             f"got {self.time_per_sector}")
 
