@@ -223,6 +223,16 @@ def test_a_wall_longer_than_a_metre_and_a_half_is_followed_to_its_end(seed, idea
     assert not [r for r in report["recoveries"] if "straight on" in r["why"]]
 
 
+def test_a_wall_followed_at_one_distance_for_two_metres_is_no_vertex_pushed_into():
+    # room 260011 of 1818 x 1887 mm, ideal: the follower held the first wall at a distance
+    # whose readings did not change by a unit for 1.5 m, the length that was taken for
+    # pushing into a vertex no sensor sees; the odometry was taken back 1.5 m and the
+    # exploration was "complete" at coverage 0.34
+    spec = RoomSpec(width=(1500.0, 2500.0), height=(1000.0, 2000.0), obstacles=(0, 8))
+    report = explored_completely(260011, spec, ideal=True)
+    assert not [r for r in report["recoveries"] if "straight on" in r["why"]]
+
+
 def test_a_circle_that_went_round_the_room_again_gives_up_nothing_inside_it():
     # room 95056, ideal: a circle begun at a wall jutting out of the outer wall went round
     # the room along its outer wall, closed by its length after turning +212°, and was

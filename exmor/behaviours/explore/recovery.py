@@ -14,10 +14,12 @@ from exmor.behaviours.explore.sectors import SectorState
 from exmor.behaviours.levels import Proposal
 from exmor.behaviours.percept import Percept, Pose
 
-STRAIGHT_LIMIT_MM = 1500.0
+STRAIGHT_LIMIT_MM = 2500.0
 """Following the outer wall, driving straight (within 20°) farther than this with no reading
 changing is taken for pushing (the generated rooms' walls reach 1000 mm; along a longer
-wall the readings change, `ProgressWatch`)."""
+wall the readings usually change, `ProgressWatch`, but not always: with ideal sensors the
+follower held a wall of room 260011, 1818 x 1887 mm, at one reading for 1.5 m, the limit
+then, and its odometry was taken back 1.5 m; coverage 0.34). Rooms up to about 2.6 m."""
 
 MAX_RECOVERIES = 3
 """A phase that had to recover this often gives up with its reason (the outer wall: the
