@@ -39,9 +39,11 @@ class OutputPlace:
     A `streamed` file is opened and written in place (a run log row by row), so a device
     such as /dev/null will do; any other file is replaced whole (exmor.atomic), which must
     never swap a device for a plain file. A `folder` output is a folder the command fills.
-    A file of a `kind` that always `begins` alike (a run log's header) replaces only a file
-    that is empty or begins so: a name whose suffix says nothing (`--log goal.rules`, typed
-    for `--goal-controller`) must not cost a student the rule file.
+    A file of a `kind` that always `begins` alike (a run log's header), or that `holds`
+    some words wherever they stand (a calibration profile's `distances`), replaces only a
+    file that is empty or does so too: a name whose suffix says nothing (`--log goal.rules`,
+    typed for `--goal-controller`; `calibrate --out options.toml`) must not cost a student
+    the rule file, nor a teacher the class's options.
     """
 
     option: str
@@ -52,6 +54,7 @@ class OutputPlace:
     folder: bool = False
     kind: str = ""
     begins: bytes = b""
+    holds: tuple[bytes, ...] = ()
 
     @property
     def target(self) -> Path:
@@ -110,7 +113,7 @@ def place_problem(place: OutputPlace) -> str | None:
             return _device_problem(target)
         if place.streamed and not _can_open_for_writing(target):
             return "is read-only"
-        if place.begins:
+        if place.begins or place.holds:
             problem = _other_content(target, place)
             if problem:
                 return problem
@@ -122,12 +125,14 @@ def _other_content(target: Path, place: OutputPlace) -> str | None:
     (its first line is quoted), or None."""
     try:
         with open(target, "rb") as file:
-            start = file.read(200)
+            start = file.read(65536)
     except OSError as exc:
         return f"cannot be read to see what it holds: {exc.strerror or exc}"
-    if not start or start.startswith(place.begins):
+    if not start.strip() or (start.startswith(place.begins)
+                             and all(word in start for word in place.holds)):
         return None
-    first = start.splitlines()[0][:40].decode("utf-8", "replace") if start.strip() else ""
+    first = next(line for line in start.splitlines() if line.strip())[:40]
+    first = first.decode("utf-8", "replace")
     return (f"holds something else than a {place.kind} (it begins {first!r}) and would be "
             "replaced: give another name, or delete the file first")
 

@@ -265,6 +265,24 @@ def test_calibrate_creates_a_missing_out_folder_as_every_output_does(tmp_path):
     assert load_profile(target).sensors[0].distances == (10.0, 40.0)
 
 
+def test_calibrate_replaces_a_profile_but_not_the_options_file_named_by_mistake(tmp_path):
+    # `--out options.toml` replaced a class's options (its named values) with a profile
+    options = tmp_path / "options.toml"
+    options.write_text("[names.ir]\nclose = 40\n")
+    out = run("calibrate", "--out", str(options), "--samples", "1", "--distances", "10,40")
+    assert out.returncode == 2 and "Press Enter" not in out.stdout
+    assert (f"--out {options}: holds something else than a calibration profile (it begins "
+            "'[names.ir]')") in out.stderr
+    assert options.read_text() == "[names.ir]\nclose = 40\n"
+    profile = tmp_path / "p.toml"
+    for distances in ("10,40", "10,20,40"):  # a profile is measured again in its place
+        out = run("calibrate", "--out", str(profile), "--samples", "1", "--distances", distances)
+        assert out.returncode == 0, out.stderr
+    from exmor.calibration import load_profile
+
+    assert load_profile(profile).sensors[0].distances == (10.0, 20.0, 40.0)
+
+
 # -- a command loads its own modules, not every command's ------------------------------------
 
 _LOADED = ("import sys\nfrom exmor.cli import main\ntry:\n    code = main(sys.argv[1:])\n"

@@ -70,7 +70,8 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
         print("exmor calibrate: --samples must be at least 1", file=err)
         return EXIT_BAD_INPUT
     try:  # found before the measurement, not after it
-        check_places([OutputPlace("--out", args.out)])
+        check_places([OutputPlace("--out", args.out, kind="calibration profile",
+                                  holds=(b"distances", b"[sensor."))])
     except OutputPlaceError as exc:
         print(f"exmor calibrate: {exc}", file=err)
         return EXIT_BAD_INPUT
