@@ -189,7 +189,7 @@ class OuterWall:
         ended "no wall could be followed round" with their maps complete). Else it is
         remembered, with the try it was found in."""
         ring = tracker.ring()
-        tries = sum(1 for r in self.recoveries if r.get("plan") == SEEK_ELSEWHERE_PLAN)
+        tries = self._tries(SEEK_ELSEWHERE_PLAN)
         if any(earlier < tries and same_path(ring, loop, SAME_LOOP_MM, SAME_LOOP_SHARE)
                for earlier, loop in self._short_loops):
             self.recoveries.append({
@@ -263,7 +263,7 @@ class OuterWall:
         """Turn away (from `loop`'s middle, else from what is ahead) and seek another wall,
         each time in another direction, at most `SEEK_ELSEWHERE_TRIES` times for one
         `plan`; then end the exploration saying why."""
-        tries = sum(1 for r in self.recoveries if r.get("plan") == plan)
+        tries = self._tries(plan)
         if tries >= SEEK_ELSEWHERE_TRIES:
             self.recoveries.append({"time": round(percept.time, 1), "phase": Phase.OUTER.value,
                                     "why": why, "plan": "give up"})
@@ -275,6 +275,10 @@ class OuterWall:
         self._escape_heading += math.radians(SEEK_ELSEWHERE_TURN_DEG * tries)
         self.phase = Phase.SEEK
         return Proposal(STOP, fired=fired)
+
+    def _tries(self, plan: str) -> int:
+        """How often the exploration has recovered with `plan` so far."""
+        return sum(1 for r in self.recoveries if r.get("plan") == plan)
 
     def _escape(self, percept: Percept, loop: list[tuple[float, float]] | None = None) -> None:
         """Turn away from the obstacle gone round (`loop`; else the one ahead), then seek."""
