@@ -24,6 +24,11 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from exmor.file_kinds import FileKind, describe_content
+
+_LOOK_BYTES = 65536
+"""How much of a file's start (and end) is read to tell its kind."""
+
 
 class OutputPlaceError(ValueError):
     """An output that cannot be written where it was asked for; the message names the
@@ -39,11 +44,11 @@ class OutputPlace:
     A `streamed` file is opened and written in place (a run log row by row), so a device
     such as /dev/null will do; any other file is replaced whole (exmor.atomic), which must
     never swap a device for a plain file. A `folder` output is a folder the command fills.
-    A file of a `kind` that always `begins` alike (a run log's header), or that `holds`
-    some words wherever they stand (a calibration profile's `distances`), replaces only a
-    file that is empty or does so too: a name whose suffix says nothing (`--log goal.rules`,
-    typed for `--goal-controller`; `calibrate --out options.toml`) must not cost a student
-    the rule file, nor a teacher the class's options.
+    A file of a `kind` (exmor.file_kinds) replaces only a file that is empty or of that
+    kind: a name whose suffix says nothing (`--log goal.rules`, typed for
+    `--goal-controller`; `calibrate --out options.toml`) or a file another program made
+    (`--map-out map.pgm` over a ROS map) must not cost a student the rule file, nor a
+    teacher the class's options.
     """
 
     option: str
@@ -52,9 +57,7 @@ class OutputPlace:
     role: str = ""
     streamed: bool = False
     folder: bool = False
-    kind: str = ""
-    begins: bytes = b""
-    holds: tuple[bytes, ...] = ()
+    kind: FileKind | None = None
 
     @property
     def target(self) -> Path:
@@ -68,9 +71,11 @@ class OutputPlace:
         return text
 
 
-def derived(place: OutputPlace, path: Path, role: str) -> OutputPlace:
+def derived(place: OutputPlace, path: Path, role: str,
+            kind: FileKind | None = None) -> OutputPlace:
     """A file written beside `place` because of it (a sidecar, a summary, a .yaml)."""
-    return OutputPlace(place.option, place.given, path, role, streamed=place.streamed)
+    return OutputPlace(place.option, place.given, path, role, streamed=place.streamed,
+                       kind=kind)
 
 
 def check_places(places: Iterable[OutputPlace]) -> None:
@@ -113,28 +118,29 @@ def place_problem(place: OutputPlace) -> str | None:
             return _device_problem(target)
         if place.streamed and not _can_open_for_writing(target):
             return "is read-only"
-        if place.begins or place.holds:
-            problem = _other_content(target, place)
+        if place.kind is not None:
+            problem = _other_content(target, place.kind)
             if problem:
                 return problem
     return _folder_problem(_nearest_folder(target))
 
 
-def _other_content(target: Path, place: OutputPlace) -> str | None:
-    """Why an existing plain file is not one `place` may replace: it holds something else
-    (its first line is quoted), or None."""
+def _other_content(target: Path, kind: FileKind) -> str | None:
+    """Why an existing plain file is not one of `kind`, which may replace it, or None."""
     try:
         with open(target, "rb") as file:
-            start = file.read(65536)
+            head = file.read(_LOOK_BYTES)
+            tail = b""
+            if len(head) == _LOOK_BYTES:
+                file.seek(max(_LOOK_BYTES, os.fstat(file.fileno()).st_size - _LOOK_BYTES))
+                tail = file.read(_LOOK_BYTES)
     except OSError as exc:
         return f"cannot be read to see what it holds: {exc.strerror or exc}"
-    if not start.strip() or (start.startswith(place.begins)
-                             and all(word in start for word in place.holds)):
+    if not head.strip() or kind.recognises(head, tail):
         return None
-    first = next(line for line in start.splitlines() if line.strip())[:40]
-    first = first.decode("utf-8", "replace")
-    return (f"holds something else than a {place.kind} (it begins {first!r}) and would be "
-            "replaced: give another name, or delete the file first")
+    article = "an" if kind.name[0].lower() in "aeiou" else "a"
+    return (f"is not {article} {kind.name} ({describe_content(head)}) and would be replaced: "
+            "give another name, or delete the file first")
 
 
 def make_parent(path: str | os.PathLike[str]) -> None:

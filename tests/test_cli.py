@@ -220,6 +220,17 @@ def test_a_screenshot_under_a_file_is_refused_before_the_run(tmp_path):
                 in out.stderr), out.stderr
 
 
+def test_a_screenshot_replaces_no_picture_that_exmor_did_not_write(tmp_path):
+    photo = tmp_path / "room.jpg"
+    photo.write_bytes(b"\xff\xd8\xff\xe0\x00\x10JFIF\x00" + bytes(64))  # a camera's
+    for command in (["gui", "--run-for", "1"], ["replay", str(tmp_path / "run.csv")]):
+        out = run(*command, "--screenshot", str(photo))
+        assert out.returncode == 2, command
+        assert (f"--screenshot {photo}: is not a JPEG picture ExmoR wrote (it is a JPEG "
+                "picture without ExmoR's mark") in out.stderr, out.stderr
+    assert photo.read_bytes().startswith(b"\xff\xd8\xff\xe0\x00\x10JFIF")
+
+
 def test_a_screenshot_needs_a_picture_suffix(tmp_path):
     out = run("gui", "--screenshot", str(tmp_path / "x.gif"))
     assert out.returncode == 2 and ".png" in out.stderr
@@ -271,7 +282,7 @@ def test_calibrate_replaces_a_profile_but_not_the_options_file_named_by_mistake(
     options.write_text("[names.ir]\nclose = 40\n")
     out = run("calibrate", "--out", str(options), "--samples", "1", "--distances", "10,40")
     assert out.returncode == 2 and "Press Enter" not in out.stdout
-    assert (f"--out {options}: holds something else than a calibration profile (it begins "
+    assert (f"--out {options}: is not a calibration profile (it begins "
             "'[names.ir]')") in out.stderr
     assert options.read_text() == "[names.ir]\nclose = 40\n"
     profile = tmp_path / "p.toml"

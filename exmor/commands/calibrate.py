@@ -23,6 +23,7 @@ from exmor.khepera.driver import Khepera
 from exmor.khepera.errors import KheperaError
 from exmor.khepera.profiles import DEFAULT_ROBOT, robot_profile
 from exmor.khepera.twin.world_file import WorldError, load_world
+from exmor.file_kinds import CALIBRATION_PROFILE
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places
 from exmor.session.robot_choice import add_robot_option, twin_url
 from exmor.session.runlog import write_problem
@@ -70,8 +71,7 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
         print("exmor calibrate: --samples must be at least 1", file=err)
         return EXIT_BAD_INPUT
     try:  # found before the measurement, not after it
-        check_places([OutputPlace("--out", args.out, kind="calibration profile",
-                                  holds=(b"distances", b"[sensor."))])
+        check_places([OutputPlace("--out", args.out, kind=CALIBRATION_PROFILE)])
     except OutputPlaceError as exc:
         print(f"exmor calibrate: {exc}", file=err)
         return EXIT_BAD_INPUT

@@ -21,7 +21,6 @@ import os
 import sys
 import tempfile
 from contextlib import ExitStack
-from dataclasses import replace
 from pathlib import Path
 from typing import TextIO
 
@@ -30,6 +29,7 @@ from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number, number_list
 from exmor.file_options import file_name, output_file
 from exmor.session.compare_checks import check_file
+from exmor.file_kinds import COMPARE_REPORT, FILES_SUMMARY, TRIALS_TABLE
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.compare_csv import summary_path, write_csvs
 from exmor.session.compare_exercise import EXERCISES, Exercise
@@ -233,11 +233,10 @@ def output_places(csv: Path | None, report: Path | None,
     """What compare writes, checked before minutes of trials."""
     places = []
     if csv is not None:
-        trials = OutputPlace("--csv", csv, kind="table of trials", begins=b"file,goal,seed,")
-        summary = derived(trials, summary_path(csv), "per-file summary")
-        places += [trials, replace(summary, kind="summary of files", begins=b"rank,name,")]
+        trials = OutputPlace("--csv", csv, kind=TRIALS_TABLE)
+        places += [trials, derived(trials, summary_path(csv), "per-file summary", FILES_SUMMARY)]
     if report is not None:
-        places.append(OutputPlace("--report", report))
+        places.append(OutputPlace("--report", report, kind=COMPARE_REPORT))
     if logs is not None:
         places.append(OutputPlace("--logs", logs, folder=True))
     return places

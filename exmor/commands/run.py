@@ -22,10 +22,12 @@ from exmor.session.experiment import (DEFAULT_MAX_TIME, Experiment, ExperimentEr
 from exmor.session.bundle import map_png_bytes, read_bundle, write_bundle
 from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
+from exmor.file_kinds import (BUNDLE, MAPS, ROS_MAP_DESCRIPTION, RUN_LOG, RUN_LOG_SIDECAR,
+                              SECTOR_LOG)
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.records import Outcome, RunResult, pose_json
 from exmor.session.robot_choice import add_robot_option, choose_robot
-from exmor.session.runlog import COLUMNS, sectors_path, write_problem
+from exmor.session.runlog import sectors_path, write_problem
 
 EXIT_DONE, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 # A run ended by a signal exits 128 + its number, as shells report it: 130 for Ctrl-C
@@ -168,19 +170,21 @@ def output_places(args: argparse.Namespace, experiment: Experiment) -> list[Outp
     """Every file the run will write, with the option that asked for it."""
     places: list[OutputPlace] = []
     if experiment.log_path is not None and getattr(args, "log", None) is not None:
-        log = OutputPlace("--log", experiment.log_path, streamed=True, kind="run log",
-                          begins=",".join(COLUMNS[:2]).encode() + b",")
-        places += [log, derived(log, experiment.log_path.with_suffix(".json"), "JSON sidecar")]
+        log = OutputPlace("--log", experiment.log_path, streamed=True, kind=RUN_LOG)
+        places += [log, derived(log, experiment.log_path.with_suffix(".json"), "JSON sidecar",
+                                RUN_LOG_SIDECAR)]
         if experiment.level == "explore":
-            places.append(derived(log, sectors_path(experiment.log_path), "sector log"))
+            places.append(derived(log, sectors_path(experiment.log_path), "sector log",
+                                  SECTOR_LOG))
     out = experiment.map.out if experiment.map is not None else None
     if out is not None:
-        place = OutputPlace("--map-out", out)
+        place = OutputPlace("--map-out", out, kind=MAPS.get(out.suffix.lower()))
         places.append(place)
         if out.suffix.lower() == ".pgm":
-            places.append(derived(place, out.with_suffix(".yaml"), "ROS map description"))
+            places.append(derived(place, out.with_suffix(".yaml"), "ROS map description",
+                                  ROS_MAP_DESCRIPTION))
     if getattr(args, "bundle", None) is not None:
-        places.append(OutputPlace("--bundle", args.bundle))
+        places.append(OutputPlace("--bundle", args.bundle, kind=BUNDLE))
     return places
 
 

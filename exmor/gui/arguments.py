@@ -55,31 +55,40 @@ def to_argv(args: argparse.Namespace) -> list[str]:
     return argv
 
 
-PICTURE_SUFFIXES = (".png", ".jpg", ".jpeg", ".bmp", ".ppm")
-
-
 def screenshot_problem(path: Path) -> str | None:
     """Why a picture cannot be saved at `path`, found before the run spends its seconds
     (Qt's own save only says no, afterwards); None when it can be tried."""
+    from exmor.file_kinds import PICTURES
     from exmor.output_places import OutputPlace, OutputPlaceError, check_places
 
-    if path.suffix.lower() not in PICTURE_SUFFIXES:
+    kind = PICTURES.get(path.suffix.lower())
+    if kind is None:
         return (f"--screenshot {path}: the picture's format is read from its suffix, one of "
-                f"{', '.join(PICTURE_SUFFIXES)}")
+                f"{', '.join(PICTURES)}")
     try:
-        check_places([OutputPlace("--screenshot", path)])
+        check_places([OutputPlace("--screenshot", path, kind=kind)])
     except OutputPlaceError as exc:
         return str(exc)
     return None
 
 
-def save_picture(widget, path: Path) -> bool:
-    """Save `widget` as the picture `path` (its folders created, as for every output);
-    False when that fails."""
-    from exmor.output_places import make_parent
+def save_picture(widget, path: Path, picture_format: str | None = None) -> bool:
+    """Save `widget` as the picture `path`, marked as ExmoR's so that the next screenshot
+    may replace it; the format is the suffix's unless given. The file is replaced whole or
+    not at all (Qt's own save empties it first, and then may fail). False on failure."""
+    from PySide6.QtCore import QBuffer, QIODevice
 
+    from exmor.atomic import write_bytes_atomically
+    from exmor.file_kinds import MARK, PICTURE_TEXT_KEY
+
+    image = widget.grab().toImage()
+    image.setText(PICTURE_TEXT_KEY, MARK)
+    buffer = QBuffer()
+    buffer.open(QIODevice.OpenModeFlag.WriteOnly)
+    if not image.save(buffer, picture_format or path.suffix.lstrip(".").upper() or None):
+        return False
     try:
-        make_parent(path)
+        write_bytes_atomically(path, bytes(buffer.data()))  # creates its folders
     except OSError:
         return False
-    return bool(widget.grab().save(str(path)))
+    return True

@@ -16,6 +16,7 @@ from PySide6.QtGui import QAction, QKeySequence
 from PySide6.QtWidgets import QFileDialog, QMenu, QMessageBox
 
 from exmor.session.loop_commands import SaveLog, SaveMap
+from exmor.gui.arguments import save_picture
 from exmor.gui.levels_panel import CONTROLLED
 from exmor.gui.resources import example_files
 from exmor.language import declared_level, read_controller_text
@@ -116,7 +117,7 @@ class FileMenu:
     def _save_screenshot(self) -> None:
         name, _ = QFileDialog.getSaveFileName(self.window, "Save a screenshot",
                                               "exmor.png", "PNG picture (*.png)")
-        if name and not self.window.grab().save(name, "PNG"):
+        if name and not save_picture(self.window, Path(name), "PNG"):
             QMessageBox.warning(self.window, "Save screenshot", f"Cannot write {name}.")
 
     def update_map_action(self) -> None:

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from exmor.atomic import write_bytes_atomically, write_text_atomically
+from exmor.file_kinds import PNG_MARK, PNG_SIGNATURE
 from exmor.maps.base import GridMap, MapImage
 
 EXPORT_SUFFIXES = (".png", ".pgm", ".npz")
@@ -39,7 +40,8 @@ def _known(image: MapImage, known: np.ndarray | None) -> np.ndarray:
 
 
 def png_bytes(rgb: np.ndarray) -> bytes:
-    """An 8-bit RGB PNG of `rgb` (height, width, 3), row 0 at the top."""
+    """An 8-bit RGB PNG of `rgb` (height, width, 3), row 0 at the top, marked as ExmoR's
+    (a later `--map-out` may replace it, exmor.file_kinds)."""
     rgb = np.ascontiguousarray(rgb, dtype=np.uint8)
     height, width, _ = rgb.shape
     if height == 0 or width == 0:
@@ -51,7 +53,7 @@ def png_bytes(rgb: np.ndarray) -> bytes:
                 + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF))
 
     header = struct.pack(">IIBBBBB", width, height, 8, 2, 0, 0, 0)
-    return (b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header)
+    return (PNG_SIGNATURE + chunk(b"IHDR", header) + chunk(PNG_MARK[:4], PNG_MARK[4:])
             + chunk(b"IDAT", zlib.compress(raw.tobytes(), 6)) + chunk(b"IEND", b""))
 
 

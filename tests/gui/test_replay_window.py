@@ -8,6 +8,7 @@ from dataclasses import replace
 
 import pytest
 
+from exmor.file_kinds import PICTURES
 from exmor.session.experiment import Experiment, build_session
 from exmor.session.mapping import MapSettings
 from tests.gui.conftest import WORLDS
@@ -66,12 +67,14 @@ def test_play_moves_through_the_run_and_stops_at_its_end(qtbot, recorded):
 
 
 def test_exmor_replay_saves_a_picture_and_refuses_a_damaged_log(recorded, tmp_path):
-    picture = tmp_path / "replay.png"
-    out = subprocess.run([sys.executable, "-m", "exmor", "replay", str(recorded), "--at", "7",
-                          "--screenshot", str(picture)], capture_output=True, text=True,
-                         timeout=120)
-    assert out.returncode == 0, out.stderr
-    assert picture.read_bytes().startswith(b"\x89PNG")
+    for picture in (tmp_path / "replay.png", tmp_path / "replay.jpg"):
+        for _ in range(2):  # the second replaces the first: it carries ExmoR's mark
+            out = subprocess.run([sys.executable, "-m", "exmor", "replay", str(recorded),
+                                  "--at", "7", "--screenshot", str(picture)],
+                                 capture_output=True, text=True, timeout=120)
+            assert out.returncode == 0, out.stderr
+        data = picture.read_bytes()
+        assert PICTURES[picture.suffix].recognises(data[:65536], data[-65536:])
     lines = recorded.read_text().splitlines()
     fields = lines[4].split(",")
     fields[3] = "lots"  # raw1 of the fourth tick

@@ -182,7 +182,7 @@ def test_the_csv_and_its_summary_replace_no_other_file(tmp_path):
         out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--csv",
                     str(rules if target == rules else tmp_path / "trials.csv"))
         assert out.returncode == 2
-        assert f"exmor compare: {shown}: holds something else than {what}" in out.stderr
+        assert f"exmor compare: {shown}: is not {what}" in out.stderr
         assert "trials done" not in out.stderr
     assert rules.read_text().startswith("// my solution")
     assert notes.read_text() == "my notes on the class\n"
@@ -201,6 +201,22 @@ def test_the_csv_and_its_summary_may_not_be_the_report(tmp_path):
     assert out.returncode == 2
     assert (f"--csv {report} and --report {report} are the same file: one would overwrite "
             "the other" in out.stderr)
+
+
+def test_the_report_replaces_an_earlier_report_but_no_other_page(tmp_path):
+    page = tmp_path / "index.html"
+    page.write_text("<!DOCTYPE html>\n<html><title>My class page</title></html>\n")
+    out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--report",
+                str(page))
+    assert out.returncode == 2 and "trials done" not in out.stderr
+    assert (f"exmor compare: --report {page}: is not an exmor compare report (it begins "
+            "'<!DOCTYPE html>')") in out.stderr
+    assert "My class page" in page.read_text()
+    report = tmp_path / "class.html"
+    for _ in range(2):
+        out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--report",
+                    str(report))
+        assert out.returncode == 0, out.stderr
 
 
 def test_missing_output_folders_are_created_as_for_every_output(tmp_path):

@@ -69,7 +69,7 @@ def test_a_log_named_after_a_rule_file_does_not_replace_it(tmp_path):
     rules.write_text("0: alpha>pos_small; v=0, phi=r_fast; v=fast, phi=0\n")
     out = exmor("run", *QUICK, "--log", str(rules))
     assert out.returncode == 2
-    assert (f"exmor run: --log {rules}: holds something else than a run log (it begins "
+    assert (f"exmor run: --log {rules}: is not a run log (it begins "
             "'0: alpha>pos_small; v=0, phi=r_fast; v=f') and would be replaced" in out.stderr)
     assert rules.read_text().startswith("0: alpha>pos_small")
     assert not rules.with_suffix(".json").exists()
