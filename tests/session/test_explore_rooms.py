@@ -154,6 +154,19 @@ def test_a_wall_in_sight_ahead_is_not_followed_with_it_on_the_right():
     assert report["time"] < 200, report
 
 
+@pytest.mark.parametrize("ideal", [True, False])
+def test_a_follower_circling_beside_a_wall_turns_it_onto_its_left(ideal):
+    # the e-puck in room 280036: past a black wall's tip the follower lost its wall and
+    # curved left in a circle whose top lay 45-60 mm below the top wall; the wall was on
+    # the robot's right there, and the avoid level turned it away each time it met that
+    # wall ahead. Lap after lap lost there: "no wall could be followed round" at 980-1085 s
+    session, result = explore_room(280036, ideal=ideal, model="epuck")
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    assert report["coverage"] >= 0.9 and report["time"] < 400, report
+    assert not report["recoveries"], report["recoveries"]
+
+
 def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning():
     # the shipped labyrinth with noise seed 2: the lap runs along both sides of every wall
     # and its ring encloses next to nothing (240 mm² for 3.1 m), so the sign of that area

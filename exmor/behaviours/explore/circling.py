@@ -72,7 +72,7 @@ class Circling:
                 return Proposal(MotionCommand(self.forward_speed, 0.0),
                                 fired="circle: approach the obstacle")
             self.follower.begin(percept)
-        proposal = self.follower.propose(percept)
+        proposal = self.follower.propose(percept, reacquire=False)
         tracker = self.follower.tracker
         assert tracker is not None
         cut_short = not tracker.done and \

@@ -9,6 +9,8 @@ of its own (`exmor run --add-level follow-wall`), which ends the run once round.
 
 from __future__ import annotations
 
+import math
+
 from exmor.behaviours.abilities import Finishes, Reports
 from exmor.behaviours.command import STOP, MotionCommand
 from exmor.behaviours.controllers import Controller, DecisionTreeController
@@ -31,6 +33,27 @@ def default_wall_follower() -> DecisionTreeController:
 WALL_SEEN_MM = 80.0
 """A wall this near the left (90°, 45°) or the front sensor is in sight."""
 
+REACQUIRE_AFTER_DEG = 360.0
+"""Turned left this much with no wall on the left (90°, 45°) while a wall is in sight on
+the right: the follower circles beside a wall it never reaches. A circle that turns left
+has the walls outside it on the robot's right, and the avoid level turns it away from a
+wall met at its right front before the follower turns it onto that wall (room 280036,
+e-puck: past a black wall's tip, a circle beside the top wall, lost lap after lap). So the
+robot turns left on the spot until that wall is on its left (it passes behind, where the
+avoid level does not look), and the follower goes on along it, in the same loop. Along
+the outer wall only: round one obstacle, the wall on the right is mostly another one (in
+the shipped one_obstacle world it was the outer wall, gone round again for 30 s)."""
+
+STEERED_BY_MM = 60.0
+"""A wall on the left this near steers the shipped follower (its `far`); one seen farther
+off by the 45° sensor as the circle swings past it does not end the circling."""
+
+REACQUIRE_TURN_DEG_S = -60.0
+REACQUIRE_LIMIT_S = 5.0
+"""The turn ends after this long (300°) whatever it found."""
+
+_RIGHT = 5  # the right 90° sensor
+
 
 class LoopFollower:
     """Follows the wall on the left from `begin()` until the tracker says the loop ended."""
@@ -45,9 +68,13 @@ class LoopFollower:
         self.search_speed = search_speed  # mm/s, when the follower is silent
         self.wall_seen_mm = WALL_SEEN_MM
         self.tracker: LoopTracker | None = None
+        self._reacquire_since: float | None = None  # turning a wall onto the left since
+        self._circled = 0.0  # rad turned left since a wall was last on the left
+        self._heading: float | None = None
 
     def begin(self, percept: Percept) -> None:
         pose = percept.pose
+        self._reacquire_since, self._circled, self._heading = None, 0.0, None
         self.tracker = LoopTracker((pose.x, pose.y, pose.heading),
                                    close_radius=self.close_radius,
                                    leave_radius=self.leave_radius, max_length=self.max_length)
@@ -56,8 +83,11 @@ class LoopFollower:
     def done(self) -> bool:
         return self.tracker is not None and self.tracker.done
 
-    def propose(self, percept: Percept) -> Proposal:
-        """This tick's wall-following command (the tracker sees the pose first)."""
+    def propose(self, percept: Percept, *, reacquire: bool = True) -> Proposal:
+        """This tick's wall-following command (the tracker sees the pose first).
+        `reacquire`: a wall on the right may be turned onto the left after circling
+        (`REACQUIRE_AFTER_DEG`); not while going round one obstacle, whose loop another
+        wall would take over."""
         if self.tracker is None:
             self.begin(percept)
         assert self.tracker is not None
@@ -65,10 +95,36 @@ class LoopFollower:
         d = percept.distances
         self.tracker.update(pose.x, pose.y, pose.heading,
                             wall_seen=min(d[0], d[1], d[2]) <= self.wall_seen_mm)
+        reacquiring = self._reacquiring(percept) if reacquire else None
+        if reacquiring is not None:
+            return reacquiring
         proposal = Proposal.of(self.controller.decide(percept.inputs()))
         if proposal is None:  # a silent follower: go on straight until a wall turns up
             return Proposal(MotionCommand(self.search_speed, 0.0), fired="straight")
         return proposal
+
+    def _reacquiring(self, percept: Percept) -> Proposal | None:
+        """This tick's turn that brings a wall on the right onto the left after circling
+        without one there (`REACQUIRE_AFTER_DEG`), or None to let the follower drive."""
+        d = percept.distances
+        heading = percept.pose.heading
+        if self._heading is not None:
+            self._circled = max(0.0, self._circled
+                                + math.remainder(heading - self._heading, math.tau))
+        self._heading = heading
+        if min(d[0], d[1]) <= STEERED_BY_MM:
+            self._circled, self._reacquire_since = 0.0, None
+            return None
+        if self._reacquire_since is None:
+            if self._circled < math.radians(REACQUIRE_AFTER_DEG) \
+                    or d[_RIGHT] > self.wall_seen_mm:
+                return None
+            self._reacquire_since = percept.time
+        if percept.time - self._reacquire_since < REACQUIRE_LIMIT_S:
+            return Proposal(MotionCommand(0.0, REACQUIRE_TURN_DEG_S),
+                            fired="wall on the right: turn it onto the left")
+        self._circled, self._reacquire_since = 0.0, None  # nothing found: circle on
+        return None
 
 
 class FollowWallLevel(Finishes, Reports):
