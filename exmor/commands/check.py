@@ -25,6 +25,7 @@ from exmor.language.names_file import NamesFileError, load_names_with_warnings
 from exmor.language.text import read_controller_text, split_lines
 from exmor.language.vocabulary import LEVELS_WITH_GOAL
 from exmor.language_registry import language_of
+from exmor.session.controller_arguments import PATTERN_CHARACTERS, InputError, expand_argument
 from exmor.session.options import OptionsError, load_options
 from exmor.toml_reader import TomlError, read_toml
 
@@ -39,7 +40,10 @@ def add_parser(subparsers: Any) -> argparse.ArgumentParser:
     parser: argparse.ArgumentParser = subparsers.add_parser(
         "check", help=SUMMARIES["check"],
         description="Check decision-tree rule files and show all their problems at once.")
-    parser.add_argument("files", nargs="+", metavar="FILE", help="rule files (.rules) and fuzzy controllers (.fcl)")
+    parser.add_argument("files", nargs="+", metavar="FILE",
+                        help="rule files (.rules) and fuzzy controllers (.fcl), folders "
+                             "(every such file under one) or patterns such as "
+                             "'hand-ins/*/goal.rules'")
     parser.add_argument("--format", action="store_true",
                         help="print each file in canonical form (comments kept)")
     parser.add_argument("--names", metavar="OPTIONS.toml", type=file_name,
@@ -66,8 +70,8 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
             return 1
         _print(report, warnings, terminal, colour, {})
         limits = _limits_of(args.names)
-    failed = False
-    for path in args.files:
+    files, failed = _files_to_check(args.files, report)
+    for path in files:
         text, problems = read_controller_text(path)
         if text is None:
             _print(report, problems, terminal, colour, {})
@@ -88,7 +92,7 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
                       + which, file=out)
             continue
         if args.format:
-            if len(args.files) > 1:
+            if len(files) > 1:
                 print(f"==> {path} <==", file=out)
             out.write(language.format(result.program))
         else:
@@ -97,6 +101,28 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
                       else f"ok, {rules}")
             print(f"{path}: {status}{which}", file=out)
     return 1 if failed else 0
+
+
+def _files_to_check(arguments: list[str], report: TextIO) -> tuple[list[str], bool]:
+    """The files the arguments name: a folder's controller files, a pattern's (one the
+    shell did not expand: cmd, PowerShell), every other argument as given; and True when
+    a folder or pattern named none (said on `report`)."""
+    files: list[str] = []
+    failed = False
+    for given in arguments:
+        argument = Path(given)
+        if not given.strip():  # an empty name (read_controller_text says so), not "."
+            files.append(given)
+        elif argument.is_dir() or (not argument.exists() and any(
+                character in given for character in PATTERN_CHARACTERS)):
+            try:
+                files += [str(path) for path in expand_argument(argument)]
+            except InputError as exc:
+                print(f"{exc.argument}: error: {exc.reason}", file=report)
+                failed = True
+        else:
+            files.append(given)
+    return files, failed
 
 
 def _limits_of(options_path: Path) -> OutputLimits:

@@ -9,7 +9,7 @@ time). Trials run in parallel over the cores; the table ranks by success, then t
 exercise's measure, then rule count.
 
 This module reads the arguments and puts the pieces together: the files
-(compare_inputs, compare_names, compare_checks), the trials (compare_trials), the
+(controller_arguments, compare_names, compare_checks), the trials (compare_trials), the
 ranking (compare_ranking) and what is written (compare_csv, compare_report).
 """
 
@@ -33,7 +33,7 @@ from exmor.file_kinds import COMPARE_REPORT, FILES_SUMMARY, TRIALS_TABLE
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.compare_csv import summary_path, write_csvs
 from exmor.session.compare_exercise import EXERCISES, Exercise
-from exmor.session.compare_inputs import InputError, expand_arguments
+from exmor.session.controller_arguments import InputError, expand_arguments
 from exmor.session.compare_names import distinct_names
 from exmor.session.compare_ranking import format_table, standings
 from exmor.session.compare_report import ReportSettings, write_report
@@ -73,9 +73,9 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                     "the shortest time. A file that does not compile is listed with its "
                     "first errors and the others are ranked (exit status 1).")
     p.add_argument("files", nargs="+", type=file_name, metavar="FILE",
-                   help="controller files (rules or .fcl) of the exercise's level, or "
-                        "folders: every .rules and .fcl file under one (hidden ones "
-                        "skipped)")
+                   help="controller files (rules or .fcl) of the exercise's level, "
+                        "folders (every .rules and .fcl file under one, hidden ones "
+                        "skipped) or patterns such as 'hand-ins/*/goal.rules'")
     p.add_argument("--level", choices=sorted(EXERCISES), default="goal",
                    help="the exercise: goal (default), avoid or follow-wall")
     p.add_argument("--world", type=file_name, help="world TOML file (default: the built-in open "

@@ -37,6 +37,26 @@ def rules(tmp_path):
     return write
 
 
+def test_a_folder_or_a_pattern_checks_every_controller_file_in_it(rules, tmp_path):
+    rules("a.rules", "0: ir0<far; v=0, phi=l_slow; v=fast, phi=0\n")
+    (tmp_path / "b").mkdir()
+    (tmp_path / "b" / "b.rules").write_text("0: ir0<far; v=0, phi=l_slow; v=fast, phi=0\n")
+    rules("notes.txt", "not a controller\n")
+    for argument in (str(tmp_path), str(tmp_path / "*"), str(tmp_path / "**" / "*.rules")):
+        code, out, _ = run([argument])
+        assert code == 0
+        assert out.splitlines() == [f"{tmp_path / 'a.rules'}: ok, 1 rule",
+                                    f"{tmp_path / 'b' / 'b.rules'}: ok, 1 rule"]
+    code, out, _ = run([str(tmp_path / "*.fcl"), str(tmp_path / "a.rules")])
+    assert code == 1  # a pattern that matches nothing is an error, the rest is checked
+    assert out.splitlines() == [
+        f"{tmp_path / '*.fcl'}: error: no .rules or .fcl file matches this pattern",
+        f"{tmp_path / 'a.rules'}: ok, 1 rule"]
+    (tmp_path / "empty").mkdir()
+    assert run([str(tmp_path / "empty")])[:2] == (
+        1, f"{tmp_path / 'empty'}: error: no .rules or .fcl file in this folder\n")
+
+
 def test_a_clean_file_exits_0_and_says_ok(rules):
     path = rules("a.rules", "0: ir0<close; v=0, phi=r_fast; v=fast\n")
     assert run([path]) == (0, f"{path}: ok, 1 rule\n", "")

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from exmor.session.compare_inputs import InputError, controller_files, expand_arguments
+from exmor.session.controller_arguments import InputError, controller_files, expand_arguments
 from exmor.session.compare_names import distinct_names
 from exmor.session.compare_progress import Progress
 from tests.conftest import ROOT
@@ -88,6 +88,22 @@ def test_folders_give_every_controller_file_sorted_with_hidden_ones_skipped(hand
     # mixed with file arguments, in the order given; a file given twice counts once
     mixed = expand_arguments([extra, hand_ins, hand_ins / "student02" / "goal.rules"])
     assert mixed == [extra, *found]
+
+
+def test_a_pattern_no_shell_expanded_is_matched_here(hand_ins):
+    # cmd and PowerShell hand `hand-ins\*\goal.rules` over as it is typed
+    every = expand_arguments([hand_ins / "*" / "goal.rules"])
+    assert [p.relative_to(hand_ins).as_posix() for p in every] == [
+        "student01/goal.rules", "student02/goal.rules", "student03/goal.rules"]
+    # folders among the matches are searched, other files left out
+    assert expand_arguments([hand_ins / "student0[12]"]) == every[:2]
+    assert expand_arguments([hand_ins / "student0[23]" / "*"]) == every[1:]  # no notes.txt
+    for nothing in ("*.fcl", "**/*.txt"):  # notes.txt is no controller file
+        with pytest.raises(InputError, match="no .rules or .fcl file matches this pattern"):
+            expand_arguments([hand_ins / nothing])
+    out = exmor("compare", str(hand_ins / "student0?" / "goal.rules"), *QUICK)
+    assert out.returncode == 1, out.stderr  # student03's file does not compile
+    assert all(f"student0{n}/goal.rules" in out.stdout for n in (1, 2, 3)), out.stdout
 
 
 def test_an_argument_that_names_nothing_is_refused_before_any_run(tmp_path):
