@@ -179,11 +179,13 @@ def test_choosing_a_map_method_builds_a_real_grid_map_as_the_robot_runs(qtbot, w
 
 def test_save_screenshot_writes_a_picture_of_the_window(qtbot, window, host, tmp_path,
                                                         monkeypatch):
-    target = tmp_path / "window.png"
-    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(target), ""))
-    window.file_menu.save_screenshot.trigger()
-    picture = QImage(str(target))
-    assert (picture.width(), picture.height()) == (window.width(), window.height())
+    for target in (tmp_path / "window.png", tmp_path / "no-suffix"):  # PNG either way
+        monkeypatch.setattr(QFileDialog, "getSaveFileName",
+                            lambda *a, **k: (str(target), ""))
+        window.file_menu.save_screenshot.trigger()
+        picture = QImage(str(target), "PNG")
+        assert (picture.width(), picture.height()) == (window.width(), window.height())
+        assert picture.text("Software") == "ExmoR"  # so `--screenshot` may replace it
 
 
 def test_an_exploration_draws_its_sectors_with_their_states(qtbot, window, host):
