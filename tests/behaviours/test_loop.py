@@ -48,6 +48,35 @@ def test_a_start_passed_a_little_away_closes_the_loop_where_it_rejoins_its_first
     assert ring[-1] != ring[-2]  # closed back onto the first stretch, no gap in its sectors
 
 
+def spiral_out(tracker: LoopTracker, *, r0: float, growth: float, turns: float,
+               ccw: bool = False) -> None:
+    """Round and round from the start (r0 mm from the origin; clockwise, the outer wall's
+    way, unless `ccw`), `growth` mm farther out each turn: a lap comes back beside its
+    first stretch, not onto it."""
+    sign = 1 if ccw else -1
+    for k in range(1, int(turns * 360) + 1):
+        a = sign * math.radians(k)
+        r = r0 + growth * k / 360
+        if tracker.update(r * math.cos(a), r * math.sin(a), a + sign * math.pi / 2):
+            return
+
+
+def test_beside_its_first_stretch_a_short_lap_is_not_back_but_a_long_one_is():
+    # 70 mm off its first stretch: across a small room (a lap of 0.85 m, REJOIN_SHARE of
+    # it is 34 mm), but the odometry's drift on a lap of 2.7 m (at most rejoin_radius, 80)
+    small = LoopTracker((100.0, 0.0, -math.pi / 2))
+    spiral_out(small, r0=100.0, growth=70.0, turns=3)
+    assert small.closed and small.overshot and not small.rejoined
+    large = LoopTracker((400.0, 0.0, -math.pi / 2))
+    spiral_out(large, r0=400.0, growth=70.0, turns=3)
+    assert large.closed and large.rejoined
+    assert math.degrees(large.turning) > -400  # once round
+    # round an obstacle (counter-clockwise) the first stretch is as near as before
+    obstacle = LoopTracker((100.0, 0.0, math.pi / 2))
+    spiral_out(obstacle, r0=100.0, growth=70.0, turns=3, ccw=True)
+    assert obstacle.closed and obstacle.rejoined
+
+
 def test_a_start_passed_too_far_away_still_ends_the_loop_as_overshot():
     tracker = LoopTracker((100.0, 0.0, math.pi / 2), close_radius=1.0, rejoin_length=0.0)
     ticks = drive_circle(tracker, cx=-5, cy=0, r=110, turns=3)  # 5 mm outside the start

@@ -104,14 +104,17 @@ def test_a_target_behind_a_thin_wall_is_reached_round_its_tip():
     assert report["targets_given_up"] <= 2 and report["coverage"] >= 0.9, report
 
 
-def test_steps_blocked_on_the_way_get_one_more_try_before_the_end():
+def test_steps_blocked_on_the_way_do_not_end_the_exploration_early():
     # room 8011 with noise: three steps blocked while the robot slid along a wall left the
     # last free region without a way in, and "every sector is marked" came at 108 s with
-    # coverage 0.87; the blocked steps are opened once more, as targets given up are
-    _, result = explore_room(8011, ideal=False, profile=FOUND_MISCALIBRATED)
-    report = result.extra["exploration"]
+    # coverage 0.87. Blocked steps now get one more try at the end (test_explore_navigation),
+    # and since a lap rejoins its first stretch within 4 % of its length the noisy run takes
+    # another way and blocks none; without noise a step is still blocked there.
+    for ideal in (False, True):
+        _, result = explore_room(8011, ideal=ideal, profile=FOUND_MISCALIBRATED)
+        report = result.extra["exploration"]
+        assert report["complete"] and report["coverage"] >= 0.9, (ideal, report)
     assert any("step into the waypoint" in r["plan"] for r in report["recoveries"])
-    assert report["complete"] and report["coverage"] >= 0.9, report
 
 
 def test_a_lap_that_circled_in_free_space_on_the_way_is_still_the_outer_wall():

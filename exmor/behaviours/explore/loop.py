@@ -51,6 +51,15 @@ RING_AREA_SHARE = 0.01
 """A ring that encloses less than this share of its length squared tells nothing by the
 sign of its area (a room's lap encloses about 0.05 of it, a square 1/16, a circle 1/4π)."""
 
+REJOIN_SHARE = 0.04
+"""A lap the outer wall's way round (clockwise) comes back onto its first stretch within
+this share of the path so far (the odometry's drift grows with it), at least
+`close_radius` and at most `rejoin_radius`: a lap of a small room is not 80 mm off its
+first stretch by drift, but beside it, across the room (room 210010, 405 x 297 mm: a lap
+67 mm from the bottom wall "rejoined" its first stretch 79 mm away and left the corner
+behind a thin wall unvisited, coverage 0.89). A room's lap of 2 m or more, and a loop
+round an obstacle, keep `rejoin_radius`."""
+
 START_HEADING_DEG = 90.0
 """Coming back within `close_radius` of the start closes a loop only going within this of
 a heading the loop had there: a start at the mouth of a pocket behind a thin wall is passed
@@ -155,7 +164,9 @@ class LoopTracker:
             self._first_xy = np.array([(px, py) for px, py, _ in first]).reshape(-1, 2)
         offset = self._first_xy - (x, y)
         offset *= offset
-        near = np.flatnonzero(offset[:, 0] + offset[:, 1] <= self.rejoin_radius ** 2)
+        radius = self.rejoin_radius if self.turning > 0 else min(
+            self.rejoin_radius, max(self.close_radius, REJOIN_SHARE * self.length))
+        near = np.flatnonzero(offset[:, 0] + offset[:, 1] <= radius ** 2)
         for index in near.tolist():
             px, py, ph = first[index]
             if abs(math.remainder(heading - ph, math.tau)) <= math.radians(60):
