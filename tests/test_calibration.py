@@ -242,7 +242,8 @@ def test_an_unreadable_or_binary_file_is_refused_by_name(tmp_path):
         load_profile(tmp_path / "nothing.toml")
     binary = tmp_path / "latin1.toml"
     binary.write_bytes('name = "caf\xe9"\n'.encode("latin-1"))
-    with pytest.raises(CalibrationError, match=r"latin1\.toml: not UTF-8 text \(byte 11\)"):
+    with pytest.raises(CalibrationError, match=r"latin1\.toml:1:12: the file is not UTF-8 text "
+                       r"\(byte 0xE9 cannot be read\)"):
         load_profile(binary)
 
 

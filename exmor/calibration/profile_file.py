@@ -15,6 +15,7 @@ from exmor.body import SENSOR_COUNT
 from exmor.calibration.profile import (BUILTIN_LIGHTS, DEFAULT_ROBOT, MAX_RAW, RAW_CEILING,
                                        CalibrationError, CalibrationProfile, SensorTable,
                                        rise_problem)
+from exmor.text_file import NotUtf8Error, read_text
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import toml_key, toml_number
 
@@ -27,12 +28,12 @@ def load_profile(path: str | os.PathLike[str]) -> CalibrationProfile:
     """Read a profile file; CalibrationError naming FILE:LINE:COL when it is wrong."""
     source = str(path)
     try:
-        text = Path(path).read_bytes().decode("utf-8-sig")
+        text = read_text(path)
     except OSError as exc:
         raise CalibrationError([f"{source}: cannot read the calibration profile "
                                 f"({exc.strerror or exc})"]) from None
-    except UnicodeDecodeError as exc:
-        raise CalibrationError([f"{source}: not UTF-8 text (byte {exc.start})"]) from None
+    except NotUtf8Error as exc:
+        raise CalibrationError([exc.message(source)]) from None
     return parse_profile(text, source)
 
 

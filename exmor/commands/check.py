@@ -27,6 +27,7 @@ from exmor.language.vocabulary import LEVELS_WITH_GOAL
 from exmor.language_registry import language_of
 from exmor.session.controller_arguments import PATTERN_CHARACTERS, InputError, expand_argument
 from exmor.session.options import OptionsError, load_options
+from exmor.text_file import NotUtf8Error, read_text
 from exmor.toml_reader import TomlError, read_toml
 
 _LEVEL_HELP = ("check for this level: " + ", ".join(
@@ -139,8 +140,8 @@ def _partial_limits(options_path: Path) -> OutputLimits:
     """The limits of an options file the loader refuses: its [motor] speed_limit and
     [robot] wheel_base where they are right, the defaults for the rest."""
     try:
-        data = read_toml(Path(options_path).read_text(encoding="utf-8-sig"))
-    except (OSError, UnicodeDecodeError, TomlError):
+        data = read_toml(read_text(options_path))
+    except (OSError, NotUtf8Error, TomlError):
         return DEFAULT_LIMITS
     motor, robot = data.get("motor", {}), data.get("robot", {})
     limit = motor.get("speed_limit") if isinstance(motor, dict) else None

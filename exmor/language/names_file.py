@@ -15,14 +15,15 @@ from __future__ import annotations
 
 import os
 import re
-from pathlib import Path
 
 from exmor.atomic import write_text_atomically
 from exmor.language.diagnostics import ERROR, WARNING, Diagnostic, RulesError
 from exmor.language.name_order import name_contradictions
 from exmor.language.names import DEFAULT_NAMES, NamedValues, name_problem
+from exmor.language.text import not_utf8_diagnostic
 from exmor.language.vocabulary import CATEGORIES, VARIABLES
 from exmor.toml_positions import locate, value_end
+from exmor.text_file import NotUtf8Error, read_text
 from exmor.toml_reader import TomlError, read_toml
 
 _BARE_KEY = re.compile(r"[A-Za-z0-9_-]+\Z")
@@ -36,14 +37,13 @@ def load_names(path: str | os.PathLike[str], base: NamedValues = DEFAULT_NAMES) 
     """The named values of `base` changed by the options file at `path`."""
     source = str(path)
     try:
-        text = Path(path).read_bytes().decode("utf-8-sig")
+        text = read_text(path)
     except OSError as exc:
         raise NamesFileError([Diagnostic(source, 0, 0, 0, ERROR,
                                          f"cannot read the file ({exc.strerror or exc})",
                                          code="unreadable")]) from None
-    except UnicodeDecodeError:
-        raise NamesFileError([Diagnostic(source, 0, 0, 0, ERROR, "the file is not UTF-8 text",
-                                         code="not-utf8")]) from None
+    except NotUtf8Error as exc:
+        raise NamesFileError([not_utf8_diagnostic(source, exc)]) from None
     return parse_names(text, source, base)
 
 
@@ -113,7 +113,7 @@ def load_names_with_warnings(path: str | os.PathLike[str], base: NamedValues = D
                              ) -> tuple[NamedValues, list[Diagnostic]]:
     """`load_names`, and the warnings of `names_warnings` for the file."""
     names = load_names(path, base)
-    text = Path(path).read_bytes().decode("utf-8-sig")
+    text = read_text(path)
     return names, names_warnings(text, str(path), names)
 
 

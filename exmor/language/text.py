@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import os
 from decimal import Decimal
-from pathlib import Path
 
 from exmor.language.diagnostics import ERROR, Diagnostic
+from exmor.text_file import NotUtf8Error, read_text
 
 
 def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list[Diagnostic]]:
@@ -22,22 +22,19 @@ def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list
         return None, [Diagnostic(source, 0, 0, 0, ERROR, "an empty file name: give the file's "
                                  "name", code="unreadable")]
     try:
-        data = Path(path).read_bytes()
+        return read_text(path), []
     except OSError as exc:
         reason = exc.strerror or str(exc)
         return None, [Diagnostic(source, 0, 0, 0, ERROR, f"cannot read the file ({reason})",
                                  code="unreadable")]
-    try:
-        return data.decode("utf-8-sig"), []
-    except UnicodeDecodeError as exc:
-        before = data[: exc.start]
-        line = before.count(b"\n") + 1
-        line_start = before.rfind(b"\n") + 1
-        col = len(before[line_start:].decode("utf-8", errors="replace")) + 1
-        return None, [Diagnostic(source, line, col, col + 1, ERROR,
-                                 f"the file is not UTF-8 text (byte 0x{data[exc.start]:02X} "
-                                 "cannot be read)", "save it as plain UTF-8 text",
-                                 "not-utf8")]
+    except NotUtf8Error as exc:
+        return None, [not_utf8_diagnostic(source, exc)]
+
+
+def not_utf8_diagnostic(source: str, exc: NotUtf8Error) -> Diagnostic:
+    """The diagnostic of a file that is not UTF-8, at its first bad byte."""
+    return Diagnostic(source, exc.line, exc.column, exc.column + 1, ERROR, exc.reason,
+                      exc.hint, "not-utf8")
 
 
 def split_lines(text: str) -> list[str]:

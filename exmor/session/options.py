@@ -28,6 +28,7 @@ from exmor.session.option_tables import (AUTO_PROFILE, MAX_FORWARD_SPEED_MM_S, S
                                          RobotOptions, SensorOptions, Setting, Section,
                                          suggest)
 from exmor.session.user_dirs import exmor_dir
+from exmor.text_file import NotUtf8Error, read_text
 from exmor.toml_problems import TomlProblems, decode
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 from exmor.toml_text import show, toml_key, toml_number
@@ -144,14 +145,14 @@ def load_options(path: str | os.PathLike[str], *, missing_ok: bool = False) -> O
     """Read an options file; `missing_ok` gives the defaults when there is none."""
     source = str(path)
     try:
-        text = Path(path).read_bytes().decode("utf-8-sig")
+        text = read_text(path)
     except OSError as exc:
         if missing_ok and isinstance(exc, FileNotFoundError):
             return Options()
         raise OptionsError([f"{source}: cannot read the options file "
                             f"({exc.strerror or exc})"]) from None
-    except UnicodeDecodeError as exc:
-        raise OptionsError([f"{source}: the file is not UTF-8 text (byte {exc.start})"]) from None
+    except NotUtf8Error as exc:
+        raise OptionsError([exc.message(source)]) from None
     return parse_options(text, source)
 
 

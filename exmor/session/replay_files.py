@@ -7,6 +7,7 @@ shown as a wrong picture (`replay.py` puts what is read together).
 from __future__ import annotations
 
 import csv
+import io
 import json
 import math
 from pathlib import Path
@@ -17,6 +18,7 @@ from exmor.behaviours.explore.picture import ExplorePicture
 from exmor.behaviours.percept import Goal, Pose
 from exmor.session.records import TickRecord
 from exmor.session.runlog import COLUMNS, OPTIONAL_COLUMNS, SENSORS
+from exmor.text_file import NotUtf8Error, read_text
 
 GOAL_COLUMNS = ("goal_x", "goal_y", "goal_heading")
 
@@ -85,38 +87,43 @@ class _Row:
 
 
 def read_records(path: Path) -> tuple[tuple[TickRecord, ...], list[str]]:
-    """The ticks, and the columns the header names."""
+    """The ticks, and the columns the header names. A log saved again by a spreadsheet
+    ("CSV UTF-8" puts a BOM first) reads as the log it was."""
     try:
-        with path.open(newline="", encoding="utf-8") as file:
-            reader = csv.reader(file)
-            header = next(reader, None)
-            if header is None:
-                raise ReplayError(f"{path}: the file is empty, not a run log")
-            missing = [name for name in COLUMNS
-                       if name not in header and name not in OPTIONAL_COLUMNS]
-            if len(missing) == len(COLUMNS) - len(OPTIONAL_COLUMNS):
-                raise ReplayError(f"{path}: no header: the first line should name the "
-                                  f"columns {','.join(COLUMNS)}")
-            goal_columns = [name for name in GOAL_COLUMNS if name in header]
-            if goal_columns:  # the three come together
-                missing += [name for name in GOAL_COLUMNS if name not in header]
-            if missing:
-                raise ReplayError(f"{path}: the header lacks the column"
-                                  f"{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
-            where = {name: header.index(name) for name in COLUMNS if name in header}
-            records = []
-            for fields in reader:
-                line = reader.line_num
-                if not fields:
-                    continue  # a blank line (e.g. at the end) holds no tick
-                if len(fields) != len(header):
-                    raise ReplayError(f"{path}:{line}:{min(len(fields), len(header)) + 1}: "
-                                      f"expected {len(header)} fields, got {len(fields)}")
-                records.append(_Row(str(path), line, fields, where).record())
-            return tuple(records), header
-    except (OSError, UnicodeDecodeError, csv.Error) as exc:
-        raise ReplayError(f"{path}: cannot read the run log: "
-                          f"{getattr(exc, 'strerror', None) or exc}") from None
+        text = read_text(path)
+    except OSError as exc:
+        raise ReplayError(f"{path}: cannot read the run log: {exc.strerror or exc}") from None
+    except NotUtf8Error as exc:
+        raise ReplayError(exc.message(str(path))) from None
+    try:
+        reader = csv.reader(io.StringIO(text, newline=""))
+        header = next(reader, None)
+        if header is None:
+            raise ReplayError(f"{path}: the file is empty, not a run log")
+        missing = [name for name in COLUMNS
+                   if name not in header and name not in OPTIONAL_COLUMNS]
+        if len(missing) == len(COLUMNS) - len(OPTIONAL_COLUMNS):
+            raise ReplayError(f"{path}: no header: the first line should name the "
+                              f"columns {','.join(COLUMNS)}")
+        goal_columns = [name for name in GOAL_COLUMNS if name in header]
+        if goal_columns:  # the three come together
+            missing += [name for name in GOAL_COLUMNS if name not in header]
+        if missing:
+            raise ReplayError(f"{path}: the header lacks the column"
+                              f"{'s' if len(missing) > 1 else ''} {', '.join(missing)}")
+        where = {name: header.index(name) for name in COLUMNS if name in header}
+        records = []
+        for fields in reader:
+            line = reader.line_num
+            if not fields:
+                continue  # a blank line (e.g. at the end) holds no tick
+            if len(fields) != len(header):
+                raise ReplayError(f"{path}:{line}:{min(len(fields), len(header)) + 1}: "
+                                  f"expected {len(header)} fields, got {len(fields)}")
+            records.append(_Row(str(path), line, fields, where).record())
+        return tuple(records), header
+    except csv.Error as exc:
+        raise ReplayError(f"{path}: cannot read the run log: {exc}") from None
 
 
 def read_sidecar(path: Path) -> dict[str, Any]:

@@ -334,7 +334,8 @@ def test_load_reports_a_missing_or_binary_file(tmp_path):
     assert load_options(missing, missing_ok=True) == Options()
     binary = tmp_path / "latin1.toml"
     binary.write_bytes(b'[sensors]\nprofile = "caf\xe9"\n')
-    with pytest.raises(OptionsError, match=r"latin1\.toml: the file is not UTF-8 text"):
+    with pytest.raises(OptionsError, match=r"latin1\.toml:2:15: the file is not UTF-8 text "
+                       r"\(byte 0xE9 cannot be read\): save it as plain UTF-8 text"):
         load_options(binary)
 
 

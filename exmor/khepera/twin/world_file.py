@@ -19,6 +19,7 @@ from exmor.khepera.twin.world import (DEFAULT_START, DEFAULT_WALL_THICKNESS, LIG
                                       MAX_OBSTACLES, MAX_POLYGON_POINTS, MAX_WORLD_BYTES,
                                       SHAPE_KEYS, SURFACE_REFLECTANCE, Obstacle, Params, World)
 from exmor.problems import FileProblems
+from exmor.text_file import NotUtf8Error, read_text
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import show, toml_number
 
@@ -42,12 +43,11 @@ def load_world(path: str | Path, *, body_radius: float = KHEPERA_I.radius) -> Wo
         size = Path(path).stat().st_size
         if size > MAX_WORLD_BYTES:
             raise WorldError([_too_large(source, size)])
-        text = Path(path).read_text(encoding="utf-8")
+        text = read_text(path)
     except OSError as exc:
         raise WorldError([f"{source}: cannot read: {exc.strerror or exc}"]) from None
-    except UnicodeDecodeError as exc:
-        raise WorldError([f"{source}: not UTF-8 text ({exc.reason} at byte {exc.start})"]
-                         ) from None
+    except NotUtf8Error as exc:
+        raise WorldError([exc.message(source)]) from None
     return parse_world(text, source, body_radius=body_radius)
 
 

@@ -1,0 +1,52 @@
+"""Reading a text file a user wrote: UTF-8, with or without the BOM Windows editors put first.
+
+Every file a student or teacher edits (rules, fuzzy controllers, worlds, options, named
+values, calibration profiles) is read here, so that a file saved by Notepad with a BOM
+reads the same everywhere, and a file saved in another encoding (Latin-1 umlauts in a
+comment) gets the same message everywhere, with the line and column of the first byte
+that is not UTF-8, counted as an editor counts them.
+"""
+
+from __future__ import annotations
+
+import codecs
+import os
+from pathlib import Path
+
+BOM = codecs.BOM_UTF8
+
+
+class NotUtf8Error(ValueError):
+    """A file's bytes are not UTF-8: where the first bad byte is, and which byte it is."""
+
+    def __init__(self, line: int, column: int, byte: int) -> None:
+        self.line, self.column, self.byte = line, column, byte
+        super().__init__(self.reason)
+
+    @property
+    def reason(self) -> str:
+        return f"the file is not UTF-8 text (byte 0x{self.byte:02X} cannot be read)"
+
+    hint = "save it as plain UTF-8 text"
+
+    def message(self, source: str) -> str:
+        """One line naming the file and the place, for readers that report lines."""
+        return f"{source}:{self.line}:{self.column}: {self.reason}: {self.hint}"
+
+
+def decode_text(data: bytes) -> str:
+    """The text of a file's bytes, without a leading BOM; NotUtf8Error where they are not
+    UTF-8 (line and column 1-based, the column in characters, a BOM not counted)."""
+    body = data[len(BOM):] if data.startswith(BOM) else data
+    try:
+        return body.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        before = body[: exc.start]
+        line_start = before.rfind(b"\n") + 1
+        column = len(before[line_start:].decode("utf-8", errors="replace")) + 1
+        raise NotUtf8Error(before.count(b"\n") + 1, column, body[exc.start]) from None
+
+
+def read_text(path: str | os.PathLike[str]) -> str:
+    """The text of the file at `path` (`decode_text`); OSError when it cannot be read."""
+    return decode_text(Path(path).read_bytes())

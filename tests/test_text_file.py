@@ -1,0 +1,88 @@
+"""Files users edit, saved by whatever editor: a BOM is read past, another encoding is
+refused at the line and column of its first byte that is not UTF-8, by every reader."""
+
+from __future__ import annotations
+
+import pytest
+
+from exmor.calibration import CalibrationError, load_profile
+from exmor.khepera.twin.world_file import WorldError, load_world
+from exmor.language.names_file import NamesFileError, load_names
+from exmor.language.text import read_controller_text
+from exmor.session.options import OptionsError, load_options
+from exmor.session.replay_files import ReplayError, read_records
+from exmor.text_file import BOM, NotUtf8Error, decode_text
+
+WORLD = 'name = "Raum für Anfänger"\nwidth = 500\nheight = 400\n'
+"""A world whose name a German teacher wrote: in Latin-1 the ü is byte 0xFC at 1:15."""
+
+
+def test_a_bom_is_read_past_and_not_counted_in_the_column():
+    assert decode_text(BOM + "a\r\nb".encode()) == "a\r\nb"
+    assert decode_text(b"") == "" and decode_text(BOM) == ""
+    with pytest.raises(NotUtf8Error) as caught:
+        decode_text(BOM + b"// ok\n// f\xfcr")
+    assert (caught.value.line, caught.value.column, caught.value.byte) == (2, 5, 0xFC)
+
+
+def test_the_column_counts_characters_not_bytes():
+    with pytest.raises(NotUtf8Error) as caught:
+        decode_text("x = 'äöü' ".encode() + b"\xe9")  # three two-byte letters before it
+    assert (caught.value.line, caught.value.column) == (1, 11)
+    assert caught.value.message("f.toml") == ("f.toml:1:11: the file is not UTF-8 text "
+                                              "(byte 0xE9 cannot be read): save it as "
+                                              "plain UTF-8 text")
+
+
+def test_a_rule_file_with_a_bom_and_latin1_is_refused_where_the_latin1_is(tmp_path):
+    path = tmp_path / "goal.rules"
+    path.write_bytes(BOM + b"// level: goal\r\n// Zielanfahrt f\xfcr Anf\xe4nger\r\n")
+    text, problems = read_controller_text(path)
+    assert text is None
+    assert [(d.line, d.col, d.code) for d in problems] == [(2, 17, "not-utf8")]
+    assert "byte 0xFC" in problems[0].message  # the ü, not the t three bytes before it
+
+
+def test_a_world_saved_with_a_bom_loads_and_one_in_latin1_is_refused_at_its_place(tmp_path):
+    path = tmp_path / "room.toml"
+    path.write_bytes(BOM + WORLD.encode())
+    assert load_world(path).name == "Raum für Anfänger"
+    path.write_bytes(WORLD.encode("latin-1"))
+    with pytest.raises(WorldError) as caught:
+        load_world(path)
+    assert caught.value.problems == (f"{path}:1:15: the file is not UTF-8 text (byte 0xFC "
+                                     "cannot be read): save it as plain UTF-8 text",)
+
+
+@pytest.mark.parametrize("load, error", [(load_options, OptionsError),
+                                         (load_profile, CalibrationError)])
+def test_options_and_profiles_in_latin1_are_refused_at_their_place(tmp_path, load, error):
+    path = tmp_path / "class.toml"
+    path.write_bytes("# für die Klasse\n".encode("latin-1"))
+    with pytest.raises(error, match=r"class\.toml:1:4: the file is not UTF-8 text "
+                                    r"\(byte 0xFC cannot be read\)"):
+        load(path)
+
+
+def test_named_values_in_latin1_are_refused_at_their_place(tmp_path):
+    path = tmp_path / "names.toml"
+    path.write_bytes("[names.ir]\nnah = 20  # für\n".encode("latin-1"))
+    with pytest.raises(NamesFileError) as caught:
+        load_names(path)
+    assert [(d.line, d.col, d.code) for d in caught.value.diagnostics] == [(2, 14, "not-utf8")]
+
+
+def test_a_run_log_a_spreadsheet_saved_again_replays_and_a_latin1_one_names_its_place(
+        tmp_path):
+    header = ("tick,time,raw0,raw1,raw2,raw3,raw4,raw5,raw6,raw7,ir0,ir1,ir2,ir3,ir4,ir5,ir6,"
+              "ir7,amb0,amb1,amb2,amb3,amb4,amb5,amb6,amb7,x,y,heading,true_x,true_y,"
+              "true_heading,v,phi,left,right,level,fired,visited")
+    row = "0,0.1," + "0," * 8 + "inf," * 8 + "500," * 8 + "0,0,0,0,0,0,40,0,5,5,avoid,1,0|1"
+    path = tmp_path / "run.csv"
+    path.write_bytes(BOM + f"{header}\r\n{row}\r\n".encode())
+    records, columns = read_records(path)
+    assert columns[0] == "tick" and len(records) == 1 and records[0].level == "avoid"
+    path.write_bytes(f"{header}\n{row}\n".replace(",avoid,", ",\xe4void,").encode("latin-1"))
+    with pytest.raises(ReplayError, match=r"run\.csv:2:\d+: the file is not UTF-8 text "
+                                          r"\(byte 0xE4 cannot be read\)"):
+        read_records(path)
