@@ -4,7 +4,9 @@ Every file a student or teacher edits (rules, fuzzy controllers, worlds, options
 values, calibration profiles) is read here, so that a file saved by Notepad with a BOM
 reads the same everywhere, and a file saved in another encoding (Latin-1 umlauts in a
 comment) gets the same message everywhere, with the line and column of the first byte
-that is not UTF-8, counted as an editor counts them.
+that is not UTF-8, counted as an editor counts them. A file that begins with a UTF-16 BOM
+is read as UTF-16: Notepad's "Unicode" writes it, and so does Windows PowerShell 5's `>`
+(`exmor check --format a.rules > b.rules`); the BOM says so beyond doubt.
 """
 
 from __future__ import annotations
@@ -14,18 +16,19 @@ import os
 from pathlib import Path
 
 BOM = codecs.BOM_UTF8
+UTF16_BOMS = {codecs.BOM_UTF16_LE: "utf-16-le", codecs.BOM_UTF16_BE: "utf-16-be"}
 
 
 class NotUtf8Error(ValueError):
     """A file's bytes are not UTF-8: where the first bad byte is, and which byte it is."""
 
-    def __init__(self, line: int, column: int, byte: int) -> None:
-        self.line, self.column, self.byte = line, column, byte
+    def __init__(self, line: int, column: int, byte: int, encoding: str = "UTF-8") -> None:
+        self.line, self.column, self.byte, self.encoding = line, column, byte, encoding
         super().__init__(self.reason)
 
     @property
     def reason(self) -> str:
-        return f"the file is not UTF-8 text (byte 0x{self.byte:02X} cannot be read)"
+        return f"the file is not {self.encoding} text (byte 0x{self.byte:02X} cannot be read)"
 
     hint = "save it as plain UTF-8 text"
 
@@ -36,15 +39,22 @@ class NotUtf8Error(ValueError):
 
 def decode_text(data: bytes) -> str:
     """The text of a file's bytes, without a leading BOM; NotUtf8Error where they are not
-    UTF-8 (line and column 1-based, the column in characters, a BOM not counted)."""
-    body = data[len(BOM):] if data.startswith(BOM) else data
+    UTF-8 (or not UTF-16, after its BOM), line and column 1-based, the column in
+    characters, a BOM not counted."""
+    encoding = next((name for bom, name in UTF16_BOMS.items() if data.startswith(bom)), None)
+    if encoding is not None:
+        body = data[2:]
+    else:
+        encoding = "utf-8"
+        body = data[len(BOM):] if data.startswith(BOM) else data
     try:
-        return body.decode("utf-8")
+        return body.decode(encoding)
     except UnicodeDecodeError as exc:
-        before = body[: exc.start]
-        line_start = before.rfind(b"\n") + 1
-        column = len(before[line_start:].decode("utf-8", errors="replace")) + 1
-        raise NotUtf8Error(before.count(b"\n") + 1, column, body[exc.start]) from None
+        before = body[: exc.start].decode(encoding, errors="replace")
+        line_start = before.rfind("\n") + 1
+        raise NotUtf8Error(before.count("\n") + 1, len(before) - line_start + 1,
+                           body[exc.start], "UTF-16" if encoding != "utf-8" else "UTF-8"
+                           ) from None
 
 
 def read_text(path: str | os.PathLike[str]) -> str:

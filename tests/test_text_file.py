@@ -86,3 +86,18 @@ def test_a_run_log_a_spreadsheet_saved_again_replays_and_a_latin1_one_names_its_
     with pytest.raises(ReplayError, match=r"run\.csv:2:\d+: the file is not UTF-8 text "
                                           r"\(byte 0xE4 cannot be read\)"):
         read_records(path)
+
+
+def test_a_file_windows_powershell_wrote_with_its_utf16_bom_reads_as_its_text(tmp_path):
+    # `exmor check --format a.rules > b.rules` in Windows PowerShell 5 writes UTF-16 LE
+    text = "// level: goal\r\n0: alpha>pos_small; v=0, phi=r_fast; v=fast, phi=0\r\n"
+    for encoding in ("utf-16", "utf-16-be"):
+        path = tmp_path / f"{encoding}.rules"
+        data = text.encode(encoding)
+        path.write_bytes(data if encoding == "utf-16" else b"\xfe\xff" + data)
+        read, problems = read_controller_text(path)
+        assert (read, problems) == (text, [])
+    with pytest.raises(NotUtf8Error) as caught:
+        decode_text("ab\ncd".encode("utf-16") + b"\x00")  # a byte short of a character
+    assert (caught.value.line, caught.value.column) == (2, 3)
+    assert "not UTF-16 text" in caught.value.reason
