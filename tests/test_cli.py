@@ -136,6 +136,19 @@ def test_compare_reads_several_goals_with_negative_coordinates_anywhere():
     assert args.goals == ["-150,200"]
 
 
+def test_a_goal_typed_in_metres_runs_but_run_and_compare_warn_it_is_reached_at_once():
+    out = run("run", "--goal", "0.4,-0.3", "--max-time", "5")
+    assert out.returncode == 0 and out.stdout.startswith("goal_reached")
+    assert "warning: the goal 0.4,-0.3 is 0.5 mm from the start" in out.stderr
+    assert "meant in metres, that goal is 400,-300" in out.stderr
+    out = run("compare", "examples/rules/fig7a_turn_then_go.rules", "--goals", "0.4,0.3",
+              "400,300", "--max-time", "9")
+    assert out.returncode == 0
+    assert out.stderr.count("--goals: warning: the goal") == 1  # 0.4,0.3 only
+    quiet = run("run", "--goal", "0,0,90", "--max-time", "5")  # a turn on the spot
+    assert quiet.returncode == 0 and "warning" not in quiet.stderr
+
+
 def test_a_file_name_after_goals_is_refused_by_name_not_taken_for_a_goal():
     out = run("compare", "--goals", "-150,200", "examples/rules/fig7a_turn_then_go.rules")
     assert out.returncode == 2

@@ -39,7 +39,7 @@ from exmor.session.compare_ranking import format_table, standings
 from exmor.session.compare_report import ReportSettings, write_report
 from exmor.session.compare_trials import Interrupted, Trial, TrialResult, run_trials
 from exmor.session.experiment import (Experiment, ExperimentError, build_session,
-                                      goal_text, twin_goal_problem)
+                                      goal_at_start, goal_text, twin_goal_problem)
 from exmor.session import stalls
 from exmor.khepera.profiles import DEFAULT_ROBOT
 from exmor.session.options import OptionsError
@@ -172,6 +172,9 @@ def _compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         probe.close()
     for problem in refused if exercise.has_goals else ():
         print(f"exmor compare: --goals: {problem}", file=err)
+    for goal in goals if exercise.has_goals else ():
+        if (at_start := goal_at_start(goal, options.goal.distance_tolerance)) is not None:
+            print(f"exmor compare: --goals: warning: {at_start}", file=err)
     if refused and exercise.has_goals:
         return EXIT_BAD_INPUT
     checks = [check_file(base, exercise, file) for file in files]

@@ -18,7 +18,7 @@ from exmor.coordinate_options import finite_number
 from exmor.file_options import file_name, output_file
 from exmor.maps import METHODS, STORAGES
 from exmor.session.experiment import (DEFAULT_MAX_TIME, Experiment, ExperimentError,
-                                      build_session, calibration_mismatch)
+                                      build_session, calibration_mismatch, goal_at_start)
 from exmor.session.bundle import map_png_bytes, read_bundle, write_bundle
 from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
@@ -206,6 +206,10 @@ def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path,
     mismatch = calibration_mismatch(session)
     if mismatch is not None:
         print(f"exmor run: warning: {mismatch}".replace("\n", "\n  "), file=err)
+    at_start = None if experiment.level != "goal" or experiment.goal is None else \
+        goal_at_start(experiment.goal, experiment.options.goal.distance_tolerance)
+    if at_start is not None:
+        print(f"exmor run: warning: {at_start}", file=err)
     try:
         signals.watch(session)
         result = session.run()

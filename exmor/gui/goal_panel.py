@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QFormLayout, QLabel, QLineEdit, QPushButton, QWidg
 
 from exmor.behaviours.percept import Goal
 from exmor.gui.host import SessionHost
+from exmor.session.experiment import goal_at_start
 
 
 class GoalPanel(QWidget):
@@ -69,5 +70,7 @@ class GoalPanel(QWidget):
         if refused is not None:  # the twin knows the robot cannot stand there
             self.problem.setText(refused)
             return None
-        self.problem.clear()
+        # set, but reached before the robot moves (typed in metres, most likely): say so
+        self.problem.setText(goal_at_start(goal, self.host.options.goal.distance_tolerance)
+                             or "")
         return goal

@@ -6,6 +6,7 @@ same thing wherever it is started.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
@@ -20,6 +21,7 @@ from exmor.calibration import BUILTIN_LIGHTS
 from exmor.clock import Clock
 from exmor.geometry import from_frame
 from exmor.khepera.twin.world import World
+from exmor.language.text import format_number
 from exmor.language_registry import language_of
 from exmor.session.link import Link, builtin_name, open_target, open_twin
 from exmor.session.mapping import MapSettings
@@ -275,6 +277,24 @@ def calibration_mismatch(session: Session) -> str | None:
             f"{session.profile.name!r} was measured in {light}: distances will read {nearer} "
             f"than they are; sensors.profile = \"auto\" takes the world's light "
             f"(docs/calibration.md)")
+
+
+def goal_at_start(goal: Goal, tolerance: float) -> str | None:
+    """Why `goal` is reached before the robot moves: it asks for no heading and lies within
+    `tolerance` mm (the goal options' `distance_tolerance`) of the start. Goals are in
+    millimetres, and a goal typed in metres (0.4,0.3) is half a millimetre away; the run
+    would end at once, "goal reached". None for any other goal."""
+    away = math.hypot(goal.x, goal.y)
+    if goal.heading_deg is not None or away > tolerance:
+        return None
+    said = f"{format_number(goal.x)},{format_number(goal.y)}"
+    message = (f"the goal {said} is {away:.1f} mm from the start, within the "
+               f"{format_number(tolerance)} mm at which a goal counts as reached: the run "
+               "ends at once")
+    if 0 < max(abs(goal.x), abs(goal.y)) < 10:
+        meant = f"{format_number(goal.x * 1000)},{format_number(goal.y * 1000)}"
+        message += f" (goals are in millimetres; meant in metres, that goal is {meant})"
+    return message
 
 
 def twin_goal_problem(link: Link, exp: Experiment, goal: Goal | None = None,

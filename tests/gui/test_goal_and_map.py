@@ -70,6 +70,23 @@ def test_a_typed_goal_is_checked_by_the_core(qtbot, window, host):
     assert host.goal == before
 
 
+def test_a_goal_typed_in_metres_is_set_and_the_panel_says_it_is_reached_at_once(window, host):
+    assert host.set_level("goal")
+    panel = window.goal_panel
+    panel.x.setText("0.4")
+    panel.y.setText("-0.3")
+    assert panel.submit() == Goal(0.4, -0.3)
+    assert "0.5 mm from the start" in panel.problem.text()
+    assert "that goal is 400,-300" in panel.problem.text()
+    panel.x.setText("400")
+    panel.y.setText("-300")
+    assert panel.submit() == Goal(400, -300) and panel.problem.text() == ""
+    panel.x.setText("0")
+    panel.y.setText("0")
+    panel.heading.setText("90")  # a turn on the spot: a goal at the start that means something
+    assert panel.submit() == Goal(0, 0, 90) and panel.problem.text() == ""
+
+
 def test_zoom_pan_and_fit(qtbot, window):
     view = window.map_view
     view.fit()
