@@ -188,6 +188,18 @@ class _LineParser:
         return Rule(number, tuple(tests), then, otherwise, self.comment,
                     self.span(first), self.span(first, last))
 
+    def decimal_comma(self, token: Token) -> str | None:
+        """The hint for a number written with a decimal comma (`ir2<5,5`, `v=2,5`): a
+        number, a comma and `token`, a number, with no space between them."""
+        if token.kind != NUMBER or self.pos < 2:
+            return None
+        comma, before = self.tokens[self.pos - 1], self.tokens[self.pos - 2]
+        if comma.kind == COMMA and before.kind == NUMBER \
+                and before.end_col == comma.col and comma.end_col == token.col:
+            return f"numbers take a decimal point: `{before.text}.{token.text}`, not " \
+                   f"`{before.text},{token.text}`"
+        return None
+
     def whole_number(self, token: Token) -> int:
         text = token.text
         if not text.isdigit() or len(text) > MAX_RULE_NUMBER_DIGITS:
@@ -233,7 +245,7 @@ class _LineParser:
             self.fail(token, "value-first", "a test starts with the variable",
                       f"write `{word}{FLIPPED[op]}{token.text}`")
         self.fail(token, "bad-test", f"expected a test such as `ir0<close`, "
-                  f"found {_describe(token)}")
+                  f"found {_describe(token)}", self.decimal_comma(token))
 
     def operator(self, variable: Token) -> tuple[str, Token]:
         token = self.peek()
@@ -290,7 +302,7 @@ class _LineParser:
             name = self.peek()
             if name.kind != IDENT:
                 self.fail(name, "bad-outcome", "expected an assignment such as `phi=0` after `,`",
-                          "separate the two outcomes with `;`")
+                          self.decimal_comma(name) or "separate the two outcomes with `;`")
             self.take()
             op = self.peek()
             if op.kind == OP and op.text == "=":
