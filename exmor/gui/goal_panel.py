@@ -61,6 +61,11 @@ class GoalPanel(QWidget):
         heading = self.heading.text().strip()
         if heading:
             parts.append(heading)
+        for name, part in zip(("X", "Y", "heading"), parts):
+            if "," in part:  # joined, "400,5" and "-300" would be the goal 400, 5, -300
+                self.problem.setText(f"{name}: {part!r} is not one number (a field holds one; "
+                                     f"numbers take a decimal point: {part.replace(',', '.')})")
+                return None
         try:
             goal = Goal.parse(",".join(parts))
         except ValueError as exc:

@@ -87,6 +87,19 @@ def test_a_goal_typed_in_metres_is_set_and_the_panel_says_it_is_reached_at_once(
     assert panel.submit() == Goal(0, 0, 90) and panel.problem.text() == ""
 
 
+def test_a_decimal_comma_in_a_goal_field_is_refused_not_read_as_two_numbers(window, host):
+    # the fields were joined with commas: X "400,5" and Y "-300" set the goal 400, 5, -300
+    panel = window.goal_panel
+    before = host.goal
+    panel.x.setText("400,5")
+    panel.y.setText("-300")
+    assert panel.submit() is None and host.goal == before
+    assert panel.problem.text() == ("X: '400,5' is not one number (a field holds one; numbers "
+                                    "take a decimal point: 400.5)")
+    panel.x.setText("400.5")
+    assert panel.submit() == Goal(400.5, -300)
+
+
 def test_zoom_pan_and_fit(qtbot, window):
     view = window.map_view
     view.fit()
