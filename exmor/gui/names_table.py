@@ -41,6 +41,15 @@ def _number(text: str) -> float | None:
     return value
 
 
+def decimal_comma_hint(text: str) -> str:
+    """" (numbers take a decimal point: `4.5`)" for a number typed with a decimal comma,
+    as German and French keyboards give it; "" for anything else."""
+    fixed = text.strip().replace(",", ".", 1)
+    if "," not in text or _number(fixed) is None:
+        return ""
+    return f" (numbers take a decimal point: `{fixed}`)"
+
+
 class NamesEditor(QWidget):
     """Edits a NamedValues; `names()` gives the result, `problems()` what is wrong."""
 
@@ -147,7 +156,7 @@ class NamesEditor(QWidget):
         name, text = self._rows[key][r]
         value = _number(text)
         if value is None:
-            problem = f"`{text}` is not a number"
+            problem = f"`{text}` is not a number{decimal_comma_hint(text)}"
         else:
             problem = name_problem(key, name, value)
         others = [n for i, (n, _) in enumerate(self._rows[key]) if i != r]

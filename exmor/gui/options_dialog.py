@@ -25,7 +25,7 @@ from exmor.session.options import (AUTO_PROFILE, SECTIONS, Options, OptionsError
                                    SensorOptions, Setting, forward_speed_problem,
                                    resolve_profile)
 from exmor.gui.host import SessionHost
-from exmor.gui.names_table import NamesEditor
+from exmor.gui.names_table import NamesEditor, decimal_comma_hint
 
 CHOICE_TEXTS = {"robot.model": lambda name: f"{PROFILES[name].title} ({name})"}
 """How a choice is shown where its value alone says little (the value is what is saved)."""
@@ -156,6 +156,8 @@ class SettingField:
             reason = forward_speed_problem(value, names)
         if reason is None and self.setting.kind == "profile" and value not in PROFILE_WORDS:
             reason = _profile_problem(value, self.dialog.host.options_path)
+        if reason is not None and isinstance(self.editor, QLineEdit):
+            reason += decimal_comma_hint(self.text())
         message = None if reason is None else f"{self.table}.{self.setting.key}: {reason}"
         self.problem.setText(message or "")
         self.problem.setVisible(message is not None)

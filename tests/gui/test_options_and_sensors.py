@@ -49,6 +49,18 @@ def test_an_out_of_range_named_value_is_refused_with_its_range(dialog):
     assert dialog.names.problems() == [] and dialog.ok_button.isEnabled()
 
 
+def test_a_decimal_comma_is_refused_with_the_number_it_stands_for(dialog):
+    problem = dialog.names.set_value("ir", "close", "4,5")
+    assert "`4,5` is not a number (numbers take a decimal point: `4.5`)" in problem
+    field = dialog.field("goal.distance_tolerance")
+    field.set_text("7,5")
+    assert field.problem.text().endswith("got \"7,5\" (numbers take a decimal point: `7.5`)")
+    assert not dialog.ok_button.isEnabled()
+    field.set_text("7.5")
+    dialog.names.set_value("ir", "close", "45")
+    assert field.problem.text() == "" and dialog.ok_button.isEnabled()
+
+
 def test_a_named_value_is_applied_live_and_saved(qtbot, dialog, host, options_path):
     run_until(qtbot, host, 5)
     slot = host.controller("avoid").slot
