@@ -45,12 +45,29 @@ def read_toml(text: str) -> dict[str, Any]:
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
-        raise TomlError(*syntax_error_position(text, str(exc))) from None
+        line, column, reason = syntax_error_position(text, str(exc))
+        raise TomlError(line, column, reason + _decimal_comma(text, line, column)) from None
     except RecursionError:
         raise _too_deep(text) from None
     if _depth_exceeds(data, MAX_NESTING):
         raise _too_deep(text)
     return data
+
+
+def _decimal_comma(text: str, line: int, column: int) -> str:
+    """The hint for a number written with a decimal comma (`close = 4,5`), where the
+    syntax error points at the comma between two digits; "" elsewhere."""
+    lines = text.split("\n")
+    row = lines[line - 1] if 1 <= line <= len(lines) else ""
+    at = column - 1
+    if not (0 < at < len(row) - 1 and row[at] == ","):
+        return ""
+    whole = re.search(r"-?\d+$", row[:at])
+    part = re.match(r"\d+", row[at + 1:])
+    if whole is None or part is None:
+        return ""
+    return f"; numbers take a decimal point: {whole.group()}.{part.group()}, not " \
+           f"{whole.group()},{part.group()}"
 
 
 def syntax_error_position(text: str, message: str) -> tuple[int, int, str]:

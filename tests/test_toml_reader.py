@@ -61,6 +61,23 @@ def test_syntax_errors_keep_their_position():
     assert (caught.value.line, caught.value.column) == (2, 5)
 
 
+@pytest.mark.parametrize("line, said", [("close = 4,5", "4.5, not 4,5"),
+                                        ("x = -12,75", "-12.75, not -12,75"),
+                                        ("width = 500,5  # mm", "500.5, not 500,5")])
+def test_a_decimal_comma_is_named_with_the_number_it_stands_for(line, said):
+    with pytest.raises(TomlError) as caught:
+        read_toml(f"[t]\n{line}\n")
+    assert caught.value.line == 2
+    assert caught.value.reason.endswith(f"; numbers take a decimal point: {said}")
+
+
+def test_a_comma_between_other_things_gets_no_decimal_hint():
+    for text in ("b = 3,\n", "a = [1,2]\nb = 3, 4\n", 'name = "x",5\n'):
+        with pytest.raises(TomlError) as caught:
+            read_toml(text)
+        assert "decimal point" not in caught.value.reason, text
+
+
 def test_every_shipped_toml_file_reads_as_tomllib_reads_it():
     files = [*ROOT.glob("examples/**/*.toml"), *ROOT.glob("exmor/data/**/*.toml"),
              *ROOT.glob("tests/**/valid*/**/*.toml")]
