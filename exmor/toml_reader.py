@@ -25,6 +25,11 @@ _TOKEN = re.compile(r'''(?P<comment>\#[^\n]*)
     |(?P<open>\[\[|[\[{])|(?P<close>\]\]|[\]}])|(?P<dot>\.)|(?P<equals>=)|(?P<comma>,)|(?P<newline>\n)
     ''', re.VERBOSE | re.DOTALL)
 
+WINDOWS_PATHS = ("write a Windows path in single quotes ('C:\\kurs\\cal.toml'), where a "
+                 "backslash is a backslash, or with forward slashes (\"C:/kurs/cal.toml\")")
+"""How to write a Windows path in TOML, for messages about one that went wrong: in double
+quotes a backslash starts an escape (\\U is a hex escape, \\n a line feed)."""
+
 
 class TomlError(ValueError):
     """TOML text that cannot be decoded: where (1-based line and column) and why."""
@@ -46,7 +51,8 @@ def read_toml(text: str) -> dict[str, Any]:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         line, column, reason = syntax_error_position(text, str(exc))
-        raise TomlError(line, column, reason + _decimal_comma(text, line, column)) from None
+        hint = _decimal_comma(text, line, column) or _windows_path(text, line, column)
+        raise TomlError(line, column, reason + hint) from None
     except RecursionError:
         raise _too_deep(text) from None
     if _depth_exceeds(data, MAX_NESTING):
@@ -68,6 +74,18 @@ def _decimal_comma(text: str, line: int, column: int) -> str:
         return ""
     return f"; numbers take a decimal point: {whole.group()}.{part.group()}, not " \
            f"{whole.group()},{part.group()}"
+
+
+def _windows_path(text: str, line: int, column: int) -> str:
+    """The hint for a Windows path in double quotes ("C:\\Users\\anna" is a bad \\U
+    escape), where the syntax error points just after a backslash in a double-quoted
+    string; "" elsewhere."""
+    lines = text.split("\n")
+    row = lines[line - 1] if 1 <= line <= len(lines) else ""
+    before = row[:column]
+    if "\\" not in before[-3:] or before.count('"') % 2 == 0:
+        return ""
+    return f"; {WINDOWS_PATHS}"
 
 
 def syntax_error_position(text: str, message: str) -> tuple[int, int, str]:

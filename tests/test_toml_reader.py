@@ -78,6 +78,16 @@ def test_a_comma_between_other_things_gets_no_decimal_hint():
         assert "decimal point" not in caught.value.reason, text
 
 
+@pytest.mark.parametrize("path", ["C:\\Users\\anna\\cal.toml", "D:\\kurs\\cal.toml"])
+def test_a_windows_path_in_double_quotes_is_told_how_to_write_it(path):
+    # \U starts a hex escape ("Invalid hex value"), \k is no escape at all
+    with pytest.raises(TomlError) as caught:
+        read_toml(f'[sensors]\nprofile = "{path}"\n')
+    assert caught.value.line == 2
+    assert "write a Windows path in single quotes" in caught.value.reason
+    assert read_toml(f"[sensors]\nprofile = '{path}'\n") == {"sensors": {"profile": path}}
+
+
 def test_every_shipped_toml_file_reads_as_tomllib_reads_it():
     files = [*ROOT.glob("examples/**/*.toml"), *ROOT.glob("exmor/data/**/*.toml"),
              *ROOT.glob("tests/**/valid*/**/*.toml")]

@@ -17,6 +17,7 @@ from exmor.body import Body
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES, RobotProfile
 from exmor.maps import METHODS
 from exmor.problems import FileProblems
+from exmor.toml_reader import WINDOWS_PATHS
 from exmor.toml_text import show, toml_number
 
 AUTO_PROFILE = "auto"
@@ -79,6 +80,10 @@ class Setting:
                     + (f" (did you mean {show(hint)}?)" if hint is not None else "")
                     + f"; allowed: {self.allowed()}{unit}")
         if self.kind == "profile":
+            if isinstance(value, str) and any(c in value for c in "\n\t\r\b\f"):
+                # "calib\new.toml" in double quotes holds a line feed where \n was typed
+                return (f"the path {show(value)} holds a control character, an escape such "
+                        f"as \\n or \\t in double quotes: {WINDOWS_PATHS}")
             if isinstance(value, str) and value.strip() and "\0" not in value:
                 return None
             return f"expected {self.allowed()}, got {show(value)}"

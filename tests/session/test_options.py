@@ -497,3 +497,17 @@ def test_exmor_run_maps_with_the_options_files_settings_unless_flags_say_otherwi
     assert from_file["method"] == "log-odds" and from_file["cell"] == 10
     flagged = run("--map", "elfes", "--cell", "5")
     assert flagged["method"] == "elfes" and flagged["cell"] == 5
+
+
+def test_a_profile_path_whose_backslash_became_an_escape_is_refused_with_the_way_to_write_it(
+        tmp_path):
+    # "calib\new.toml" in double quotes is valid TOML: calib, a line feed, ew.toml
+    path = tmp_path / "class.toml"
+    path.write_text('[sensors]\nprofile = "calib\\new.toml"\n', encoding="utf-8")
+    with pytest.raises(OptionsError) as caught:
+        load_options(path)
+    assert caught.value.problems == (
+        f"{path}:2:11: sensors.profile: the path \"calib\\new.toml\" holds a control "
+        "character, an escape such as \\n or \\t in double quotes: write a Windows path in "
+        "single quotes ('C:\\kurs\\cal.toml'), where a backslash is a backslash, or with "
+        "forward slashes (\"C:/kurs/cal.toml\")",)
