@@ -84,10 +84,12 @@ SUFFIXES: tuple[str, ...] = tuple(language.suffix for language in LANGUAGES)
 
 
 def known_language(path: str | os.PathLike[str] | None) -> Language | None:
-    """The language a file's suffix names (in any case), or None for any other file."""
+    """The language a file's suffix names (in any case), or None for any other file. A
+    `.txt` after it does not count: Notepad adds one (`goal.rules.txt`), and Windows hides
+    it, so a student's fuzzy controller saved so is still read as one."""
     if path is None:
         return None
-    name = os.fspath(path).lower()
+    name = os.fspath(path).lower().removesuffix(".txt")
     return next((lang for lang in LANGUAGES if name.endswith(lang.suffix)), None)
 
 

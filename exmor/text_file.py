@@ -57,6 +57,18 @@ def decode_text(data: bytes) -> str:
                            ) from None
 
 
+def unread_reason(path: str | os.PathLike[str], exc: OSError) -> str:
+    """Why the file at `path` could not be read, in words; for a file that is not there but
+    has a twin ending in .txt (Notepad adds it, and Windows hides it), where it is."""
+    reason = exc.strerror or str(exc)
+    if isinstance(exc, FileNotFoundError):
+        padded = Path(f"{os.fspath(path)}.txt")
+        if padded.is_file():
+            reason += f"; there is {padded.name}: an editor added .txt, rename it " \
+                      f"{Path(path).name}"
+    return reason
+
+
 def read_text(path: str | os.PathLike[str]) -> str:
     """The text of the file at `path` (`decode_text`); OSError when it cannot be read."""
     return decode_text(Path(path).read_bytes())

@@ -101,3 +101,19 @@ def test_a_file_windows_powershell_wrote_with_its_utf16_bom_reads_as_its_text(tm
         decode_text("ab\ncd".encode("utf-16") + b"\x00")  # a byte short of a character
     assert (caught.value.line, caught.value.column) == (2, 3)
     assert "not UTF-16 text" in caught.value.reason
+
+
+def test_a_world_or_options_file_saved_with_an_added_txt_says_where_it_is(tmp_path):
+    (tmp_path / "room.toml.txt").write_text(WORLD, encoding="utf-8")
+    (tmp_path / "class.toml.txt").write_text("[motor]\nspeed_limit = 10\n", encoding="utf-8")
+    with pytest.raises(WorldError) as caught:
+        load_world(tmp_path / "room.toml")
+    assert caught.value.problems == (
+        f"{tmp_path / 'room.toml'}: cannot read: No such file or directory; there is "
+        "room.toml.txt: an editor added .txt, rename it room.toml",)
+    with pytest.raises(OptionsError, match=r"there is class\.toml\.txt: an editor added "
+                                           r"\.txt, rename it class\.toml\)$"):
+        load_options(tmp_path / "class.toml")
+    with pytest.raises(OptionsError) as caught:  # no such twin: the plain reason
+        load_options(tmp_path / "other.toml")
+    assert caught.value.problems[0].endswith("(No such file or directory)")

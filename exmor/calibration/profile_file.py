@@ -15,7 +15,7 @@ from exmor.body import SENSOR_COUNT
 from exmor.calibration.profile import (BUILTIN_LIGHTS, DEFAULT_ROBOT, MAX_RAW, RAW_CEILING,
                                        CalibrationError, CalibrationProfile, SensorTable,
                                        rise_problem)
-from exmor.text_file import NotUtf8Error, read_text
+from exmor.text_file import NotUtf8Error, read_text, unread_reason
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import toml_key, toml_number
 
@@ -31,7 +31,7 @@ def load_profile(path: str | os.PathLike[str]) -> CalibrationProfile:
         text = read_text(path)
     except OSError as exc:
         raise CalibrationError([f"{source}: cannot read the calibration profile "
-                                f"({exc.strerror or exc})"]) from None
+                                f"({unread_reason(path, exc)})"]) from None
     except NotUtf8Error as exc:
         raise CalibrationError([exc.message(source)]) from None
     return parse_profile(text, source)

@@ -11,7 +11,7 @@ import os
 from decimal import Decimal
 
 from exmor.language.diagnostics import ERROR, Diagnostic
-from exmor.text_file import NotUtf8Error, read_text
+from exmor.text_file import NotUtf8Error, read_text, unread_reason
 
 
 def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list[Diagnostic]]:
@@ -24,8 +24,8 @@ def read_controller_text(path: str | os.PathLike[str]) -> tuple[str | None, list
     try:
         return read_text(path), []
     except OSError as exc:
-        reason = exc.strerror or str(exc)
-        return None, [Diagnostic(source, 0, 0, 0, ERROR, f"cannot read the file ({reason})",
+        return None, [Diagnostic(source, 0, 0, 0, ERROR,
+                                 f"cannot read the file ({unread_reason(path, exc)})",
                                  code="unreadable")]
     except NotUtf8Error as exc:
         return None, [not_utf8_diagnostic(source, exc)]

@@ -28,7 +28,7 @@ from exmor.session.option_tables import (AUTO_PROFILE, MAX_FORWARD_SPEED_MM_S, S
                                          RobotOptions, SensorOptions, Setting, Section,
                                          suggest)
 from exmor.session.user_dirs import exmor_dir
-from exmor.text_file import NotUtf8Error, read_text
+from exmor.text_file import NotUtf8Error, read_text, unread_reason
 from exmor.toml_problems import TomlProblems, decode
 from exmor.khepera.profiles import DEFAULT_ROBOT, PROFILES
 from exmor.toml_text import show, toml_key, toml_number
@@ -150,7 +150,7 @@ def load_options(path: str | os.PathLike[str], *, missing_ok: bool = False) -> O
         if missing_ok and isinstance(exc, FileNotFoundError):
             return Options()
         raise OptionsError([f"{source}: cannot read the options file "
-                            f"({exc.strerror or exc})"]) from None
+                            f"({unread_reason(path, exc)})"]) from None
     except NotUtf8Error as exc:
         raise OptionsError([exc.message(source)]) from None
     return parse_options(text, source)

@@ -9,6 +9,8 @@ import pytest
 
 from exmor.commands.check import add_parser as add_check_parser, run_check
 
+from tests.conftest import ROOT
+
 from .golden import EXAMPLES
 
 
@@ -55,6 +57,22 @@ def test_a_folder_or_a_pattern_checks_every_controller_file_in_it(rules, tmp_pat
     (tmp_path / "empty").mkdir()
     assert run([str(tmp_path / "empty")])[:2] == (
         1, f"{tmp_path / 'empty'}: error: no .rules or .fcl file in this folder\n")
+
+
+def test_a_controller_notepad_saved_with_txt_is_checked_in_its_own_language(rules, tmp_path):
+    # Notepad adds .txt and Windows hides it: anna.rules.txt, bert.fcl.txt in a class folder
+    rules("anna.rules.txt", "0: ir0<far; v=0, phi=l_slow; v=fast, phi=0\n")
+    rules("bert.fcl.txt", (ROOT / "examples" / "fuzzy" / "avoid.fcl").read_text())
+    rules("notes.txt", "not a controller\n")
+    code, out, _ = run([str(tmp_path)])
+    assert code == 0
+    assert out.splitlines() == [f"{tmp_path / 'anna.rules.txt'}: ok, 1 rule",
+                                f"{tmp_path / 'bert.fcl.txt'}: ok, 4 rules (level avoid, "
+                                "from its header)"]
+    code, out, _ = run([str(tmp_path / "anna.rules")])  # as the student sees it named
+    assert code == 1 and out == (
+        f"{tmp_path / 'anna.rules'}: error: cannot read the file (No such file or directory; "
+        "there is anna.rules.txt: an editor added .txt, rename it anna.rules)\n")
 
 
 def test_a_clean_file_exits_0_and_says_ok(rules):

@@ -19,7 +19,7 @@ from exmor.khepera.twin.world import (DEFAULT_START, DEFAULT_WALL_THICKNESS, LIG
                                       MAX_OBSTACLES, MAX_POLYGON_POINTS, MAX_WORLD_BYTES,
                                       SHAPE_KEYS, SURFACE_REFLECTANCE, Obstacle, Params, World)
 from exmor.problems import FileProblems
-from exmor.text_file import NotUtf8Error, read_text
+from exmor.text_file import NotUtf8Error, read_text, unread_reason
 from exmor.toml_problems import TomlProblems, decode
 from exmor.toml_text import show, toml_number
 
@@ -45,7 +45,7 @@ def load_world(path: str | Path, *, body_radius: float = KHEPERA_I.radius) -> Wo
             raise WorldError([_too_large(source, size)])
         text = read_text(path)
     except OSError as exc:
-        raise WorldError([f"{source}: cannot read: {exc.strerror or exc}"]) from None
+        raise WorldError([f"{source}: cannot read: {unread_reason(path, exc)}"]) from None
     except NotUtf8Error as exc:
         raise WorldError([exc.message(source)]) from None
     return parse_world(text, source, body_radius=body_radius)
