@@ -132,7 +132,9 @@ options_strategy = st.builds(
                    ambient_every=st.integers(0, 1000), watchdog=st.floats(0.1, 60)),
     sensors=st.builds(SensorOptions, profile=st.one_of(
         st.sampled_from(["auto", "darkness", "daylight"]),
-        st.text(min_size=1).filter(lambda s: s.strip() and "\0" not in s))),
+        # a path: not blank, no NUL, none of the control characters an escape typed in
+        # double quotes gives (\n, \t, \r, \b, \f: refused as a Windows path gone wrong)
+        st.text(min_size=1).filter(lambda s: s.strip() and not set(s) & set("\0\n\t\r\b\f")))),
 )
 
 
