@@ -22,15 +22,16 @@ UTF16_BOMS = {codecs.BOM_UTF16_LE: "utf-16-le", codecs.BOM_UTF16_BE: "utf-16-be"
 class NotUtf8Error(ValueError):
     """A file's bytes are not UTF-8: where the first bad byte is, and which byte it is."""
 
-    def __init__(self, line: int, column: int, byte: int, encoding: str = "UTF-8") -> None:
+    def __init__(self, line: int, column: int, byte: int, encoding: str = "UTF-8",
+                 hint: str = "save it as plain UTF-8 text") -> None:
         self.line, self.column, self.byte, self.encoding = line, column, byte, encoding
+        self.hint = hint
         super().__init__(self.reason)
 
     @property
     def reason(self) -> str:
         return f"the file is not {self.encoding} text (byte 0x{self.byte:02X} cannot be read)"
 
-    hint = "save it as plain UTF-8 text"
 
     def message(self, source: str) -> str:
         """One line naming the file and the place, for readers that report lines."""
@@ -53,8 +54,18 @@ def decode_text(data: bytes) -> str:
         before = body[: exc.start].decode(encoding, errors="replace")
         line_start = before.rfind("\n") + 1
         raise NotUtf8Error(before.count("\n") + 1, len(before) - line_start + 1,
-                           body[exc.start], "UTF-16" if encoding != "utf-8" else "UTF-8"
-                           ) from None
+                           body[exc.start], "UTF-16" if encoding != "utf-8" else "UTF-8",
+                           _save_as_text(data)) from None
+
+
+def _save_as_text(data: bytes) -> str:
+    """What to do with a file that is not text, by what it is: rules written in a word
+    processor are a zip (a .docx, an .odt) or a PDF, not text with an odd letter."""
+    for signature, what in ((b"PK\x03\x04", "a zip archive, as a Word or LibreOffice "
+                                             "document is"), (b"%PDF", "a PDF document")):
+        if data.startswith(signature):
+            return f"it is {what}: copy its text into a plain-text editor and save it as UTF-8"
+    return "save it as plain UTF-8 text"
 
 
 def unread_reason(path: str | os.PathLike[str], exc: OSError) -> str:

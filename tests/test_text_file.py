@@ -3,6 +3,8 @@ refused at the line and column of its first byte that is not UTF-8, by every rea
 
 from __future__ import annotations
 
+import zipfile
+
 import pytest
 
 from exmor.calibration import CalibrationError, load_profile
@@ -117,3 +119,15 @@ def test_a_world_or_options_file_saved_with_an_added_txt_says_where_it_is(tmp_pa
     with pytest.raises(OptionsError) as caught:  # no such twin: the plain reason
         load_options(tmp_path / "other.toml")
     assert caught.value.problems[0].endswith("(No such file or directory)")
+
+
+def test_rules_written_in_a_word_processor_are_named_as_such(tmp_path):
+    path = tmp_path / "goal.rules"
+    with zipfile.ZipFile(path, "w", zipfile.ZIP_DEFLATED) as document:  # what a .docx is
+        document.writestr("word/document.xml", "<w:t>0: ir0&lt;far; v=0, phi=90</w:t>" * 40)
+    _, problems = read_controller_text(path)
+    assert problems[0].code == "not-utf8"
+    assert problems[0].hint == ("it is a zip archive, as a Word or LibreOffice document is: "
+                                "copy its text into a plain-text editor and save it as UTF-8")
+    path.write_bytes(b"%PDF-1.7\n\xe2\xe3\xcf\xd3\n")
+    assert read_controller_text(path)[1][0].hint.startswith("it is a PDF document")
