@@ -17,6 +17,7 @@ from exmor.coordinate_options import ExmorArgumentParser
 from exmor.session.options import default_options_path
 from exmor.session.run_folder import default_runs_dir
 from exmor.gui.arguments import add_arguments, save_picture, screenshot_problem
+from exmor.gui.headless import display_problem, headless_if_no_display
 from exmor.gui.host import SessionHost
 from exmor.gui.main_window import MainWindow
 
@@ -143,9 +144,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.screenshot is not None and (problem := screenshot_problem(args.screenshot)):
         refuse(problem)
     if args.screenshot is not None:
-        from exmor.gui.headless import headless_if_no_display
-
         headless_if_no_display()
+    elif QApplication.instance() is None and (problem := display_problem()) is not None:
+        print(f"exmor gui: {problem}", file=sys.stderr)
+        return EXIT_FAILED
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setApplicationName("ExmoR")
     window = make_window(args)

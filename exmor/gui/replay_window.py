@@ -22,7 +22,7 @@ from exmor.body import SENSOR_NAMES
 from exmor.session.replay import MapReplay, Recording
 from exmor.session.session import State
 from exmor.gui.arguments import save_picture
-from exmor.gui.headless import headless_if_no_display
+from exmor.gui.headless import display_problem, headless_if_no_display
 from exmor.gui.map_view import MapView
 from exmor.gui.runner import Rates, Snapshot
 from exmor.gui.sensors_panel import SensorsPanel
@@ -232,6 +232,10 @@ def replay_main(log: Path, *, screenshot: Path | None = None, at: float | None =
         return 2
     if screenshot is not None:
         headless_if_no_display()
+    elif QApplication.instance() is None and (problem := display_problem(
+            f"exmor replay {log} --screenshot replay.png")) is not None:
+        print(f"exmor replay: {problem}", file=sys.stderr)
+        return 1
     app = QApplication.instance() or QApplication(sys.argv[:1])
     window = ReplayWindow(recording)
     window.show()
