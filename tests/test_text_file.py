@@ -6,6 +6,8 @@ from __future__ import annotations
 import zipfile
 
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from exmor.calibration import CalibrationError, load_profile
 from exmor.khepera.twin.world_file import WorldError, load_world
@@ -131,3 +133,24 @@ def test_rules_written_in_a_word_processor_are_named_as_such(tmp_path):
                                 "copy its text into a plain-text editor and save it as UTF-8")
     path.write_bytes(b"%PDF-1.7\n\xe2\xe3\xcf\xd3\n")
     assert read_controller_text(path)[1][0].hint.startswith("it is a PDF document")
+
+
+@given(st.text().filter(lambda s: not s.startswith("\ufeff")),
+       st.sampled_from(["utf-8", "utf-8-sig", "utf-16", "utf-16-be-bom"]))
+def test_any_text_saved_by_any_of_these_editors_reads_back_as_itself(text, saved_as):
+    data = (b"\xfe\xff" + text.encode("utf-16-be", "surrogatepass")
+            if saved_as == "utf-16-be-bom" else text.encode(saved_as, "surrogatepass"))
+    try:
+        text.encode("utf-8")
+    except UnicodeEncodeError:  # a lone surrogate is no text any editor saves
+        return
+    assert decode_text(data) == text
+
+
+@given(st.binary(max_size=200))
+def test_any_bytes_are_text_or_a_placed_refusal(data):
+    try:
+        decode_text(data)
+    except NotUtf8Error as exc:
+        assert exc.line >= 1 and exc.column >= 1 and 0 <= exc.byte <= 255
+        assert exc.message("f").startswith(f"f:{exc.line}:{exc.column}: the file is not ")
