@@ -10,8 +10,10 @@ take several of them, so that a file name after `--goals` is not swallowed silen
 from __future__ import annotations
 
 import argparse
+import difflib
 import math
 import re
+from typing import NoReturn
 
 _NUMBER = r"[-+]?(?:(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][-+]?\d+)?|inf(?:inity)?|nan)"
 NUMBER_LIST = re.compile(rf"{_NUMBER}(?:,{_NUMBER})*", re.IGNORECASE)
@@ -25,7 +27,8 @@ def looks_like_numbers(word: str) -> bool:
 
 
 class ExmorArgumentParser(argparse.ArgumentParser):
-    """An ArgumentParser for which "-200,200" is a value, not an unknown option.
+    """An ArgumentParser for which "-200,200" is a value, not an unknown option, and whose
+    usage errors say which choice or option a mistyped one most likely meant.
 
     Subparsers made with `add_subparsers()` are of the same class, so every command of
     `exmor` gets the rule; none of our options is spelled like a number, so no option is
@@ -36,6 +39,45 @@ class ExmorArgumentParser(argparse.ArgumentParser):
         if looks_like_numbers(arg_string):
             return None  # a positional word: the value of the option before it
         return super()._parse_optional(arg_string)
+
+    def error(self, message: str) -> NoReturn:
+        super().error(message + self._meant(message))
+
+    def _meant(self, message: str) -> str:
+        """"; did you mean 'goal'?" for `--level Goal`, `--robot epuk`, `--gaol`: argparse
+        (before Python 3.14) names the choices, or only the word, and leaves the looking
+        to the student."""
+        choice = _INVALID_CHOICE.match(message)
+        if choice is not None:
+            word, choices = choice.group(1), re.findall(r"'([^']*)'", choice.group(2))
+            folded = [c for c in choices if c.lower() == word.lower().replace("_", "-")]
+            close = folded or difflib.get_close_matches(word, choices, n=1, cutoff=0.6)
+            return f"; did you mean {close[0]!r}?" if close else ""
+        unknown = _UNRECOGNIZED.match(message)
+        if unknown is None:
+            return ""
+        # compared without their dashes, which every option shares
+        options = {name[2:] for parser in self._all_parsers() for action in parser._actions
+                   for name in action.option_strings if name.startswith("--")}
+        for word in unknown.group(1).split():
+            if word.startswith("--"):
+                close = difflib.get_close_matches(word[2:].split("=")[0], sorted(options),
+                                                  n=1, cutoff=0.7)
+                if close:
+                    return f"; did you mean --{close[0]}?"
+        return ""
+
+    def _all_parsers(self) -> list[argparse.ArgumentParser]:
+        """This parser and its commands' (an unknown option is refused by the top one)."""
+        found: list[argparse.ArgumentParser] = [self]
+        for action in self._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                found += list(action.choices.values())
+        return found
+
+
+_INVALID_CHOICE = re.compile(r"argument \S+: invalid choice: '(.*)' \(choose from (.*)\)$")
+_UNRECOGNIZED = re.compile(r"unrecognized arguments: (.*)$")
 
 
 def number_list(word: str) -> str:

@@ -149,6 +149,27 @@ def test_a_goal_typed_in_metres_runs_but_run_and_compare_warn_it_is_reached_at_o
     assert quiet.returncode == 0 and "warning" not in quiet.stderr
 
 
+@pytest.mark.parametrize("argv, meant", [
+    (["run", "--level", "Goal"], "did you mean 'goal'?"),
+    (["run", "--robot", "epuk"], "did you mean 'epuck'?"),
+    (["compare", "--level", "follow_wall", "a.rules"], "did you mean 'follow-wall'?"),
+    (["rn"], "did you mean 'run'?"),
+    (["run", "--gaol", "300,0"], "did you mean --goal?"),
+    (["run", "--max_time", "3"], "did you mean --max-time?"),
+])
+def test_a_mistyped_choice_or_option_says_what_it_most_likely_meant(argv, meant, capsys):
+    with pytest.raises(SystemExit) as caught:
+        build_parser().parse_args(argv)
+    assert caught.value.code == 2
+    assert capsys.readouterr().err.rstrip().endswith(meant)
+
+
+def test_an_option_like_none_gets_no_guess(capsys):
+    with pytest.raises(SystemExit):
+        build_parser().parse_args(["run", "--xyz"])
+    assert capsys.readouterr().err.rstrip().endswith("unrecognized arguments: --xyz")
+
+
 def test_a_file_name_after_goals_is_refused_by_name_not_taken_for_a_goal():
     out = run("compare", "--goals", "-150,200", "examples/rules/fig7a_turn_then_go.rules")
     assert out.returncode == 2
