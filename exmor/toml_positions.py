@@ -43,6 +43,9 @@ def locate(text: str, path: str, *, at_key: bool = False) -> tuple[int, int] | N
                 index = counters.get(key, -1) + 1
                 counters[key] = index
                 table = [(n, None) for n in names[:-1]] + [(names[-1], index)]
+                # the array as a whole (an unknown `[[obstacles]]`) is where it begins
+                table_line.setdefault(tuple(table[:-1] + [(names[-1], None)]),
+                                      (number, header.start(2) + 1))
             else:
                 table = [(n, None) for n in names]
             table_line[tuple(table)] = (number, header.start(2) + 1)

@@ -9,6 +9,7 @@ the text), so a user fixes a file in one pass instead of one error per try.
 
 from __future__ import annotations
 
+import difflib
 from collections.abc import Iterable, Mapping
 from typing import Any
 
@@ -47,17 +48,37 @@ class TomlProblems:
     def expected(self, path: str, form: str, value: Any) -> None:
         self.add(path, f"expected {form}, got {show(value)}")
 
+    def not_one_of(self, path: str, choices: Iterable[str], value: Any,
+                   meanings: Mapping[str, str] | None = None) -> None:
+        """`value` is none of the words `choices`: which it most likely meant, by its
+        spelling or by `meanings` (other words for a choice: a rectangle is a box)."""
+        choices = tuple(choices)
+        form = "one of " + ", ".join(show(c) for c in choices)
+        meant = None
+        if isinstance(value, str):
+            word = value.strip().lower()
+            meant = (meanings or {}).get(word) or next(
+                iter(difflib.get_close_matches(word, choices, n=1, cutoff=0.6)), None)
+        self.add(path, f"expected {form}, got {show(value)}"
+                 + (f" (did you mean {show(meant)}?)" if meant else ""))
+
     def missing(self, path: str, form: str) -> None:
         self.add(path, f"missing; expected {form}")
 
     def unknown_keys(self, table: Mapping[str, Any], allowed: Iterable[str], prefix: str,
-                     where: str) -> None:
-        """Each key of `table` not `allowed`, at the key: `allowed {where}: a, b, c`."""
+                     where: str, meanings: Mapping[str, str] | None = None) -> None:
+        """Each key of `table` not `allowed`, at the key: `allowed {where}: a, b, c`, with
+        the key it most likely meant, by its spelling or by `meanings` (other words for a
+        key: a box's width is its w)."""
         allowed = tuple(allowed)
         for key in table:
             if key not in allowed:
+                close = [m for m in [(meanings or {}).get(key.lower())] if m in allowed] \
+                    or difflib.get_close_matches(key, allowed, n=1, cutoff=0.6)
+                meant = f" (did you mean {close[0]}?)" if close else ""
                 self.add(prefix + toml_key(key),
-                         f"unknown key; allowed {where}: {', '.join(allowed)}", at_key=True)
+                         f"unknown key{meant}; allowed {where}: {', '.join(allowed)}",
+                         at_key=True)
 
     def raise_if_any(self, error: type[FileProblems]) -> None:
         """Raise `error` with every message when there is any."""

@@ -26,6 +26,15 @@ from exmor.toml_text import show, toml_number
 _TOP_KEYS = ("name", "width", "height", "light", "start", "obstacle")
 _START_KEYS = ("x", "y", "heading")
 _SHAPES = 'one of "box", "circle", "polygon", "wall"'
+_SHAPE_WORDS = {"rectangle": "box", "rect": "box", "square": "box", "cube": "box",
+                "block": "box", "round": "circle", "disc": "circle", "disk": "circle",
+                "cylinder": "circle", "pillar": "circle", "triangle": "polygon",
+                "line": "wall", "segment": "wall"}
+"""Other words a teacher may write for a shape, for "did you mean"."""
+_KEY_WORDS = {"width": "w", "height": "h", "radius": "r", "start": "from", "end": "to",
+              "corners": "points", "vertices": "points", "colour": "surface",
+              "color": "surface", "reflectance": "surface"}
+"""Other words for an obstacle's keys, for "did you mean"."""
 _MM = "a number (mm)"
 _POSITIVE_MM = "a positive number (mm)"
 _POINT = "[x, y] (mm)"
@@ -130,7 +139,7 @@ class _Reader:
                              limit=MAX_ARENA_MM)
         light = data.get("light", "darkness")
         if light not in LIGHT_CONDITIONS:
-            problems.expected("light", 'one of "darkness", "daylight"', light)
+            problems.not_one_of("light", LIGHT_CONDITIONS, light)
         start = self.start(data.get("start", None))
         obstacles = self.obstacles(data.get("obstacle", []), width, height)
         problems.raise_if_any(WorldError)
@@ -182,10 +191,10 @@ class _Reader:
             self.problems.missing(path + ".shape", _SHAPES)
             return None
         if shape not in SHAPE_KEYS:
-            self.problems.expected(path + ".shape", _SHAPES, shape)
+            self.problems.not_one_of(path + ".shape", SHAPE_KEYS, shape, _SHAPE_WORDS)
             return None
         self.problems.unknown_keys(table, ("shape", *SHAPE_KEYS[shape], "surface"), path + ".",
-                                   f"for a {shape}")
+                                   f"for a {shape}", _KEY_WORDS)
         key = path + "."
         if shape in ("box", "wall"):
             self.count_corners(4, path)

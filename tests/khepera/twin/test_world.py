@@ -97,7 +97,7 @@ def test_every_problem_of_a_world_file_is_told_at_once_in_the_order_of_the_file(
         'w.toml:3:9: light: expected one of "darkness", "daylight", got "dusk"',
         'w.toml:4:24: start.y: expected a number (mm), got "up"',
         "w.toml:9:5: obstacle[0].w: expected a positive number (mm), got 0",
-        'w.toml:11:1: obstacle[0].colour: unknown key; allowed for a box: shape, x, y, w, h, '
+        'w.toml:11:1: obstacle[0].colour: unknown key (did you mean surface?); allowed for a box: shape, x, y, w, h, '
         "surface",
         'w.toml:17:11: obstacle[1].surface: expected "white", "black" or a number from 0 to 1, '
         'got "grey"')
@@ -280,3 +280,25 @@ def test_a_world_file_is_read_once_per_process_until_it_changes(tmp_path):
     for _ in range(2):  # a problem is told every time, not remembered as a world
         with pytest.raises(WorldError, match="width"):
             load_world(bad)
+
+
+def test_an_unknown_array_of_tables_is_placed_at_its_first_header_with_what_it_meant():
+    text = ('width = 600\nheight = 450\n\n[[obstacles]]\nshape = "box"\nx = 1\ny = 1\n'
+            'w = 50\nh = 50\n')
+    with pytest.raises(WorldError) as caught:
+        parse_world(text, "w.toml")
+    assert caught.value.problems[0].startswith(  # it said 1:1, the top of the file
+        "w.toml:4:3: obstacles: unknown key (did you mean obstacle?)")
+
+
+def test_a_shape_or_key_in_other_words_is_given_the_world_file_s_word():
+    text = ('width = 600\nheight = 450\nlight = "daylite"\n[[obstacle]]\nshape = "cylinder"\n'
+            'x = 300\ny = 200\nr = 20\n[[obstacle]]\nshape = "box"\nx = 1\ny = 1\n'
+            'width = 50\nheight = 50\n')
+    with pytest.raises(WorldError) as caught:
+        parse_world(text, "w.toml")
+    problems = "\n".join(caught.value.problems)
+    assert 'got "daylite" (did you mean "daylight"?)' in problems
+    assert 'got "cylinder" (did you mean "circle"?)' in problems
+    assert "obstacle[1].width: unknown key (did you mean w?)" in problems
+    assert "obstacle[1].height: unknown key (did you mean h?)" in problems
