@@ -95,6 +95,9 @@ def lex_line(line: str) -> LexedLine:
     return LexedLine(tuple(tokens), None, 0)
 
 
+AND_HINT = "tests are joined with `,`, which means and: `ir0<far, ir1<far`"
+OR_HINT = "there is no or: give the other test a rule of its own and jump to it, like `#2`"
+
 _CHARACTER_HINTS = {
     "-": "a negative number is written with the minus sign right before it, like `-5`",
     "+": "write positive numbers without a sign",
@@ -102,6 +105,9 @@ _CHARACTER_HINTS = {
     "−": "type the minus sign as a plain `-`", "–": "type the minus sign as a plain `-`",
     "；": "type a plain `;`", "：": "type a plain `:`", "，": "type a plain `,`",
     "＃": "type a plain `#`",
+    "&": AND_HINT, "|": OR_HINT,
+    "(": "a rule has no brackets: tests are joined with `,`, which means and",
+    ")": "a rule has no brackets: tests are joined with `,`, which means and",
 }
 """Characters people type by accident (or paste from a document), and what to do instead."""
 

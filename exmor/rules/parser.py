@@ -23,8 +23,8 @@ from typing import NoReturn
 from exmor.language.diagnostics import ERROR, Diagnostic, show
 from exmor.language.syntax import NameRef, Number, Span, Value
 from exmor.language.text import split_lines
-from exmor.rules.lexer import (BAD, COLON, COMMA, END, HASH, IDENT, NUMBER, OP, SEMI,
-                               LexedLine, Token, lex_line)
+from exmor.rules.lexer import (AND_HINT, BAD, COLON, COMMA, END, HASH, IDENT, NUMBER, OP,
+                               OR_HINT, SEMI, LexedLine, Token, lex_line)
 from exmor.rules.syntax import (Act, Assignment, Blank, Comment, Jump, Outcome, Rule,
                                 RulesFile, Test)
 
@@ -42,6 +42,13 @@ FLIPPED: dict[str, str] = {"<": ">", ">": "<", "<=": ">=", ">=": "<=", "=": "=",
 MAX_RULE_NUMBER_DIGITS = 9
 _OPERATOR_LIST = "the operators are <, >, <=, >=, = and !="
 _RULE_EXAMPLE = "a rule looks like `0: ir0<close; v=0, phi=r_slow`"
+_CONNECTIVES = {
+    "and": AND_HINT, "or": OR_HINT,
+    "then": "the condition ends with `;`, then comes what to do: `ir0<close; v=0, phi=r_fast`",
+}
+"""Words from other languages between tests, and how a rule says them."""
+_JUMP_WORDS = {word: "a jump to a rule is written `#2`" for word in ("goto", "jump", "go")}
+"""Words for a jump, where an outcome is expected."""
 
 
 class _LineError(Exception):
@@ -228,9 +235,10 @@ class _LineParser:
                           "after the condition write `;` and what to do, "
                           "like `; v=0, phi=r_slow` or `; #2`")
             else:
+                word = token.text.lower() if token.kind == IDENT else ""
                 self.fail(token, "missing-semicolon", "expected `;` after the condition",
-                          "tests are joined with `,`; the condition ends with `;`, "
-                          "then comes what to do")
+                          _CONNECTIVES.get(word, "tests are joined with `,`; the condition "
+                                                 "ends with `;`, then comes what to do"))
 
     def test(self) -> Test:
         token = self.peek()
@@ -318,7 +326,8 @@ class _LineParser:
                             "set a value with `=`")
             else:
                 self.fail(op, "bad-outcome", f"expected `=` after {show(name.text)}",
-                          "an outcome sets values, like `v=slow, phi=0`")
+                          _JUMP_WORDS.get(name.text.lower(),
+                                          "an outcome sets values, like `v=slow, phi=0`"))
             value = self.value(op)
             found.append(Assignment(name.text, value, self.span(name)))
             if self.peek().kind != COMMA:
