@@ -14,7 +14,7 @@ from exmor.fuzzy import syntax as s
 from exmor.fuzzy.cursor import (BLOCK_STARTS, ENDS, KEYWORDS, METHODS, Cursor, Stop,
                                 describe)
 from exmor.fuzzy.lexer import (ASSIGN, BAD, COLON, COMMA, DOTDOT, EOF, LPAREN, NUMBER,
-                               RPAREN, SEMI, WORD, Comment, lex)
+                               RPAREN, SEMI, WORD, Comment, Token, lex)
 from exmor.fuzzy.problems import error
 from exmor.fuzzy.rule_parser import rule_block
 from exmor.fuzzy.shapes import KINDS
@@ -257,9 +257,21 @@ class _Parser(Cursor):
             points = []
             while self.token.kind == LPAREN:
                 opening = self.advance()
+                x_token = self.token
                 x = self.value("a number or a named value (the point's x)")
-                self.expect(COMMA, "`,` between x and the degree")
+                comma = self.expect(COMMA, "`,` between x and the degree")
+                mu_token = self.token
                 mu = self.number("a membership degree (a number from 0 to 1)")
+                if self.token.kind == COMMA:
+                    after = self.peek()
+                    # (70,5, 0) is x 70 and degree 5; in (70, 0,5) the degree goes on
+                    pair = ((x_token, mu_token) if _touching(x_token, comma, mu_token)
+                            else (mu_token, after) if _touching(mu_token, self.token, after)
+                            else None)
+                    if pair is not None:
+                        whole, part = pair[0].text, pair[1].text
+                        raise self.fail("`)`", hint=f"numbers take a decimal point: "
+                                        f"`{whole}.{part}`, not `{whole},{part}`")
                 closing = self.expect(RPAREN, "`)`")
                 points.append(s.Point(x, mu, s.Span(opening.line, opening.col,
                                                     closing.end_col)))
@@ -297,3 +309,10 @@ class _Parser(Cursor):
             raise Stop()
         self.advance()
         return s.Shorthand(word.keyword, tuple(parameters), s.Span(*word.span))
+
+
+def _touching(number: Token, comma: Token, other: Token) -> bool:
+    """Two numbers with a comma between them and no space: a decimal comma (`70,5`)."""
+    return number.kind == NUMBER and other.kind == NUMBER and comma.kind == COMMA \
+        and number.line == comma.line == other.line \
+        and number.end_col == comma.col and comma.end_col == other.col
