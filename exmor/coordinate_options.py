@@ -40,6 +40,15 @@ class ExmorArgumentParser(argparse.ArgumentParser):
             return None  # a positional word: the value of the option before it
         return super()._parse_optional(arg_string)
 
+    def parse_args(self, args=None, namespace=None):  # type: ignore[override]
+        # argparse's own, but keeping the command chosen, so that an unknown option is
+        # matched against that command's options only
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            self._command = getattr(parsed, "command", None)
+            self.error(f"unrecognized arguments: {' '.join(extras)}")
+        return parsed
+
     def error(self, message: str) -> NoReturn:
         super().error(message + self._meant(message))
 
@@ -68,11 +77,14 @@ class ExmorArgumentParser(argparse.ArgumentParser):
         return ""
 
     def _all_parsers(self) -> list[argparse.ArgumentParser]:
-        """This parser and its commands' (an unknown option is refused by the top one)."""
+        """This parser and the chosen command's, or every command's when none is known (an
+        unknown option is refused by the top parser)."""
         found: list[argparse.ArgumentParser] = [self]
+        command = getattr(self, "_command", None)
         for action in self._actions:
             if isinstance(action, argparse._SubParsersAction):
-                found += list(action.choices.values())
+                chosen = action.choices.get(command) if command else None
+                found += [chosen] if chosen is not None else list(action.choices.values())
         return found
 
 

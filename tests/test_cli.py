@@ -168,6 +168,9 @@ def test_an_option_like_none_gets_no_guess(capsys):
     with pytest.raises(SystemExit):
         build_parser().parse_args(["run", "--xyz"])
     assert capsys.readouterr().err.rstrip().endswith("unrecognized arguments: --xyz")
+    with pytest.raises(SystemExit):  # run's --seed is no option of check
+        build_parser().parse_args(["check", "--seed", "3", "a.rules"])
+    assert capsys.readouterr().err.rstrip().endswith("unrecognized arguments: --seed")
 
 
 def test_a_file_name_after_goals_is_refused_by_name_not_taken_for_a_goal():
