@@ -28,7 +28,7 @@ from exmor.commands import SUMMARIES
 from exmor.behaviours.percept import Goal
 from exmor.coordinate_options import finite_number, number_list
 from exmor.file_options import file_name, output_file
-from exmor.session.compare_checks import check_file
+from exmor.session.compare_checks import check_file, mark_same_programs
 from exmor.file_kinds import COMPARE_REPORT, FILES_SUMMARY, TRIALS_TABLE
 from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
 from exmor.session.compare_csv import summary_path, write_csvs
@@ -177,7 +177,8 @@ def _compare(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             print(f"exmor compare: --goals: warning: {at_start}", file=err)
     if refused and exercise.has_goals:
         return EXIT_BAD_INPUT
-    checks = [check_file(base, exercise, file) for file in files]
+    checks = mark_same_programs([check_file(base, exercise, file) for file in files], names,
+                                base, exercise)
     for check in checks:
         for error in check.errors:
             print(f"exmor compare: {error}", file=err)

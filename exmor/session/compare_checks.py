@@ -9,10 +9,13 @@ the student probably handed in the wrong file.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from exmor.language import declared_level, read_controller_text
+from exmor.language_registry import RULES, known_language
+from exmor.rules import compile_rules
+from exmor.rules.program import Program
 from exmor.session.compare_exercise import Exercise
 from exmor.session.experiment import Experiment, controller_problem
 
@@ -25,6 +28,7 @@ class FileCheck:
     path: Path
     errors: tuple[str, ...] = ()  # FILE:LINE:COL messages; empty when the file compiles
     level_warning: str = ""  # FILE:LINE:COL: warning: …, when the header names another level
+    same_as: str = ""  # the name of an earlier file with the same program, if any
 
     @property
     def compiles(self) -> bool:
@@ -67,6 +71,34 @@ def level_warning(path: Path, exercise: Exercise) -> str:
     level, line, col = found
     return (f"{path}:{line}:{col}: warning: the header says `level: {level}`, but "
             f"--level {exercise.name} compares {exercise.role} controllers")
+
+
+def mark_same_programs(checks: list[FileCheck], names: list[str], base: Experiment,
+                       exercise: Exercise) -> list[FileCheck]:
+    """`checks`, each rule file whose program equals an earlier one's marked with that
+    file's name: the same rules whatever the comments, the layout and the order of the
+    assignments (`Program` equality), so a teacher sees hand-ins that are one solution.
+    Fuzzy controllers and files that do not compile are left as they are."""
+    first: dict[Program, str] = {}
+    marked = []
+    for check, name in zip(checks, names):
+        program = _rules_program(check, base, exercise) if check.compiles else None
+        if program is not None and program in first:
+            check = replace(check, same_as=first[program])
+        elif program is not None:
+            first[program] = name
+        marked.append(check)
+    return marked
+
+
+def _rules_program(check: FileCheck, base: Experiment, exercise: Exercise) -> Program | None:
+    if known_language(check.path) is not RULES:
+        return None
+    text, _ = read_controller_text(check.path)
+    if text is None:
+        return None
+    return compile_rules(text, str(check.path), level=exercise.role,
+                         names=base.options.names).program
 
 
 def check_file(base: Experiment, exercise: Exercise, path: Path) -> FileCheck:

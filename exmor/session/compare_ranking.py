@@ -95,6 +95,12 @@ def standings(checks: list[FileCheck], names: list[str], results: list[TrialResu
     return entries
 
 
+def same_program(first: str) -> str:
+    """The note of a file whose program is `first`'s."""
+    return (f"the same program as {first} (its rules alike but for comments, layout and "
+            "the order of assignments)")
+
+
 def format_table(entries: list[Entry], exercise: Exercise = EXERCISES["goal"]) -> str:
     """The ranking as text, then the notes: wrong level headers, first errors. The avoid
     exercise runs to its time limit, so it shows no time: its measure is the mean path."""
@@ -109,6 +115,8 @@ def format_table(entries: list[Entry], exercise: Exercise = EXERCISES["goal"]) -
         flagged = e.name + (" !" if e.check.level_warning else "")
         if e.check.level_warning:
             notes.append(f"! {e.name}: {e.check.level_warning.split(': warning: ', 1)[-1]}")
+        if e.check.same_as:
+            notes.append(f"= {e.name}: {same_program(e.check.same_as)}")
         t = e.ranking
         if t is None:
             lines.append(f"{'-':>2}  {flagged:<{width}} {e.status}")

@@ -20,7 +20,7 @@ from exmor.khepera.profiles import KHEPERA_1, RobotProfile
 from exmor.khepera.twin.world import World
 from exmor.session.compare_exercise import Exercise
 from exmor.session.compare_picture import DrawnTrial, arena_svg
-from exmor.session.compare_ranking import Entry
+from exmor.session.compare_ranking import Entry, same_program
 from exmor.session.compare_trials import TrialResult
 from exmor.session.replay import Recording, ReplayError
 
@@ -148,6 +148,8 @@ def _student(index: int, e: Entry, results: list[TrialResult],
            f'<p class="settings">{_e(e.check.path)}</p>']
     if e.check.level_warning:
         out.append(f'<p class="warning">{_e(e.check.level_warning)}</p>')
+    if e.check.same_as:
+        out.append(f'<p class="warning">{_e(same_program(e.check.same_as))}</p>')
     if not e.check.compiles:
         out.append(f'<p class="error">{_e(e.status)}; its first errors:</p>')
         out.append("<pre>" + _e("\n".join(e.check.first_errors)) + "</pre>")

@@ -291,3 +291,25 @@ def test_a_logs_path_that_is_a_file_is_refused_before_any_run(tmp_path):
     out = exmor("compare", str(RULES / "fig7a_turn_then_go.rules"), *QUICK, "--logs", str(taken))
     assert out.returncode == 2
     assert f"exmor compare: --logs {taken}: is a file, not a folder" in out.stderr
+
+
+def test_hand_ins_that_are_one_program_are_noted_whatever_their_comments_and_layout(
+        tmp_path):
+    folder = tmp_path / "class"
+    for student in ("anna", "bert", "carl"):
+        (folder / student).mkdir(parents=True)
+    shutil.copy(RULES / "fig7a_turn_then_go.rules", folder / "anna" / "goal.rules")
+    (folder / "bert" / "goal.rules").write_text(  # anna's rules, other words around them
+        "// my own solution\n\n0:  alpha > pos_small ; v=0,phi=r_fast;#1\n"
+        "1: alpha<neg_small; phi=l_fast, v=0; v=fast, phi=0  // go\n", encoding="utf-8")
+    (folder / "carl" / "goal.rules").write_text(  # one speed differs: another program
+        "0: alpha>pos_small; v=0, phi=r_fast; #1\n"
+        "1: alpha<neg_small; v=0, phi=l_fast; v=slow, phi=0\n", encoding="utf-8")
+    shutil.copy(FUZZY / "goal_approach.fcl", folder / "dora.fcl")
+    report = tmp_path / "class.html"
+    out = exmor("compare", str(folder), *QUICK, "--report", str(report))
+    assert out.returncode == 0, out.stderr
+    notes = out.stdout.split("\n\n", 1)[1].splitlines()
+    assert notes == ["= bert/goal.rules: the same program as anna/goal.rules (its rules alike "
+                     "but for comments, layout and the order of assignments)"]
+    assert "the same program as anna/goal.rules" in report.read_text(encoding="utf-8")
