@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import codecs
 import os
+import re
 from pathlib import Path
 
 BOM = codecs.BOM_UTF8
@@ -39,9 +40,9 @@ class NotUtf8Error(ValueError):
 
 
 def decode_text(data: bytes) -> str:
-    """The text of a file's bytes, without a leading BOM; NotUtf8Error where they are not
-    UTF-8 (or not UTF-16, after its BOM), line and column 1-based, the column in
-    characters, a BOM not counted."""
+    """The text of a file's bytes, without a leading BOM and with a lone CR read as a line
+    end; NotUtf8Error where they are not UTF-8 (or not UTF-16, after its BOM), line and
+    column 1-based, the column in characters, a BOM not counted."""
     encoding = next((name for bom, name in UTF16_BOMS.items() if data.startswith(bom)), None)
     if encoding is not None:
         body = data[2:]
@@ -49,13 +50,19 @@ def decode_text(data: bytes) -> str:
         encoding = "utf-8"
         body = data[len(BOM):] if data.startswith(BOM) else data
     try:
-        return body.decode(encoding)
+        text = body.decode(encoding)
     except UnicodeDecodeError as exc:
-        before = body[: exc.start].decode(encoding, errors="replace")
+        before = _LONE_CR.sub("\n", body[: exc.start].decode(encoding, errors="replace"))
         line_start = before.rfind("\n") + 1
         raise NotUtf8Error(before.count("\n") + 1, len(before) - line_start + 1,
                            body[exc.start], "UTF-16" if encoding != "utf-8" else "UTF-8",
                            _save_as_text(data)) from None
+    # A lone CR ends a line as the classic Mac wrote them, and as editors still show them;
+    # read as one line, a rule file was "no rules" and TOML an illegal character.
+    return _LONE_CR.sub("\n", text) if "\r" in text else text
+
+
+_LONE_CR = re.compile(r"\r(?!\n)")
 
 
 def _save_as_text(data: bytes) -> str:

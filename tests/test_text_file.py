@@ -135,7 +135,8 @@ def test_rules_written_in_a_word_processor_are_named_as_such(tmp_path):
     assert read_controller_text(path)[1][0].hint.startswith("it is a PDF document")
 
 
-@given(st.text().filter(lambda s: not s.startswith("\ufeff")),
+@given(st.text().filter(lambda s: not s.startswith("\ufeff")
+                        and s.replace("\r\n", "").count("\r") == 0),  # no lone CR
        st.sampled_from(["utf-8", "utf-8-sig", "utf-16", "utf-16-be-bom"]))
 def test_any_text_saved_by_any_of_these_editors_reads_back_as_itself(text, saved_as):
     data = (b"\xfe\xff" + text.encode("utf-16-be", "surrogatepass")
@@ -154,3 +155,16 @@ def test_any_bytes_are_text_or_a_placed_refusal(data):
     except NotUtf8Error as exc:
         assert exc.line >= 1 and exc.column >= 1 and 0 <= exc.byte <= 255
         assert exc.message("f").startswith(f"f:{exc.line}:{exc.column}: the file is not ")
+
+
+def test_a_lone_cr_ends_a_line_as_the_classic_mac_wrote_them(tmp_path):
+    # read as one line, the rule file was a comment alone: "the file contains no rules"
+    path = tmp_path / "goal.rules"
+    path.write_bytes(b"// level: goal\r0: alpha>pos_small; v=0, phi=r_fast; #1\r"
+                     b"1: alpha<neg_small; v=0, phi=l_fast; v=fast, phi=0\r")
+    text, problems = read_controller_text(path)
+    assert problems == [] and text.splitlines()[1].startswith("0: alpha")
+    assert decode_text(b"a\r\nb\rc") == "a\r\nb\nc"  # CR LF is left as it is
+    with pytest.raises(NotUtf8Error) as caught:
+        decode_text(b"a\rb\r\xfc")
+    assert (caught.value.line, caught.value.column) == (3, 1)
