@@ -16,6 +16,7 @@ from exmor.language import declared_level, read_controller_text
 from exmor.language_registry import RULES, known_language
 from exmor.rules import compile_rules
 from exmor.rules.program import Program
+from exmor.rules.syntax import Jump
 from exmor.session.compare_exercise import Exercise
 from exmor.session.experiment import Experiment, controller_problem
 
@@ -76,10 +77,11 @@ def level_warning(path: Path, exercise: Exercise) -> str:
 def mark_same_programs(checks: list[FileCheck], names: list[str], base: Experiment,
                        exercise: Exercise) -> list[FileCheck]:
     """`checks`, each rule file whose program equals an earlier one's marked with that
-    file's name: the same rules whatever the comments, the layout and the order of the
-    assignments (`Program` equality), so a teacher sees hand-ins that are one solution.
-    Fuzzy controllers and files that do not compile are left as they are."""
-    first: dict[Program, str] = {}
+    file's name: the same decision tree whatever the comments, the layout, the order of
+    the assignments and the rules' numbers (`decision_tree`), so a teacher sees hand-ins
+    that are one solution. Fuzzy controllers and files that do not compile are left as
+    they are."""
+    first: dict[tuple, str] = {}
     marked = []
     for check, name in zip(checks, names):
         program = _rules_program(check, base, exercise) if check.compiles else None
@@ -91,14 +93,34 @@ def mark_same_programs(checks: list[FileCheck], names: list[str], base: Experime
     return marked
 
 
-def _rules_program(check: FileCheck, base: Experiment, exercise: Exercise) -> Program | None:
+def _rules_program(check: FileCheck, base: Experiment, exercise: Exercise) -> tuple | None:
     if known_language(check.path) is not RULES:
         return None
     text, _ = read_controller_text(check.path)
-    if text is None:
-        return None
-    return compile_rules(text, str(check.path), level=exercise.role,
-                         names=base.options.names).program
+    program = None if text is None else compile_rules(
+        text, str(check.path), level=exercise.role, names=base.options.names).program
+    return None if program is None else decision_tree(program)
+
+
+def decision_tree(program: Program) -> tuple:
+    """The program as the tree it evaluates, its rules renumbered in the order a walk from
+    the start meets them (rules no walk reaches left out): 0, 1 jumping to 1 is 10, 20
+    jumping to 20. Tests, outcomes and named values compare as `Program` does."""
+    order: dict[int, int] = {}
+    waiting = [program.start]
+    while waiting:
+        number = waiting.pop(0)
+        if number in order:
+            continue
+        order[number] = len(order)
+        waiting += [o.target for o in program.rule(number).outcomes() if isinstance(o, Jump)]
+
+    def outcome(o):
+        return ("jump", order[o.target]) if isinstance(o, Jump) else o
+
+    rules = (program.rule(number) for number in order)
+    return (program.names, tuple((r.tests, outcome(r.then), outcome(r.otherwise))
+                                 for r in rules))
 
 
 def check_file(base: Experiment, exercise: Exercise, path: Path) -> FileCheck:

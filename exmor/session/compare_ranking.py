@@ -97,8 +97,8 @@ def standings(checks: list[FileCheck], names: list[str], results: list[TrialResu
 
 def same_program(first: str) -> str:
     """The note of a file whose program is `first`'s."""
-    return (f"the same program as {first} (its rules alike but for comments, layout and "
-            "the order of assignments)")
+    return (f"the same program as {first} (one decision tree: only comments, layout, rule "
+            "numbers or the order of assignments differ)")
 
 
 def format_table(entries: list[Entry], exercise: Exercise = EXERCISES["goal"]) -> str:

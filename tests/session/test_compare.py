@@ -299,9 +299,9 @@ def test_hand_ins_that_are_one_program_are_noted_whatever_their_comments_and_lay
     for student in ("anna", "bert", "carl"):
         (folder / student).mkdir(parents=True)
     shutil.copy(RULES / "fig7a_turn_then_go.rules", folder / "anna" / "goal.rules")
-    (folder / "bert" / "goal.rules").write_text(  # anna's rules, other words around them
-        "// my own solution\n\n0:  alpha > pos_small ; v=0,phi=r_fast;#1\n"
-        "1: alpha<neg_small; phi=l_fast, v=0; v=fast, phi=0  // go\n", encoding="utf-8")
+    (folder / "bert" / "goal.rules").write_text(  # anna's rules, other words and numbers
+        "// my own solution\n\n10:  alpha > pos_small ; v=0,phi=r_fast;#20\n"
+        "20: alpha<neg_small; phi=l_fast, v=0; v=fast, phi=0  // go\n", encoding="utf-8")
     (folder / "carl" / "goal.rules").write_text(  # one speed differs: another program
         "0: alpha>pos_small; v=0, phi=r_fast; #1\n"
         "1: alpha<neg_small; v=0, phi=l_fast; v=slow, phi=0\n", encoding="utf-8")
@@ -310,6 +310,24 @@ def test_hand_ins_that_are_one_program_are_noted_whatever_their_comments_and_lay
     out = exmor("compare", str(folder), *QUICK, "--report", str(report))
     assert out.returncode == 0, out.stderr
     notes = out.stdout.split("\n\n", 1)[1].splitlines()
-    assert notes == ["= bert/goal.rules: the same program as anna/goal.rules (its rules alike "
-                     "but for comments, layout and the order of assignments)"]
+    assert notes == ["= bert/goal.rules: the same program as anna/goal.rules (one decision "
+                     "tree: only comments, layout, rule numbers or the order of assignments "
+                     "differ)"]
     assert "the same program as anna/goal.rules" in report.read_text(encoding="utf-8")
+
+
+def test_a_decision_tree_is_the_same_whatever_the_rules_numbers_but_not_its_tests():
+    from exmor.rules import compile_rules
+    from exmor.session.compare_checks import decision_tree
+
+    def tree(text: str):
+        return decision_tree(compile_rules(text, "x.rules", level="goal").program)
+
+    first = tree("0: alpha>pos_small; v=0, phi=r_fast; #1\n"
+                 "1: alpha<neg_small; v=0, phi=l_fast; v=fast, phi=0\n")
+    assert first == tree("5: alpha>pos_small; v=0, phi=r_fast; #9\n"
+                         "9: alpha<neg_small; phi=l_fast, v=0; v=fast, phi=0\n")
+    assert first != tree("0: alpha>pos_small; v=0, phi=r_fast; #1\n"  # another speed
+                         "1: alpha<neg_small; v=0, phi=l_fast; v=slow, phi=0\n")
+    assert first != tree("0: alpha<neg_small; v=0, phi=l_fast; #1\n"  # tests swapped
+                         "1: alpha>pos_small; v=0, phi=r_fast; v=fast, phi=0\n")
