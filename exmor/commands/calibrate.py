@@ -57,13 +57,22 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.set_defaults(func=calibrate_command)
 
 
+def _millimetres(word: str) -> float:
+    """One of --distances' numbers; ValueError naming the word that is none."""
+    try:
+        return float(word)
+    except ValueError:
+        raise ValueError(f"{word.strip()!r} is not a number (give distances in mm, "
+                         "comma-separated, like 10,20,30)") from None
+
+
 def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
                       err: TextIO | None = None, answers: TextIO | None = None) -> int:
     out, err, answers = out or sys.stdout, err or sys.stderr, answers or sys.stdin
     robot_model = robot_profile(getattr(args, "robot", None) or DEFAULT_ROBOT)
     try:
         distances = (distances_for(robot_model) if args.distances is None else
-                     check_distances([float(d) for d in args.distances.split(",")]))
+                     check_distances([_millimetres(d) for d in args.distances.split(",")]))
     except ValueError as exc:
         print(f"exmor calibrate: --distances: {exc}", file=err)
         return EXIT_BAD_INPUT

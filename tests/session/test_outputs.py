@@ -262,6 +262,13 @@ def test_a_goal_and_calibration_distances_must_be_finite(value, tmp_path):
     assert "exmor calibrate: --distances: distances must be finite" in distances.stderr
 
 
+def test_calibration_distances_that_are_not_numbers_are_named(tmp_path):
+    done = exmor("calibrate", "--out", str(tmp_path / "p.toml"), "--distances", "10,20mm,30")
+    assert done.returncode == 2 and not (tmp_path / "p.toml").exists()
+    assert done.stderr.strip() == ("exmor calibrate: --distances: '20mm' is not a number (give "
+                                   "distances in mm, comma-separated, like 10,20,30)")
+
+
 @pytest.mark.parametrize("args", [("run", "--log", "-", *QUICK),
                                   ("compare", "examples/rules/fig7a_turn_then_go.rules",
                                    "--seeds", "1", "--csv", "-")])
