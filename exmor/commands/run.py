@@ -127,7 +127,14 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
     if getattr(args, "no_escape", False):
         options = options.replace(goal=options.goal.replace(escape=False))
     map_settings = None
-    if args.map or args.map_out or level == "map":
+    shaping = [flag for flag, value in (("--map-sensors", args.map_sensors), ("--cell", args.cell),
+                                        ("--map-storage", args.map_storage)) if value is not None]
+    if shaping and not (args.map or args.map_out or level in ("map", "explore")):
+        verb = "say" if len(shaping) > 1 else "says"
+        raise ExperimentError(f"{', '.join(shaping)} {verb} how the map is built, but this run "
+                              f"builds none (level {level}): add --map METHOD, or run the "
+                              "map or explore level")
+    if args.map or args.map_out or level in ("map", "explore"):
         sensors = None
         if args.map_sensors is not None:
             try:

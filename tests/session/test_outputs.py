@@ -262,6 +262,19 @@ def test_a_goal_and_calibration_distances_must_be_finite(value, tmp_path):
     assert "exmor calibrate: --distances: distances must be finite" in distances.stderr
 
 
+def test_map_options_for_a_run_that_builds_no_map_are_refused_and_explore_takes_them():
+    # --cell and --map-sensors were ignored without a word: by a goal run, which builds no
+    # map, and by an exploration, which built its map from the options file alone
+    done = exmor("run", "--goal", "100,0", "--cell", "10", "--map-sensors", "abc")
+    assert done.returncode == 2
+    assert done.stderr.strip() == ("exmor run: --map-sensors, --cell say how the map is built, "
+                                   "but this run builds none (level goal): add --map METHOD, "
+                                   "or run the map or explore level")
+    explored = exmor("run", "--level", "explore", "--cell", "10", "--max-time", "3", "--json")
+    assert explored.returncode == 0, explored.stderr
+    assert json.loads(explored.stdout)["map"]["cell"] == 10
+
+
 def test_calibration_distances_that_are_not_numbers_are_named(tmp_path):
     done = exmor("calibrate", "--out", str(tmp_path / "p.toml"), "--distances", "10,20mm,30")
     assert done.returncode == 2 and not (tmp_path / "p.toml").exists()
