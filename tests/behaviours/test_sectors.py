@@ -202,6 +202,23 @@ def test_a_path_may_come_back_to_a_sector_but_never_repeats_it_in_a_row():
     assert path == [(0, 0), (1, 0), (2, 0), (1, 0), (0, 0)]
 
 
+def test_a_clamped_ring_that_drifts_off_the_grid_stays_closed_and_encloses_the_obstacle():
+    # one_obstacle, noise seed 0: the odometry had the loop round the box run 10 mm beyond
+    # the outer wall's path along one side; skipped there, the ring had a gap, the flood
+    # leaked in, nothing was enclosed and the box was circled four times (202 s, not 64 s)
+    grid = SectorGrid(0, 0, 100, 6, 4)
+    drifted = [(50, 50), (550, 50), (550, 350), (-10, 350), (-10, 50), (50, 50)]
+    skipped = grid.sectors_on_path(drifted)
+    assert (0, 2) not in skipped  # the gap
+    ring = grid.sectors_on_path(drifted, clamp=True)
+    assert four_connected(ring) and set(ring) == box_ring(0, 0, 5, 3)
+    enclosed = grid.enclose_obstacle(ring)["unreachable"]
+    assert enclosed == {(i, j) for i in range(1, 5) for j in (1, 2)}
+    # far off: clamped onto the edge sectors, not skipped
+    assert grid.sectors_on_path([(-1e9, 150), (150, 150)], clamp=True) == [(0, 1), (1, 1)]
+    assert grid.sectors_on_path([(900, 900)], clamp=True) == [(5, 3)]
+
+
 # --- the outer wall ring (steps 5-6) --------------------------------------------------------
 
 def test_outside_a_rectangular_ring_everything_becomes_unreachable():

@@ -255,3 +255,15 @@ def test_the_goal_and_avoid_levels_taking_turns_at_a_black_corner_is_noticed_wit
     assert any("took turns" in r["why"] for r in report["recoveries"])
     assert report["coverage"] >= 0.9, report
     assert odometry_error(session) < 300
+
+
+def test_an_obstacle_loop_the_odometry_puts_beyond_the_outer_wall_is_gone_round_once():
+    # noise seed 0 (the default of `exmor run`): the loop round the box ran beyond the outer
+    # wall's path on one side; its ring had a gap there, enclosed nothing, and the box was
+    # gone round four times more (revisits 4, 202 s against 61-71 s for seeds 1-5)
+    result, _ = explore("one_obstacle", ideal=False, seed=0)
+    report = result.extra["exploration"]
+    assert report["complete"] and report["coverage"] >= 0.9
+    circled = [loop for loop in report["loops"] if loop["kind"] == "obstacle"]
+    assert len(circled) == 1 and circled[0]["unreachable"] > 0, report["loops"]
+    assert report["revisits"] <= 1 and report["time"] < 120

@@ -79,7 +79,7 @@ class Circling:
             tracker.turning <= -math.radians(OUTER_WALL_TURN_DEG)
         if not tracker.done and not cut_short:
             return labelled(proposal, "circle")
-        loop = grid.sectors_on_path(tracker.ring())
+        loop = grid.sectors_on_path(tracker.ring(), clamp=True)
         summary = dict(tracker.summary(), sectors=len(set(loop)), cut_short=cut_short)
         self.loops.append(summary)
         self.phase = Phase.NAVIGATE

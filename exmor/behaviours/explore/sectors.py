@@ -198,13 +198,17 @@ class SectorGrid:
         return [(i, j) for j in range(j0, j1 + 1) for i in range(i0, i1 + 1)
                 if i in (i0, i1) or j in (j0, j1)]
 
-    def sectors_on_path(self, points: Iterable[tuple[float, float]]) -> list[Sector]:
+    def sectors_on_path(self, points: Iterable[tuple[float, float]], *,
+                        clamp: bool = False) -> list[Sector]:
         """Step 2: the sectors a polyline passes, in order and 4-connected (every sector a
         segment touches, not only those of its points), so a ring of them has no gap, not even
         a diagonal one, a flood fill could leak through. Where a segment crosses exactly
         through a sector corner, the sector beside it along x is taken first. Parts off the
-        grid are skipped; a sector may come again later (a loop), never twice in a row."""
+        grid are skipped, or with `clamp` moved onto its edge sectors, so that a ring round an
+        obstacle whose odometry drifted beyond the outer wall's path stays closed; a sector
+        may come again later (a loop), never twice in a row."""
         path: list[Sector] = []
+        top_x, top_y = math.nextafter(self._columns, 0), math.nextafter(self._rows, 0)
 
         def add(cell: Sector) -> None:
             if self.contains(cell) and (not path or path[-1] != cell):
@@ -215,6 +219,8 @@ class SectorGrid:
             if not (math.isfinite(x) and math.isfinite(y)):
                 continue
             point = ((x - self._x0) / self._size, (y - self._y0) / self._size)
+            if clamp:
+                point = (min(max(point[0], 0.0), top_x), min(max(point[1], 0.0), top_y))
             if previous is None:
                 add((math.floor(point[0]), math.floor(point[1])))
             else:
