@@ -252,3 +252,20 @@ def test_what_two_lost_circles_saw_is_explained_even_on_the_outer_walls_ring():
     assert lose_a_circle(level, seen, 30.0) == "explore: obstacle lost"
     assert level.grid.state((2, 0)) is SectorState.OBSTACLE
     assert not level._unexplained(*seen)  # no third circle for it
+
+
+def test_a_circle_along_most_of_the_outer_walls_loop_went_round_the_room_again():
+    # room 95056, ideal (until getting near an obstacle steered at the sighting): a circle
+    # begun at a wall jutting out of the outer wall went the room's way round, as long as
+    # its loop and through its sectors alone; taken for an obstacle, the room's inside was
+    # given up as that obstacle's (coverage 0.84)
+    level = navigating()
+    level.grid = SectorGrid(0.0, 0.0, 100.0, 5, 4)
+    ring = [(50.0, 50.0), (450.0, 50.0), (450.0, 350.0), (50.0, 350.0), (50.0, 50.0)]
+    level._outer_ring = ring
+    lap = level.grid.sectors_on_path(ring)
+    assert level._round_the_room_again(lap, 1400.0)  # the lap is 1,400 mm
+    assert not level._round_the_room_again(lap, 1000.0)  # too short: not the whole lap
+    inner = level.grid.sectors_on_path([(150.0, 150.0), (350.0, 150.0), (350.0, 250.0),
+                                        (150.0, 250.0), (150.0, 150.0)])
+    assert not level._round_the_room_again(inner, 1400.0)  # round an obstacle inside it

@@ -11,8 +11,9 @@ import pytest
 
 from exmor.behaviours.explore.sectors import SectorState
 from exmor.behaviours.explore.settings import ExploreSettings
+from exmor.khepera.twin.rooms import generate_room
 from exmor.session.experiment import Experiment, build_session
-from exmor.session.options import ExploreOptions, Options
+from exmor.session.options import ExploreOptions, Options, RobotOptions
 from exmor.session.records import Outcome
 from tests.conftest import ROOT, TEST_WORLDS, WORLDS
 
@@ -204,10 +205,15 @@ def test_wall_following_follows_with_the_forward_file_and_says_when_the_wall_was
 
 
 def test_a_circle_that_follows_the_outer_wall_is_cut_short_as_a_revisit():
-    # Figure 5's arena with the twin's noise (seed 1): the drifted outer wall is taken for
-    # an obstacle, and the circle is ended once it has turned 225 degrees clockwise, not
-    # after a lap and a half.
-    result, _ = explore("one_obstacle", ideal=False, seed=1)
+    # generated room 500006, ideal: the outer wall is taken for an obstacle, and the circle
+    # is ended once it has turned 225 degrees clockwise, not after a lap and a half (found
+    # in Figure 5's arena with noise seed 1 until getting near steered at the sighting)
+    session = build_session(Experiment(level="explore", world=generate_room(500006),
+                                       ideal=True, seed=500006, max_time=None))
+    try:
+        result = session.run()
+    finally:
+        session.close()
     report = result.extra["exploration"]
     assert result.outcome is Outcome.EXPLORED
     cut = [loop for loop in report["loops"] if loop.get("cut_short")]
@@ -246,13 +252,20 @@ def test_a_vertex_beside_the_robot_costs_neither_the_odometry_nor_the_map():
     assert odometry_error(session) < 100
 
 
-def test_the_goal_and_avoid_levels_taking_turns_at_a_black_corner_is_noticed_within_seconds():
-    # room 9105 with noise: wedged at the box's corner while the goal and avoid levels take
-    # turns; noticed after 20 s, the odometry was 300 mm off (coverage 0.79)
-    result, session = explore("black_box_corner", ideal=False, seed=9105)
+@pytest.mark.parametrize("world, seed, dither", [("black_box_corner", 9105, False),
+                                                 ("several_obstacles", 7, True)])
+def test_the_goal_and_avoid_levels_taking_turns_at_a_corner_is_noticed_within_seconds(
+        world, seed, dither):
+    # room 9105 with noise: wedged at the box's black corner while the goal and avoid levels
+    # took turns; noticed after 20 s, the odometry was 300 mm off (coverage 0.79). Since
+    # getting near an obstacle steers at the sighting that corner is gone round and never
+    # wedged into; in the several-obstacles world with noise seed 7 the levels still take
+    # turns once (at 68 s), and that is noticed
+    result, session = explore(world, ideal=False, seed=seed)
     report = result.extra["exploration"]
     assert result.outcome is Outcome.EXPLORED, result.message
-    assert any("took turns" in r["why"] for r in report["recoveries"])
+    if dither:
+        assert any("took turns" in r["why"] for r in report["recoveries"])
     assert report["coverage"] >= 0.9, report
     assert odometry_error(session) < 300
 
@@ -267,3 +280,16 @@ def test_an_obstacle_loop_the_odometry_puts_beyond_the_outer_wall_is_gone_round_
     circled = [loop for loop in report["loops"] if loop["kind"] == "obstacle"]
     assert len(circled) == 1 and circled[0]["unreachable"] > 0, report["loops"]
     assert report["revisits"] <= 1 and report["time"] < 120
+
+
+def test_getting_near_an_obstacle_steers_at_where_it_was_seen():
+    # the e-puck, noise seed 1: the box's corner seen 17° to the right at 56 mm; driven
+    # straight on, it was passed at about 50 mm, never within `approach`, and the follower
+    # began with nothing beside it: three loops of 200 mm round nothing, 137 s in all
+    options = Options(robot=RobotOptions(model="epuck"))
+    result, _ = explore("one_obstacle", ideal=False, seed=1, options=options)
+    report = result.extra["exploration"]
+    assert report["complete"] and report["coverage"] >= 0.9
+    circled = [loop for loop in report["loops"] if loop["kind"] == "obstacle"]
+    assert circled and all(loop["encloses"] for loop in circled), report["loops"]
+    assert not report["recoveries"] and report["time"] < 80

@@ -109,12 +109,16 @@ def test_steps_blocked_on_the_way_do_not_end_the_exploration_early():
     # last free region without a way in, and "every sector is marked" came at 108 s with
     # coverage 0.87. Blocked steps now get one more try at the end (test_explore_navigation),
     # and since a lap rejoins its first stretch within 4 % of its length the noisy run takes
-    # another way and blocks none; without noise a step is still blocked there.
+    # another way and blocks none; since getting near an obstacle steers at the sighting
+    # the ideal run blocks none either, and room 95062 (ideal) is where a step is blocked.
     for ideal in (False, True):
         _, result = explore_room(8011, ideal=ideal, profile=FOUND_MISCALIBRATED)
         report = result.extra["exploration"]
         assert report["complete"] and report["coverage"] >= 0.9, (ideal, report)
+    _, result = explore_room(95062, ideal=True)
+    report = result.extra["exploration"]
     assert any("step into the waypoint" in r["plan"] for r in report["recoveries"])
+    assert report["complete"] and report["coverage"] >= 0.9, report
 
 
 def test_a_lap_that_circled_in_free_space_on_the_way_is_still_the_outer_wall():
@@ -252,13 +256,15 @@ def test_a_wall_followed_at_one_distance_for_two_metres_is_no_vertex_pushed_into
 def test_a_circle_that_went_round_the_room_again_gives_up_nothing_inside_it():
     # room 95056, ideal: a circle begun at a wall jutting out of the outer wall went round
     # the room along its outer wall, closed by its length after turning +212°, and was
-    # taken for an obstacle: the room's inside, 20 sectors, was given up as its inside
+    # taken for an obstacle: the room's inside, 20 sectors, was given up as its inside.
+    # Since getting near an obstacle steers at the sighting, that circle goes round the
+    # obstacle it set out for; `test_explore_navigation` keeps the rule itself.
     _, result = explore_room(95056, ideal=True)
     report = result.extra["exploration"]
     assert report["complete"] and report["coverage"] >= 0.9, report
     circles = [loop for loop in report["loops"][1:] if loop["length_mm"] > 2000]
-    assert circles and all(loop["revisit"] and not loop.get("unreachable")
-                           for loop in circles), report["loops"]
+    assert all(loop["revisit"] and not loop.get("unreachable") for loop in circles), \
+        report["loops"]
 
 
 @pytest.mark.parametrize("seed, ideal", [(210018, True), (210024, False)])

@@ -11,11 +11,20 @@ from exmor.behaviours.explore.loop import OBSTACLE, encloses, inside_by, path_le
 from exmor.behaviours.explore.picture import Phase
 from exmor.behaviours.explore.sectors import SectorState
 from exmor.behaviours.levels import Proposal
-from exmor.behaviours.percept import Percept
+from exmor.behaviours.percept import Goal, Percept, goal_geometry
 from exmor.maps.model import readings_from_percept
 
 APPROACH_S = 5.0
 """Seconds to get near an obstacle before circling it from wherever the robot is."""
+
+APPROACH_GAIN = 2.0
+APPROACH_TURN_DEG_S = 90.0
+APPROACH_STEER_WITHIN_DEG = 30.0
+"""Getting near turns at GAIN °/s per degree the sighting lies off the heading (at most
+TURN °/s): driving on while it lies within STEER_WITHIN degrees, on the spot beyond that
+while nothing is near, straight on otherwise. Turned on the spot towards a sighting far
+to the side with a wall near, the robot turned into what the avoid level turned it away
+from, tick after tick (`several_obstacles`, noise seed 0)."""
 
 OUTER_WALL_TURN_DEG = 225.0
 """A circle that has turned this far clockwise is following the outer wall, not an
@@ -69,7 +78,7 @@ class Circling:
             d = percept.distances  # near ahead, or already alongside on the left
             near = min(d[0], d[1], d[2], d[3], d[4]) < self.settings.approach
             if not near and percept.time - self._approach_since < APPROACH_S:
-                return Proposal(MotionCommand(self.forward_speed, 0.0),
+                return Proposal(self._towards_sighting(percept),
                                 fired="circle: approach the obstacle")
             self.follower.begin(percept)
         proposal = self.follower.propose(percept, reacquire=False)
@@ -120,7 +129,23 @@ class Circling:
             self._ring_sectors -= {*loop, where}
         if tracker.kind == OBSTACLE:
             self._circled |= set(loop)
+            if round_it and not tracker.abandoned and not room_again:
+                self._obstacle_rings.append(tracker.ring())
         return Proposal(STOP, fired="explore: obstacle done")
+
+    def _towards_sighting(self, percept: Percept) -> MotionCommand:
+        """Getting near steers at where the obstacle was seen: driven straight on, a corner
+        seen 17° to the right was passed at 50 mm, never came within `approach`, and the
+        follower began with nothing beside it and circled in free space (the e-puck in
+        `one_obstacle`, noise seed 1: three loops of 200 mm round nothing, 137 s, not 50)."""
+        px, py = self._circle_point
+        alpha = goal_geometry(percept.pose, Goal(px, py)).alpha
+        turn = max(-APPROACH_TURN_DEG_S, min(APPROACH_TURN_DEG_S, APPROACH_GAIN * alpha))
+        if abs(alpha) <= APPROACH_STEER_WITHIN_DEG:
+            return MotionCommand(self.forward_speed, turn)
+        if min(percept.distances[:6]) >= self.settings.detect:  # nothing the avoid level
+            return MotionCommand(0.0, turn)  # turns from: face the sighting first
+        return MotionCommand(self.forward_speed, 0.0)
 
     def _unknown_obstacle_ahead(self, percept: Percept) -> tuple[float, float] | None:
         """Where a front sensor sees something near that no known obstacle or wall
@@ -144,6 +169,8 @@ class Circling:
                 for dx, dy in ((0, 0), (margin, 0), (-margin, 0), (0, margin), (0, -margin))]
         if near[0] is None:
             return False  # beyond the array: the outer wall
+        if any(encloses(ring, px, py) for ring in self._obstacle_rings):
+            return False  # an obstacle gone round, wherever its sectors lie
         known = [q for q in near if q is not None
                  and grid.state(q) in (SectorState.OBSTACLE, SectorState.UNREACHABLE)]
         if any(q not in self._ring_sectors for q in known):

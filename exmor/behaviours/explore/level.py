@@ -54,8 +54,8 @@ from exmor.body import KHEPERA_I, Body
 __all__ = ["ExploreLevel", "ExplorePicture", "ExploreSettings", "Phase", "wall_on_left"]
 
 SIDES_AND_FRONT = (1, 2, 3, 4)
-"""Seeking, and getting near an obstacle before circling it, drive straight on a heading no
-wall was made parallel to: any of these seeing something whose reading never changes while
+"""Seeking, and getting near an obstacle before circling it, drive on a heading no wall was
+made parallel to: any of these seeing something whose reading never changes while
 the odometry runs is being pushed. Not the 90° sensors: alongside a wall met by chance they
 read the same while the robot drives on (room 2259, ideal)."""
 
@@ -104,6 +104,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._lost_since_kept = 0  # such loops since the last loop kept, wherever begun
         self._short_loops: list[tuple[int, list[tuple[float, float]]]] = []  # (try, ring)
         self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
+        self._obstacle_rings: list[list[tuple[float, float]]] = []  # paths gone round them
         self._circle_point = (0.0, 0.0)  # where the obstacle being circled was seen
         self._approach_since = 0.0
         self._failed: dict[tuple[int, int], int] = {}  # sectors where circling failed
