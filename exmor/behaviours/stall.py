@@ -20,8 +20,8 @@ from exmor.behaviours.percept import Goal, Pose
 from exmor.quick_init import quick_init
 
 NO_PROGRESS = "no_progress"
-"""Asked to move for a whole window, and no nearer the goal (or no farther from where the
-window began) than `StallSettings.progress`."""
+"""Asked to move for a whole window, and no nearer the goal (or never farther from where
+the window began) than `StallSettings.progress`."""
 
 DITHER = "dither"
 """The same, while two (level, rule) pairs took turns at least `switches` times."""
@@ -243,7 +243,11 @@ class StallDetector:
                           for x in window)
             progress = rho0 - nearest  # how much nearer the goal it ever got
         else:
-            progress = math.hypot(last.pose.x - first.pose.x, last.pose.y - first.pose.y)
+            x0, y0 = first.pose.x, first.pose.y
+            progress = math.hypot(last.pose.x - x0, last.pose.y - y0)
+            if progress < s.progress:  # back where it was: did it ever get away?
+                # (an exploration went out to an obstacle and back along it in 10 s)
+                progress = max(math.hypot(x.pose.x - x0, x.pose.y - y0) for x in window)
         if progress >= s.progress:
             return None
         counts = self._keys.most_common(3)

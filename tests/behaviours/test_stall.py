@@ -86,6 +86,20 @@ def test_driving_away_is_progress_without_a_goal():
     assert feed(detector, samples) == []
 
 
+def test_going_out_and_back_within_the_window_is_progress_without_a_goal():
+    # `one_obstacle`, noise seed 0: the lap of the outer wall ended near the start, the
+    # robot drove 160 mm out to the box and came back along it, 23 mm from where it was
+    # 10 s before; the window was reported "stuck at the box for 10 s"
+    detector = StallDetector()
+    out_and_back = [Sample(i * DT, Pose(80.0 - abs(80.0 - i * DT * 16.0), 0.0),
+                           MotionCommand(40.0, 0.0), "explore", "circle: 5")
+                    for i in range(168)]  # 10 s: 80 mm out, 80 mm back
+    assert feed(detector, out_and_back) == []
+    rocking = [Sample(i * DT, Pose(10.0 - abs(10.0 - i * DT * 2.0), 0.0),
+                      MotionCommand(40.0, 0.0), "explore", "circle: 5") for i in range(200)]
+    assert [stall.kind for stall in feed(StallDetector(), rocking)] == [NO_PROGRESS]
+
+
 def test_a_stall_ends_when_the_robot_gets_going_and_a_new_one_is_a_new_record():
     detector = StallDetector()
     samples = list(vertex_push(15.0))

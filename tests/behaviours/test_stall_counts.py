@@ -21,14 +21,15 @@ def verdict_afresh(detector: StallDetector):
     moving = sum(x.command.v != 0 or x.command.phi != 0 for x in window)
     if moving < s.moving_share * len(window):
         return None
-    first, last = window[0], window[-1]
+    first = window[0]
     target = first.target if all(x.target == first.target for x in window) else None
     if target is not None:
         rho0 = math.hypot(target.x - first.pose.x, target.y - first.pose.y)
         progress = rho0 - min(math.hypot(target.x - x.pose.x, target.y - x.pose.y)
                               for x in window)
-    else:
-        progress = math.hypot(last.pose.x - first.pose.x, last.pose.y - first.pose.y)
+    else:  # how far it ever got from where the window began
+        progress = max(math.hypot(x.pose.x - first.pose.x, x.pose.y - first.pose.y)
+                       for x in window)
     if progress >= s.progress:
         return None
     keys = [(x.level, x.fired) for x in window]

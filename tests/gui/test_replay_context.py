@@ -174,10 +174,14 @@ def test_the_fired_rules_line_of_the_file_is_shown(replay):
 def test_a_stall_shows_in_the_banner_while_it_lasted(qtbot, tmp_path):
     from exmor.gui.replay_window import ReplayWindow
 
-    log = tmp_path / "explore.csv"
-    session = build_session(Experiment(level="explore", ideal=True, log_path=log,
+    # the vertex: goal_smooth.rules behind the triangle, with the escape off
+    log = tmp_path / "vertex.csv"
+    options = parse_options("[goal]\nescape = false\n")
+    session = build_session(Experiment(level="goal", goal=Goal(330.0, -420.0), log_path=log,
+                                       goal_file=ROOT / "examples" / "rules" /
+                                       "goal_smooth.rules", options=options,
                                        world=ROOT / "examples" / "worlds" /
-                                       "several_obstacles.toml", max_time=60))
+                                       "several_obstacles.toml", max_time=30))
     try:
         session.run()
     finally:
