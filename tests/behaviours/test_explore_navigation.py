@@ -269,3 +269,18 @@ def test_a_circle_along_most_of_the_outer_walls_loop_went_round_the_room_again()
     inner = level.grid.sectors_on_path([(150.0, 150.0), (350.0, 150.0), (350.0, 250.0),
                                         (150.0, 250.0), (150.0, 150.0)])
     assert not level._round_the_room_again(inner, 1400.0)  # round an obstacle inside it
+
+
+def test_the_straight_way_out_of_wall_sectors_never_crosses_an_obstacles_inside():
+    # several_obstacles, noise seed 2: among wall sectors, the robot was sent straight to
+    # the nearest passable sector, through the inside of the box and triangle gone round as
+    # one (their gap too narrow); the goal and avoid levels took turns there for 11 s
+    level = navigating()
+    grid = level.grid = SectorGrid(0.0, 0.0, 80.0, 4, 5)
+    grid.mark([(i, j) for i in range(4) for j in range(5)], SectorState.OBSTACLE)
+    grid.set_state((2, 1), SectorState.UNREACHABLE)
+    grid.set_state((3, 1), SectorState.UNMARKED)  # nearest, behind the inside
+    grid.set_state((1, 4), SectorState.UNMARKED)  # farther, in the clear
+    assert level._way_in((0, 1)) == (1, 4)
+    grid.set_state((1, 4), SectorState.OBSTACLE)
+    assert level._way_in((0, 1)) == (0, 1)  # no straight way: sector by sector from here

@@ -205,11 +205,13 @@ def test_wall_following_follows_with_the_forward_file_and_says_when_the_wall_was
 
 
 def test_a_circle_that_follows_the_outer_wall_is_cut_short_as_a_revisit():
-    # generated room 500006, ideal: the outer wall is taken for an obstacle, and the circle
-    # is ended once it has turned 225 degrees clockwise, not after a lap and a half (found
-    # in Figure 5's arena with noise seed 1 until getting near steered at the sighting)
-    session = build_session(Experiment(level="explore", world=generate_room(500006),
-                                       ideal=True, seed=500006, max_time=None))
+    # generated room 500037 with noise: the outer wall is taken for an obstacle, and the
+    # circle is ended once it has turned 225 degrees clockwise, not after a lap and a half
+    # (found in Figure 5's arena with noise seed 1 until getting near steered at the
+    # sighting, then in room 500006 until the straight way out of wall sectors kept off
+    # obstacles' insides)
+    session = build_session(Experiment(level="explore", world=generate_room(500037),
+                                       ideal=False, seed=500037, max_time=None))
     try:
         result = session.run()
     finally:
@@ -253,14 +255,14 @@ def test_a_vertex_beside_the_robot_costs_neither_the_odometry_nor_the_map():
 
 
 @pytest.mark.parametrize("world, seed, dither", [("black_box_corner", 9105, False),
-                                                 ("several_obstacles", 7, True)])
+                                                 ("labyrinth", 0, True)])
 def test_the_goal_and_avoid_levels_taking_turns_at_a_corner_is_noticed_within_seconds(
         world, seed, dither):
     # room 9105 with noise: wedged at the box's black corner while the goal and avoid levels
     # took turns; noticed after 20 s, the odometry was 300 mm off (coverage 0.79). Since
     # getting near an obstacle steers at the sighting that corner is gone round and never
-    # wedged into; in the several-obstacles world with noise seed 7 the levels still take
-    # turns once (at 68 s), and that is noticed
+    # wedged into; in the labyrinth with noise seed 0 the levels still take turns once (at
+    # 70 s), and that is noticed
     result, session = explore(world, ideal=False, seed=seed)
     report = result.extra["exploration"]
     assert result.outcome is Outcome.EXPLORED, result.message

@@ -96,8 +96,12 @@ def test_a_target_behind_a_thin_wall_is_reached_round_its_tip():
     # a thin wall jutting out, and drove straight at the nearest free sector, which lay
     # behind it; target after target was given up there (40 of them, coverage 0.82). Now a
     # failed straight drive is not tried again, and a wrong step across wall sectors is
-    # blocked: the way goes round the wall's tip.
+    # blocked: the way goes round the wall's tip. Since the straight way out keeps off the
+    # insides of obstacles gone round, room 12003 never drives it; room 500004 (ideal) does.
     _, result = explore_room(12003, ideal=False)
+    report = result.extra["exploration"]
+    assert report["targets_given_up"] <= 2 and report["coverage"] >= 0.9, report
+    _, result = explore_room(500004, ideal=True)
     report = result.extra["exploration"]
     plans = [r["plan"] for r in report["recoveries"]]
     assert any(p.startswith("no straight drive out") for p in plans), plans

@@ -284,7 +284,8 @@ class Navigation:
     def _way_in(self, here: tuple[int, int]) -> tuple[int, int]:
         """Where a path may start: the robot's sector, unless it lies among wall sectors
         with no passable neighbour (as after following the outer wall, in a corner); then
-        the nearest passable sector, which the goal level drives to straight."""
+        the nearest passable sector the straight line to which crosses no unreachable one
+        (the inside of an obstacle gone round), which the goal level drives to straight."""
         grid = self.grid
         assert grid is not None
         i, j = here
@@ -294,9 +295,11 @@ class Navigation:
         hx, hy = grid.centre(here)
         passable = [(a, b) for a in range(grid.columns) for b in range(grid.rows)
                     if grid.passable((a, b))]
-        if not passable:
-            return here
-        return min(passable, key=lambda s: math.dist(grid.centre(s), (hx, hy)))
+        for sector in sorted(passable, key=lambda s: math.dist(grid.centre(s), (hx, hy))):
+            line = grid.sectors_on_path([(hx, hy), grid.centre(sector)])
+            if not any(grid.state(s) is SectorState.UNREACHABLE for s in line):
+                return sector
+        return here  # every straight way out crosses an obstacle's inside: sector by sector
 
     def _sector_here(self, x: float, y: float) -> tuple[int, int]:
         """The robot's sector; the nearest one when odometry has it outside the array."""
