@@ -245,9 +245,11 @@ class StallDetector:
         else:
             x0, y0 = first.pose.x, first.pose.y
             progress = math.hypot(last.pose.x - x0, last.pose.y - y0)
-            if progress < s.progress:  # back where it was: did it ever get away?
-                # (an exploration went out to an obstacle and back along it in 10 s)
-                progress = max(math.hypot(x.pose.x - x0, x.pose.y - y0) for x in window)
+            # back where it was: did it ever get away? (an exploration went out to an
+            # obstacle and back along it in 10 s); the first pose that far answers it
+            if progress < s.progress and any(math.hypot(x.pose.x - x0, x.pose.y - y0)
+                                             >= s.progress for x in window):
+                return None
         if progress >= s.progress:
             return None
         counts = self._keys.most_common(3)

@@ -19,6 +19,7 @@ from exmor.fuzzy.problems import error
 from exmor.fuzzy.rule_parser import rule_block
 from exmor.fuzzy.shapes import KINDS
 from exmor.language.diagnostics import Diagnostic, show
+from exmor.language.text import decimal_comma_hint
 
 _OTHER_BLOCKS = {"VAR": "END_VAR", "VAR_IN_OUT": "END_VAR", "VAR_GLOBAL": "END_VAR",
                  "VAR_EXTERNAL": "END_VAR", "VAR_TEMP": "END_VAR", "VAR_ACCESS": "END_VAR",
@@ -269,9 +270,8 @@ class _Parser(Cursor):
                             else (mu_token, after) if _touching(mu_token, self.token, after)
                             else None)
                     if pair is not None:
-                        whole, part = pair[0].text, pair[1].text
-                        raise self.fail("`)`", hint=f"numbers take a decimal point: "
-                                        f"`{whole}.{part}`, not `{whole},{part}`")
+                        raise self.fail("`)`", hint=decimal_comma_hint(pair[0].text,
+                                                                       pair[1].text))
                 closing = self.expect(RPAREN, "`)`")
                 points.append(s.Point(x, mu, s.Span(opening.line, opening.col,
                                                     closing.end_col)))

@@ -55,3 +55,9 @@ def format_number(value: float) -> str:
     if value.is_integer():
         return str(int(value))
     return format(Decimal(repr(value)), "f")
+
+
+def decimal_comma_hint(whole: str, part: str) -> str:
+    """What both languages say of a number written with a decimal comma (`5,5`), as German
+    and French keyboards give it: the digits before the comma and after it."""
+    return f"numbers take a decimal point: `{whole}.{part}`, not `{whole},{part}`"

@@ -22,7 +22,7 @@ from typing import NoReturn
 
 from exmor.language.diagnostics import ERROR, Diagnostic, show
 from exmor.language.syntax import NameRef, Number, Span, Value
-from exmor.language.text import split_lines
+from exmor.language.text import decimal_comma_hint, split_lines
 from exmor.rules.lexer import (AND_HINT, BAD, COLON, COMMA, END, HASH, IDENT, NUMBER, OP,
                                OR_HINT, SEMI, LexedLine, Token, lex_line)
 from exmor.rules.syntax import (Act, Assignment, Blank, Comment, Jump, Outcome, Rule,
@@ -203,8 +203,7 @@ class _LineParser:
         comma, before = self.tokens[self.pos - 1], self.tokens[self.pos - 2]
         if comma.kind == COMMA and before.kind == NUMBER \
                 and before.end_col == comma.col and comma.end_col == token.col:
-            return f"numbers take a decimal point: `{before.text}.{token.text}`, not " \
-                   f"`{before.text},{token.text}`"
+            return decimal_comma_hint(before.text, token.text)
         return None
 
     def whole_number(self, token: Token) -> int:
