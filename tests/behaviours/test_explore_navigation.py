@@ -6,6 +6,7 @@ import math
 
 from exmor.behaviours import Goal, MotionCommand, Pose
 from exmor.behaviours.explore.level import ExploreLevel, ExploreSettings, Phase
+from exmor.behaviours.explore.loop import LoopTracker
 from exmor.behaviours.explore.sectors import SectorGrid, SectorState
 from exmor.behaviours.levels import GoalLevel
 from tests.behaviours.helpers import percept, says, silent
@@ -284,3 +285,36 @@ def test_the_straight_way_out_of_wall_sectors_never_crosses_an_obstacles_inside(
     assert level._way_in((0, 1)) == (1, 4)
     grid.set_state((1, 4), SectorState.OBSTACLE)
     assert level._way_in((0, 1)) == (0, 1)  # no straight way: sector by sector from here
+
+
+def lap(corners: list[tuple[float, float]], step: float = 5.0) -> list[tuple[float, float]]:
+    """Points every `step` mm along the closed polyline through `corners`."""
+    points = []
+    for (ax, ay), (bx, by) in zip(corners, corners[1:] + corners[:1]):
+        n = max(1, int(math.hypot(bx - ax, by - ay) / step))
+        points += [(ax + (bx - ax) * k / n, ay + (by - ay) * k / n) for k in range(n)]
+    return points
+
+
+def test_a_loop_taken_for_an_obstacle_met_first_that_ran_the_rooms_way_gives_up_nothing():
+    # room 96019, ideal (until a tip rounded out of sight kept its lap): laps of the room
+    # lost a black wall's tip and circled in free space there (+20-35° a lap), so they were
+    # taken for obstacles met first; the longest became the room, and the insides of the
+    # others, the whole room, were given up ("complete" at coverage 0.72)
+    room = [(0.0, 0.0), (0.0, 600.0), (800.0, 600.0), (800.0, 0.0)]  # clockwise
+    tracker = LoopTracker((0.0, 0.0, math.pi / 2))
+    for x, y in lap(room)[1:] + [(0.0, 0.0), (0.0, 5.0), (0.0, 10.0)]:
+        if tracker.update(x, y, 0.0):
+            break
+    assert tracker.closed
+    level = navigating()
+    level._early_loops = [lap([(20.0, 20.0), (20.0, 560.0), (760.0, 560.0), (760.0, 20.0)]),
+                          lap([(300.0, 200.0), (500.0, 200.0), (500.0, 400.0), (300.0, 400.0)])]
+    level._build_grid(tracker, 60.0)
+    told = [r for r in level.recoveries if r["why"] == "a loop taken for an obstacle met "
+            "first runs the room's way round"]
+    assert len(told) == 1 and "nothing inside it is given up" in told[0]["plan"]
+    grid = level.grid
+    assert grid.state(grid.sector_of(200.0, 300.0)) is not SectorState.UNREACHABLE
+    # the counter-clockwise loop was an obstacle: its inside is given up
+    assert grid.state(grid.sector_of(400.0, 300.0)) is SectorState.UNREACHABLE

@@ -105,10 +105,52 @@ def test_a_loop_that_never_comes_back_is_abandoned_at_its_length_bound():
 
 
 def test_curving_about_with_no_wall_in_sight_loses_the_wall():
+    # left, as round a tip, but on: lost once it has turned 300° (5/6 of the circle)
     tracker = LoopTracker((100.0, 0.0, math.pi / 2), lost_after=300.0)
     drive_circle(tracker, cx=0, cy=0, r=100, turns=2, wall_seen=False)
     assert tracker.lost and not tracker.closed
-    assert tracker.length == pytest.approx(300, abs=3)
+    assert tracker.length == pytest.approx(2 * math.pi * 100 * 300 / 360, abs=3)
+
+
+@pytest.mark.parametrize("how", ["straight on", "turning right", "a wide left curve"])
+def test_going_astray_with_no_wall_in_sight_loses_the_wall_after_300_mm(how):
+    # a right-hand follower given for the left-hand loop turns away from the wall, and a
+    # follower gone astray drives on: neither rounds a tip
+    tracker = LoopTracker((0.0, 0.0, 0.0), lost_after=300.0)
+    radius = {"straight on": math.inf, "turning right": -80.0, "a wide left curve": 400.0}[how]
+    x = y = heading = 0.0
+    for k in range(1, 2000):
+        if math.isfinite(radius):
+            heading = k / radius
+            x, y = radius * math.sin(heading), radius * (1 - math.cos(heading))
+        else:
+            x = float(k)
+        if tracker.update(x, y, heading, wall_seen=False):
+            break
+    assert tracker.lost and tracker.length == pytest.approx(301, abs=1)
+
+
+def test_rounding_a_thin_walls_tip_unseen_keeps_the_loop():
+    # the e-puck in room 800051 (ideal): down one side of a black wall, 323 mm and 242°
+    # round its tip with the wall out of sight, up the other side. Lost at 300 mm, every lap
+    # ended there and the exploration gave up at 884 s; now it is one loop.
+    tracker = LoopTracker((0.0, 0.0, -math.pi / 2))
+    for k in range(1, 301):  # 300 mm down the wall's left side, heading -y, wall on the left
+        assert not tracker.update(0.0, -float(k), -math.pi / 2)
+    r = 77.0
+    for k in range(1, 241):  # 240° left round the tip, centre 77 mm to the left
+        a = math.pi + math.radians(k)
+        x, y = 77.0 + r * math.cos(a), -300.0 + r * math.sin(a)
+        assert not tracker.update(x, y, a + math.pi / 2, wall_seen=False)
+    assert tracker._unseen > tracker.lost_after
+    assert not tracker.update(x, y + 1.0, math.pi / 2)  # the other side in sight
+    assert not tracker.lost and not tracker.done
+
+
+def test_a_tip_never_seen_again_is_lost_at_twice_the_distance():
+    tracker = LoopTracker((0.0, 0.0, 0.0), lost_after=300.0)
+    drive_circle(tracker, cx=0, cy=150, r=150, turns=1, wall_seen=False)  # 0.38°/mm left
+    assert tracker.lost and tracker.length == pytest.approx(601, abs=2)
 
 
 def test_a_short_back_and_forth_near_the_start_is_not_a_loop():

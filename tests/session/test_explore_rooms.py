@@ -151,6 +151,18 @@ def test_a_lap_that_loses_a_black_walls_tip_just_before_its_start_closes_there()
     assert report["time"] < 400 and report["coverage"] >= 0.9, report
 
 
+def test_a_black_walls_tip_rounded_out_of_sight_loses_no_lap():
+    # the e-puck in room 800051, ideal: down one side of a black wall jutting into the
+    # room, round its tip with nothing in sight for 323 mm and 242°, up the other side.
+    # Lost at 300 mm, every lap ended at the tip, and after seeking four other walls the
+    # exploration ended "no wall could be followed round" at 884 s with the map complete
+    _, result = explore_room(800051, ideal=True, model="epuck")
+    report = result.extra["exploration"]
+    assert result.outcome is Outcome.EXPLORED, result.message
+    assert not any(loop["lost"] for loop in report["loops"]), report["loops"]
+    assert report["time"] < 300 and report["coverage"] >= 0.9, report
+
+
 def test_a_wall_in_sight_ahead_is_not_followed_with_it_on_the_right():
     # the e-puck in room 25014, ideal: it went round a polygon beside the wall (a passage
     # of 113 mm for its 70 mm body) nine times and never round the room, and the longest
@@ -195,18 +207,17 @@ def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning()
     assert report["complete"] and report["time"] < 100, report
 
 
-def test_laps_taken_for_obstacles_give_up_nothing_inside_them():
+def test_laps_that_lost_a_black_walls_tip_give_up_nothing_inside_them():
     # room 96019, ideal: each lap of the room lost a black wall's tip just before its start
     # and circled in free space there (turning +20-35°), so the laps were taken for
     # obstacles met first; the longest was then taken for the room, and the insides of the
-    # others, the whole room, became unreachable ("complete" at coverage 0.72). Those laps
-    # are now told by the room's way round or, the longest of them, by spanning the room
-    # (which one depends on the laps' exact paths)
+    # others, the whole room, became unreachable ("complete" at coverage 0.72). They were
+    # told by the room's way round (that rule: test_explore_navigation.py); since a tip
+    # rounded out of sight keeps its lap, the first lap of the room closes
     _, result = explore_room(96019, ideal=True, profile=FOUND_MISCALIBRATED)
     report = result.extra["exploration"]
-    told = [r for r in report["recoveries"] if r["why"].startswith("a loop taken for an "
-                                                                   "obstacle met first")]
-    assert len(told) >= 5 and all("nothing inside it is given up" in r["plan"] for r in told)
+    outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
+    assert outer["kind"] == "outer wall" and outer["closed"], report["loops"]
     assert report["complete"] and report["coverage"] >= 0.9, report
 
 

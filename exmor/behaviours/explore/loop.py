@@ -20,13 +20,17 @@ degrees) with the wall in sight, after turning at least `close_turn_deg` (`rejoi
 failing that it closes the loop anyway once the turning reaches `overshoot_deg` (two
 turns), marking it `overshot`: not one and a half, for a wall that juts out of the outer
 wall turns the loop half a turn more before it is back (along the jut, round its tip, back
-along its other side). It gives up when the path gets longer than `max_length` (`abandoned`): either way the run goes on and never loops
-forever. A follower that lost its wall (nothing on the left for `lost_after` mm: it curves
-about in free space) ends the loop as `lost`, which is not a loop round anything, unless it
-has had a wall in sight for `untwisted_length` mm and loses it within `rejoin_radius` of its
-start: a lap that lost a wall the sensors barely see (a black wall's tip) just before it
-was back, closed there (the e-puck in room 63017 lost four laps so, 51-63 mm from their
-starts, and the exploration gave up with the map complete).
+along its other side). It gives up when the path gets longer than `max_length`
+(`abandoned`): either way the run goes on and never loops forever. A follower that lost its
+wall (nothing on the left for `lost_after` mm: it went astray or curves about in free
+space) ends the loop as `lost`, which is not a loop round anything. Turning left the while,
+as round a thin black wall's tip the sensors miss (the e-puck in room 800051: 323 mm and
+242°, lap after lap lost at 300 mm), it is lost only at `lost_turn_deg` or twice the
+distance (`_rounding_a_tip`). A loop that has had a wall in sight for `untwisted_length`
+mm and loses it within `rejoin_radius` of its start is closed there: a lap that lost a
+wall the sensors barely see (a black wall's tip) just before it was back (the e-puck in
+room 63017 lost four laps so, 51-63 mm from their starts, and the exploration gave up
+with the map complete).
 
 A lap can also be twisted, turning a whole turn each way: following the outer wall, the
 robot leaves it at an obstacle close beside it, goes round that (+360°) and back onto the
@@ -50,6 +54,11 @@ OBSTACLE, OUTER_WALL = "obstacle", "outer wall"
 RING_AREA_SHARE = 0.01
 """A ring that encloses less than this share of its length squared tells nothing by the
 sign of its area (a room's lap encloses about 0.05 of it, a square 1/16, a circle 1/4π)."""
+
+ROUNDING_MIN_DEG = 90.0
+"""Turned left at least this much with no wall in sight, a follower is rounding a wall's tip
+(the e-puck, round a thin black wall's: 224° after 300 mm unseen, 242° in all), and the
+wall is lost only at `LoopTracker.lost_turn_deg` or twice `lost_after`."""
 
 REJOIN_SHARE = 0.04
 """A lap the outer wall's way round (clockwise) comes back onto its first stretch within
@@ -78,7 +87,8 @@ class LoopTracker:
     rejoin_radius: float = 80.0  # mm: this near the loop's first stretch closes it too
     rejoin_length: float = 300.0  # mm: how much of the path's start counts as its first stretch
     close_turn_deg: float = 225.0  # a loop closes only after turning at least this much
-    lost_after: float = 300.0  # mm without a wall on the left: the wall is lost
+    lost_after: float = 300.0  # mm without a wall on the left: the wall is lost, unless
+    lost_turn_deg: float = 300.0  # it rounds a tip (`_rounding_a_tip`): lost at this turn
     untwisted_length: float = 1500.0  # mm: after this, back at the start closes whatever
     # the turning (a twisted lap, see the module's docstring)
     points: list[tuple[float, float]] = field(default_factory=list)
@@ -97,6 +107,7 @@ class LoopTracker:
         self.points = [(x, y)]
         self._last = self.start
         self._unseen = 0.0
+        self._unseen_turning = 0.0  # rad turned since the wall was last in sight
         self._first: list[tuple[float, float, float]] = []  # the first stretch: x, y, heading
         self._first_xy = np.zeros((0, 2))  # the same points as an array, made when asked
         self._joined_at = (x, y)  # where a closed loop came back to
@@ -109,12 +120,14 @@ class LoopTracker:
         lx, ly, lh = self._last
         step = math.hypot(x - lx, y - ly)
         self.length += step
+        turn = math.remainder(heading - lh, math.tau)
         if wall_seen:
             self.contact_length += step
-            self._unseen = 0.0
+            self._unseen = self._unseen_turning = 0.0
         else:
             self._unseen += step
-        self.turning += math.remainder(heading - lh, math.tau)
+            self._unseen_turning += turn
+        self.turning += turn
         self._last = (x, y, heading)
         if (x, y) != self.points[-1]:
             self.points.append((x, y))
@@ -126,8 +139,8 @@ class LoopTracker:
         turned_enough = abs(self.turning) >= math.radians(self.close_turn_deg) \
             or self.length > self.untwisted_length
         if self.left_start and away <= self.close_radius and turned_enough \
-                and self._going_its_way(x, y, heading):
-            self.closed = True
+                and self._unseen <= self.lost_after and self._going_its_way(x, y, heading):
+            self.closed = True  # (not a circle in free space, lost but for its last 60°)
         elif turned_enough and wall_seen and self.length > 2 * self.rejoin_length \
                 and self._on_first_stretch(x, y, heading):
             self.closed = self.rejoined = True
@@ -135,12 +148,21 @@ class LoopTracker:
             self.closed = self.overshot = True
         elif self.length > self.max_length:
             self.abandoned = True
-        elif self._unseen > self.lost_after:
-            if self.contact_length >= self.untwisted_length and away <= self.rejoin_radius:
-                self.closed = True  # a lap lost just before its start: closed there
-            else:
-                self.lost = True
+        elif self._unseen > self.lost_after and self.contact_length >= self.untwisted_length \
+                and away <= self.rejoin_radius:
+            self.closed = True  # a lap lost just before its start: closed there
+        elif self._unseen > self.lost_after and not (
+                self._rounding_a_tip() and self._unseen <= 2 * self.lost_after):
+            self.lost = True
         return self.done
+
+    def _rounding_a_tip(self) -> bool:
+        """Whether the robot, out of sight of any wall, turns left the way a left-hand
+        follower rounds a thin wall's tip: at least `ROUNDING_MIN_DEG`, less than
+        `lost_turn_deg` (more is a circle in free space). Straight on, or turning right, it
+        went astray."""
+        turned = self._unseen_turning
+        return math.radians(ROUNDING_MIN_DEG) <= turned < math.radians(self.lost_turn_deg)
 
     def _going_its_way(self, x: float, y: float, heading: float) -> bool:
         """Back at the start going the way the loop left it (within `START_HEADING_DEG` of a
