@@ -364,3 +364,21 @@ def test_a_path_along_other_walls_is_not_the_same_path():
     half = [p for p in ring if p[0] <= 100]  # the other one along one lobe only
     assert not same_path(half, ring, within=40.0, share=0.8)
     assert not same_path([], ring, within=40.0, share=0.8)
+
+
+def test_a_lap_does_not_rejoin_its_first_stretch_across_it():
+    # the Khepera I in room 900045 with noise: down one side of a thin wall, round its tip,
+    # and 2.3 m later down a passage beside it, 80 mm from where the first stretch rounded
+    # the tip and within 60° of its heading there, though the nearest of its points was
+    # driven at 91° to it: closed there, the lap left a third of the room out of its ring
+    tracker = LoopTracker((0.0, 0.0, -math.pi / 2))
+    legs = [((0, 0), (0, -150)), ((0, -150), (50, -200)), ((50, -200), (1000, -200)),
+            ((1000, -200), (1000, 300)), ((1000, 300), (110, 300)), ((110, 300), (110, -260))]
+    for (ax, ay), (bx, by) in legs:
+        heading = math.atan2(by - ay, bx - ax)
+        n = int(math.hypot(bx - ax, by - ay))
+        for k in range(1, n + 1):
+            if tracker.update(ax + (bx - ax) * k / n, ay + (by - ay) * k / n, heading):
+                break
+    # past the diagonal (60 mm off, 45° off its heading), nearest the stretch going east
+    assert not tracker.done, (tracker.length, tracker._joined_at)

@@ -163,6 +163,18 @@ def test_a_black_walls_tip_rounded_out_of_sight_loses_no_lap():
     assert report["time"] < 300 and report["coverage"] >= 0.9, report
 
 
+def test_a_lap_beside_its_first_stretch_across_a_thin_wall_goes_on_round_the_room():
+    # room 900045 with noise: down one side of a thin wall, round its tip, and 2.3 m later
+    # down a passage beside it, 80 mm from where the lap had rounded the tip; "rejoined"
+    # there at -20° of turning, its ring left a third of the room out ("complete" at
+    # coverage 0.61 after 59 s)
+    _, result = explore_room(900045, ideal=False)
+    report = result.extra["exploration"]
+    outer = [loop for loop in report["loops"] if "sectors" in loop][0]  # built the sectors
+    assert outer["kind"] == "outer wall" and outer["turning_deg"] < -300, report["loops"]
+    assert report["complete"] and report["coverage"] >= 0.9, report
+
+
 def test_a_wall_in_sight_ahead_is_not_followed_with_it_on_the_right():
     # the e-puck in room 25014, ideal: it went round a polygon beside the wall (a passage
     # of 113 mm for its 70 mm body) nine times and never round the room, and the longest
@@ -187,7 +199,10 @@ def test_a_follower_circling_beside_a_wall_turns_it_onto_its_left(ideal):
     report = result.extra["exploration"]
     assert result.outcome is Outcome.EXPLORED, result.message
     assert report["coverage"] >= 0.9 and report["time"] < 400, report
-    assert not report["recoveries"], report["recoveries"]
+    # no lap given up for lost walls (a loop met first that ran along the outer wall may
+    # be told so, since laps no longer rejoin their first stretch across a wall)
+    assert not any("seek another wall" in r["plan"] for r in report["recoveries"]), \
+        report["recoveries"]
 
 
 def test_a_labyrinths_lap_along_both_sides_of_its_walls_is_told_by_its_turning():

@@ -15,8 +15,9 @@ sign of its turning (`kind`).
 Odometry drifts: the robot may pass its start too far away to recognise it, which is the
 paper's known weakness ("the robot sometimes surrounds already visited obstacles or the
 outer wall"). The tracker then closes the loop when the robot comes back onto the first
-`rejoin_length` mm of its own path, going the same way (within `rejoin_radius` and 60
-degrees) with the wall in sight, after turning at least `close_turn_deg` (`rejoined`);
+`rejoin_length` mm of its own path, going the same way (within `rejoin_radius` of it, and
+within 60 degrees of the heading its nearest point was driven at) with the wall in sight,
+after turning at least `close_turn_deg` (`rejoined`);
 failing that it closes the loop anyway once the turning reaches `overshoot_deg` (two
 turns), marking it `overshot`: not one and a half, for a wall that juts out of the outer
 wall turns the loop half a turn more before it is back (along the jut, round its tip, back
@@ -179,8 +180,12 @@ class LoopTracker:
     def _on_first_stretch(self, x: float, y: float, heading: float) -> bool:
         """Back on the path's first stretch, going its way (not along a wall's other side).
 
-        Asked every tick of a long loop, of hundreds of points: their distances are one
-        numpy pass, then the near ones are checked in order."""
+        The way is that of the stretch's nearest point: a point farther off whose heading
+        fits may lie across a thin wall (the Khepera I in room 900045 with noise, coming
+        down a passage beside the wall whose tip the lap had rounded: 80 mm from a point
+        driven its way, 50 mm from the nearest, driven at 91° to it, and "rejoined" at
+        -20° of turning, its ring leaving a third of the room out). Asked every tick of a
+        long loop, of hundreds of points: their distances are one numpy pass."""
         first = self._first
         if len(self._first_xy) != len(first):  # the stretch is complete by then; once
             self._first_xy = np.array([(px, py) for px, py, _ in first]).reshape(-1, 2)
@@ -188,13 +193,15 @@ class LoopTracker:
         offset *= offset
         radius = self.rejoin_radius if self.turning > 0 else min(
             self.rejoin_radius, max(self.close_radius, REJOIN_SHARE * self.length))
-        near = np.flatnonzero(offset[:, 0] + offset[:, 1] <= radius ** 2)
-        for index in near.tolist():
-            px, py, ph = first[index]
-            if abs(math.remainder(heading - ph, math.tau)) <= math.radians(60):
-                self._joined_at = (px, py)
-                return True
-        return False
+        squared = offset[:, 0] + offset[:, 1]
+        nearest = int(np.argmin(squared)) if len(squared) else -1
+        if nearest < 0 or squared[nearest] > radius ** 2:
+            return False
+        px, py, ph = first[nearest]
+        if abs(math.remainder(heading - ph, math.tau)) > math.radians(60):
+            return False  # beside it across a thin wall or a passage, going another way
+        self._joined_at = (px, py)
+        return True
 
     def ring(self) -> list[tuple[float, float]]:
         """The path, closed back to where it rejoined itself (its start, or the point of its
