@@ -382,3 +382,20 @@ def test_a_lap_does_not_rejoin_its_first_stretch_across_it():
                 break
     # past the diagonal (60 mm off, 45° off its heading), nearest the stretch going east
     assert not tracker.done, (tracker.length, tracker._joined_at)
+
+
+def test_a_loop_round_nothing_back_at_its_start_unseen_does_not_close():
+    # 500 mm round a rectangle with no wall in sight, turning left 270° in all: rounding a
+    # tip as far as the lost rule knows, but back at its start it went round nothing, and
+    # closed there it would be taken for a loop round an obstacle
+    tracker = LoopTracker((0.0, 0.0, 0.0))
+    legs = [((0, 0), (150, 0)), ((150, 0), (150, 100)), ((150, 100), (0, 100)),
+            ((0, 100), (5, 0))]
+    for (ax, ay), (bx, by) in legs:
+        heading = math.atan2(by - ay, bx - ax)
+        n = int(math.hypot(bx - ax, by - ay))
+        for k in range(1, n + 1):
+            tracker.update(ax + (bx - ax) * k / n, ay + (by - ay) * k / n, heading,
+                           wall_seen=False)
+    assert tracker._rounding_a_tip() and tracker._unseen > tracker.lost_after
+    assert not tracker.closed and not tracker.done

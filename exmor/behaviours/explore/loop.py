@@ -24,7 +24,7 @@ wall turns the loop half a turn more before it is back (along the jut, round its
 along its other side). It gives up when the path gets longer than `max_length`
 (`abandoned`): either way the run goes on and never loops forever. A follower that lost its
 wall (nothing on the left for `lost_after` mm: it went astray or curves about in free
-space) ends the loop as `lost`, which is not a loop round anything. Turning left the while,
+space) ends the loop as `lost`, which is not a loop round anything. Turning left meanwhile,
 as round a thin black wall's tip the sensors miss (the e-puck in room 800051: 323 mm and
 242°, lap after lap lost at 300 mm), it is lost only at `lost_turn_deg` or twice the
 distance (`_rounding_a_tip`). A loop that has had a wall in sight for `untwisted_length`
@@ -141,7 +141,7 @@ class LoopTracker:
             or self.length > self.untwisted_length
         if self.left_start and away <= self.close_radius and turned_enough \
                 and self._unseen <= self.lost_after and self._going_its_way(x, y, heading):
-            self.closed = True  # (not a circle in free space, lost but for its last 60°)
+            self.closed = True  # (never while the wall is out of sight: round nothing)
         elif turned_enough and wall_seen and self.length > 2 * self.rejoin_length \
                 and self._on_first_stretch(x, y, heading):
             self.closed = self.rejoined = True
@@ -187,6 +187,8 @@ class LoopTracker:
         -20° of turning, its ring leaving a third of the room out). Asked every tick of a
         long loop, of hundreds of points: their distances are one numpy pass."""
         first = self._first
+        if not first:
+            return False
         if len(self._first_xy) != len(first):  # the stretch is complete by then; once
             self._first_xy = np.array([(px, py) for px, py, _ in first]).reshape(-1, 2)
         offset = self._first_xy - (x, y)
@@ -194,8 +196,8 @@ class LoopTracker:
         radius = self.rejoin_radius if self.turning > 0 else min(
             self.rejoin_radius, max(self.close_radius, REJOIN_SHARE * self.length))
         squared = offset[:, 0] + offset[:, 1]
-        nearest = int(np.argmin(squared)) if len(squared) else -1
-        if nearest < 0 or squared[nearest] > radius ** 2:
+        nearest = int(np.argmin(squared))
+        if squared[nearest] > radius ** 2:
             return False
         px, py, ph = first[nearest]
         if abs(math.remainder(heading - ph, math.tau)) > math.radians(60):
