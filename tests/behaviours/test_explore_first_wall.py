@@ -49,6 +49,37 @@ def test_a_small_loop_with_the_wall_out_of_sight_is_no_obstacle_met_first():
     assert not level._early_loops  # not an obstacle to be marked, nor a candidate outer wall
 
 
+def _faint_circle(level: ExploreLevel, start_time: float) -> str:
+    """Follow from the origin round a circle of 50 mm anticlockwise, one degree a tick, the
+    wall in sight for the first 35 ticks only; the last label fired."""
+    level.phase = Phase.OUTER  # (what seeking does when it meets a wall)
+    level.follower.tracker = None
+    fired = ""
+    for k in range(400):
+        a = math.radians(k)
+        pose = Pose(50.0 * math.sin(a), 50.0 - 50.0 * math.cos(a), a)
+        seen = {0: 50.0} if k < 35 else {}
+        fired = level.propose(percept(distances=seen, pose=pose,
+                                      time=start_time + 0.1 * k)).fired
+        if level.phase is not Phase.OUTER:
+            break
+    return fired
+
+
+def test_a_faint_loop_gone_round_the_same_way_twice_went_round_an_obstacle():
+    # the e-puck in room 1200041 with noise circled a thin black pillar twelve times, the
+    # pillar in sight for 35 mm of each 740 mm loop: each loop was "round nothing", and
+    # the exploration took 443 s (coverage 0.87). Curving about in free space does not
+    # come round the same way twice: the second such loop is an obstacle met first.
+    level = ExploreLevel(GoalLevel(says(40, 0), Goal(0, 0)), says(30, -20, fired="6"))
+    assert _faint_circle(level, 0.0) == "explore: wall lost"
+    assert not level._early_loops
+    assert _faint_circle(level, 100.0) == "explore: that was an obstacle"
+    assert len(level._early_loops) == 1 and level.phase is Phase.SEEK
+    told = level.recoveries[-1]
+    assert "gone round again" in told["why"] and "barely see" in told["plan"]
+
+
 def test_a_short_loop_the_outer_walls_way_round_is_a_pocket_not_the_room():
     # along walls all the way (in sight on the left) but clockwise round 250 mm: a pocket
     # between a wall jutting out and the outer wall, not the room

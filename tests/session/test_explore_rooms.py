@@ -163,6 +163,18 @@ def test_a_black_walls_tip_rounded_out_of_sight_loses_no_lap():
     assert report["time"] < 300 and report["coverage"] >= 0.9, report
 
 
+def test_a_thin_black_pillar_barely_seen_is_gone_round_once_or_twice_not_twelve_times():
+    # the e-puck in room 1200041 with noise circled a thin black pillar, in sight for 35 mm
+    # of each 740 mm loop; twelve loops were "round nothing" before it sought the outer
+    # wall elsewhere (443 s, coverage 0.87)
+    _, result = explore_room(1200041, ideal=False, model="epuck")
+    report = result.extra["exploration"]
+    faint = [loop for loop in report["loops"] if loop["closed"] and loop["contact_mm"] < 100]
+    assert len(faint) == 2, report["loops"]
+    assert any("barely see" in r["plan"] for r in report["recoveries"]), report["recoveries"]
+    assert report["complete"] and report["coverage"] >= 0.9 and report["time"] < 300, report
+
+
 def test_a_lap_beside_its_first_stretch_across_a_thin_wall_goes_on_round_the_room():
     # room 900045 with noise: down one side of a thin wall, round its tip, and 2.3 m later
     # down a passage beside it, 80 mm from where the lap had rounded the tip; "rejoined"

@@ -103,6 +103,7 @@ class ExploreLevel(OuterWall, Navigation, Circling, Recovery,
         self._lost_at: tuple[float, float] | None = None  # where the last of them began
         self._lost_since_kept = 0  # such loops since the last loop kept, wherever begun
         self._short_loops: list[tuple[int, list[tuple[float, float]]]] = []  # (try, ring)
+        self._faint_loops: list[list[tuple[float, float]]] = []  # round things barely seen
         self._circled: set[tuple[int, int]] = set()  # sectors of earlier obstacle loops
         self._obstacle_rings: list[list[tuple[float, float]]] = []  # paths gone round them
         self._circle_point = (0.0, 0.0)  # where the obstacle being circled was seen

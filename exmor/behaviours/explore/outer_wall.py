@@ -133,7 +133,8 @@ class OuterWall:
         short = (not tracker.lost and tracker.kind != OBSTACLE
                  and tracker.length < MIN_OUTER_LOOP_MM
                  and tracker.contact_length >= WALL_CONTACT_SHARE * tracker.length)
-        if tracker.lost or tracker.contact_length < WALL_CONTACT_SHARE * tracker.length or (
+        faint = not tracker.lost and tracker.contact_length < WALL_CONTACT_SHARE * tracker.length
+        if tracker.lost or (faint and not self._faint_loop_again(percept, tracker)) or (
                 short and not self._short_loop_again(percept, tracker)):
             # it curved off into free space: no loop round anything, seek on
             self.loops.append(tracker.summary())
@@ -199,6 +200,26 @@ class OuterWall:
                 "plan": "it is taken for the outer wall of a small room"})
             return True
         self._short_loops.append((tries, ring))
+        return False
+
+    def _faint_loop_again(self, percept: Percept, tracker: LoopTracker) -> bool:
+        """Whether a loop closed round a counter-clockwise ring with its wall in sight for
+        less than `WALL_CONTACT_SHARE` of it runs along such a loop found before: curving
+        about in free space does not come round the same way twice, so it went round
+        something the sensors barely see (the e-puck in room 1200041 with noise, round a
+        thin black pillar, in sight for 35 mm of each 740 mm loop: twelve loops "round
+        nothing", 250 s). It is taken for an obstacle met first; else it is remembered."""
+        if not tracker.round_its_inside:
+            return False
+        ring = tracker.ring()
+        if any(same_path(ring, loop, SAME_LOOP_MM, SAME_LOOP_SHARE) for loop in self._faint_loops):
+            self.recoveries.append({
+                "time": round(percept.time, 1), "phase": Phase.OUTER.value,
+                "why": f"a loop of {tracker.length:.0f} mm with a wall in sight for "
+                       f"{tracker.contact_length:.0f} mm was gone round again",
+                "plan": "it is taken for an obstacle the sensors barely see"})
+            return True
+        self._faint_loops.append(ring)
         return False
 
     def _no_room_yet(self, percept: Percept, tracker: LoopTracker, loops: int) -> Proposal:
