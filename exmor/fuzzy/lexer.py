@@ -20,6 +20,11 @@ WORD, NUMBER, ASSIGN, COLON, SEMI, COMMA, LPAREN, RPAREN, DOTDOT, BAD, EOF = (
     "end of file")
 
 MAX_NUMBER_CHARS = 40  # longer numbers are refused: nobody means them
+LARGEST_NUMBER = 1e9
+"""Numbers lie between -1E9 and 1E9, and none but 0 is nearer 0 than 1E-9: millimetres,
+degrees and sensor values need nothing beyond, and `1E309` (infinite), `1E300` (whose
+range overflowed while a shape was drawn) or `1E-5000` (read as 0) never ran, nor did the
+formatter's digits-only form of them read back."""
 
 _PUNCTUATION = {":=": ASSIGN, "..": DOTDOT, ":": COLON, ";": SEMI, ",": COMMA,
                 "(": LPAREN, ")": RPAREN}
@@ -181,7 +186,16 @@ def _number(text: str, found: re.Match[str], line: int, col: int) -> tuple[Token
         return Token(BAD, written, line, col, col + len(written),
                      problem=f"a number of more than {MAX_NUMBER_CHARS} characters",
                      code="bad-number"), end
-    return Token(NUMBER, written, line, col, col + len(written), value=float(written)), end
+    value = float(written)
+    too_large = not abs(value) <= LARGEST_NUMBER  # (infinite too)
+    too_small = abs(value) < 1 / LARGEST_NUMBER and written.lower().partition("e")[0].strip("+-0.")
+    if too_large or too_small:
+        return Token(BAD, written, line, col, col + len(written),
+                     problem=f"the number {show(written)} is too "
+                             f"{'large' if too_large else 'small'}",
+                     hint="numbers lie between -1E9 and 1E9, and none but 0 is nearer 0 "
+                          "than 1E-9", code="bad-number"), end
+    return Token(NUMBER, written, line, col, col + len(written), value=value), end
 
 
 def _bad(text: str, pos: int, line: int, col: int) -> tuple[Token, int]:

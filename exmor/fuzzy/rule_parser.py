@@ -8,6 +8,8 @@ parentheses group. `x IS NOT t` is the complement of `x IS t`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from exmor.fuzzy import syntax as s
 from exmor.fuzzy.cursor import ALGORITHMS, KEYWORDS, MAX_RULE_NUMBER, Cursor
 from exmor.fuzzy.lexer import COLON, COMMA, LPAREN, NUMBER, RPAREN, SEMI, WORD
@@ -87,35 +89,68 @@ def _conclusion(cursor: Cursor) -> s.Conclusion:
     return s.Conclusion(variable, term)
 
 
+MAX_NESTING = 30
+"""NOT and parentheses nest at most this deep in one condition."""
+
+MAX_TESTS = 100
+"""A condition has at most this many `variable IS term` tests. Both limits lie far beyond
+any rule a person writes; without them a generated file (NOT two hundred times, a
+thousand tests in a row) ran the checker and the compiled rules out of Python's recursion
+and nesting limits, a traceback instead of a message."""
+
+
 def _or(cursor: Cursor) -> s.Condition:
-    left = _and(cursor)
-    while cursor.at("OR"):
-        cursor.advance()
-        left = s.Or(left, _and(cursor))
-    return left
+    return _Condition(cursor).any_of()
 
 
-def _and(cursor: Cursor) -> s.Condition:
-    left = _unary(cursor)
-    while cursor.at("AND"):
-        cursor.advance()
-        left = s.And(left, _unary(cursor))
-    return left
+class _Condition:
+    """Reads one rule's condition, counting how deep it nests and how many tests it has."""
 
+    def __init__(self, cursor: Cursor) -> None:
+        self.cursor = cursor
+        self.depth = 0
+        self.tests = 0
 
-def _unary(cursor: Cursor) -> s.Condition:
-    if cursor.at("NOT"):
-        cursor.advance()
-        return s.Not(_unary(cursor))
-    if cursor.token.kind == LPAREN:
-        cursor.advance()
-        inner = _or(cursor)
-        cursor.expect(RPAREN, "AND, OR or `)`")
-        return inner
-    variable = cursor.name("a test such as `ir0 IS near`")
-    cursor.expect_keyword("IS", f"`IS` after {show(variable.text)}")
-    negated = cursor.at("NOT")
-    if negated:
-        cursor.advance()
-    term = cursor.name(f"a term of {show(variable.text)}")
-    return s.Is(variable, term, negated)
+    def any_of(self) -> s.Condition:
+        return self._chain("OR", s.Or, self.all_of)
+
+    def all_of(self) -> s.Condition:
+        return self._chain("AND", s.And, self.unary)
+
+    def _chain(self, word: str, node: type[s.And] | type[s.Or],
+               operand: Callable[[], s.Condition]) -> s.Condition:
+        """Operands joined by `word`, left to right."""
+        left = operand()
+        while self.cursor.at(word):
+            self.cursor.advance()
+            left = node(left, operand())
+        return left
+
+    def unary(self) -> s.Condition:
+        cursor = self.cursor
+        if cursor.at("NOT") or cursor.token.kind == LPAREN:
+            if self.depth >= MAX_NESTING:
+                raise cursor.unsupported(
+                    cursor.token, f"a condition nested more than {MAX_NESTING} deep "
+                    "(NOT and parentheses)", "NOT NOT cancels out; split the rest over "
+                    "several rules")
+            self.depth += 1
+            try:
+                if cursor.advance().kind != LPAREN:
+                    return s.Not(self.unary())
+                inner = self.any_of()
+                cursor.expect(RPAREN, "AND, OR or `)`")
+                return inner
+            finally:
+                self.depth -= 1
+        if self.tests >= MAX_TESTS:
+            raise cursor.unsupported(cursor.token, f"a condition of more than {MAX_TESTS} "
+                                     "tests", "split it over several rules")
+        self.tests += 1
+        variable = cursor.name("a test such as `ir0 IS near`")
+        cursor.expect_keyword("IS", f"`IS` after {show(variable.text)}")
+        negated = cursor.at("NOT")
+        if negated:
+            cursor.advance()
+        term = cursor.name(f"a term of {show(variable.text)}")
+        return s.Is(variable, term, negated)

@@ -29,9 +29,47 @@ def test_numbers_may_have_a_sign_a_fraction_and_an_exponent():
     assert program.model.outputs[0].terms[0].xs == (90.0,)
 
 
+def test_numbers_lie_between_minus_and_plus_1e9_and_no_nearer_0_than_1e_minus_9():
+    # `1E309` (infinite) passed the check and stopped the run ("v=inf"); a RANGE of
+    # ±1E300 overflowed while drawing the shapes (phi=nan); `1E-5000` read as 0; and the
+    # formatter's digits-only form of 1E308 (309 digits) no longer read back
+    for ok in ("1E9", "-1E9", "1.5E-9", "0", "-0", "0.000"):
+        program = compile_fcl(BASE.replace("right:=90", f"right:={ok}"), "m.fcl").program
+        assert program is not None, ok
+    for bad, size in (("1E309", "large"), ("1000000001", "large"), ("-1E300", "large"),
+                      ("1E-10", "small"), ("1E-5000", "small"), ("-0.0000000001", "small")):
+        result = compile_fcl(BASE.replace("right:=90", f"right:={bad}"), "m.fcl")
+        assert [d.render() for d in result.diagnostics] == [
+            f"m.fcl:6:27: error: the number `{bad}` is too {size} (numbers lie between -1E9 "
+            "and 1E9, and none but 0 is nearer 0 than 1E-9)"], bad
+
+
 def test_comments_of_both_kinds_are_skipped_anywhere_between_tokens():
     text = BASE.replace("ir2:real;", "ir2 (* the front *) : // left\n real;")
     assert compile_fcl(text, "m.fcl").diagnostics == ()
+
+
+def _with_condition(condition: str) -> str:
+    return BASE.replace("if ir2 is near then", f"if {condition} then")
+
+
+def test_a_condition_nests_at_most_30_deep_and_has_at_most_100_tests():
+    # generated files (NOT 199 times, a thousand tests in a row) ran the checker and the
+    # compiled rules past Python's recursion and nesting limits: a traceback, and in
+    # `exmor compare` no ranking at all
+    assert compile_fcl(_with_condition("not " * 30 + "ir2 is near"), "m.fcl").program
+    assert compile_fcl(_with_condition(" and ".join(["ir2 is near"] * 100)), "m.fcl").program
+    assert compile_fcl(_with_condition("(" * 30 + "ir2 is near" + ")" * 30), "m.fcl").program
+    deep = compile_fcl(_with_condition("not " * 199 + "ir2 is near"), "m.fcl")
+    assert [d.render() for d in deep.diagnostics] == [
+        "m.fcl:7:146: error: a condition nested more than 30 deep (NOT and parentheses) is "
+        "not supported (NOT NOT cancels out; split the rest over several rules)"]
+    long = compile_fcl(_with_condition(" or ".join(["ir2 is near"] * 1000)), "m.fcl")
+    assert [d.render() for d in long.diagnostics] == [
+        "m.fcl:7:1526: error: a condition of more than 100 tests is not supported (split it "
+        "over several rules)"]
+    mixed = compile_fcl(_with_condition("not (" * 16 + "ir2 is near" + ")" * 16), "m.fcl")
+    assert [d.code for d in mixed.diagnostics] == ["not-supported"]
 
 
 words = st.sampled_from(["FUNCTION_BLOCK", "END_FUNCTION_BLOCK", "VAR_INPUT", "END_VAR",
