@@ -12,8 +12,10 @@ is read as UTF-16: Notepad's "Unicode" writes it, and so does Windows PowerShell
 from __future__ import annotations
 
 import codecs
+import errno
 import os
 import re
+import stat
 from pathlib import Path
 
 BOM = codecs.BOM_UTF8
@@ -79,6 +81,8 @@ def unread_reason(path: str | os.PathLike[str], exc: OSError) -> str:
     """Why the file at `path` could not be read, in words; for a file that is not there but
     has a twin ending in .txt (Notepad adds it, and Windows hides it), where it is."""
     reason = exc.strerror or str(exc)
+    if isinstance(exc, FileNotFoundError) and Path(path).is_symlink():
+        return f"it is a link to {os.readlink(path)}, which is not there"
     if isinstance(exc, FileNotFoundError):
         padded = Path(f"{os.fspath(path)}.txt")
         if padded.is_file():
@@ -88,5 +92,19 @@ def unread_reason(path: str | os.PathLike[str], exc: OSError) -> str:
 
 
 def read_text(path: str | os.PathLike[str]) -> str:
-    """The text of the file at `path` (`decode_text`); OSError when it cannot be read."""
+    """The text of the file at `path` (`decode_text`); OSError when it cannot be read, or
+    when it is no file but a named pipe, a device or a socket: reading one waits for a
+    writer that may never come (`exmor check` hung on a FIFO, and `run` did not stop on
+    the first SIGTERM)."""
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        mode = stat.S_IFREG  # read_bytes says why, as for any file that cannot be read
+    special = next((what for test, what in _SPECIAL_FILES if test(mode)), None)
+    if special is not None:
+        raise OSError(errno.EINVAL, f"it is {special}, not a file", os.fspath(path))
     return decode_text(Path(path).read_bytes())
+
+
+_SPECIAL_FILES = ((stat.S_ISFIFO, "a named pipe"), (stat.S_ISCHR, "a device"),
+                  (stat.S_ISBLK, "a device"), (stat.S_ISSOCK, "a socket"))

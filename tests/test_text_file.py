@@ -3,6 +3,7 @@ refused at the line and column of its first byte that is not UTF-8, by every rea
 
 from __future__ import annotations
 
+import os
 import zipfile
 
 import pytest
@@ -121,6 +122,20 @@ def test_a_world_or_options_file_saved_with_an_added_txt_says_where_it_is(tmp_pa
     with pytest.raises(OptionsError) as caught:  # no such twin: the plain reason
         load_options(tmp_path / "other.toml")
     assert caught.value.problems[0].endswith("(No such file or directory)")
+
+
+def test_a_named_pipe_or_a_link_to_nothing_is_refused_by_what_it_is(tmp_path):
+    # reading a FIFO waits for a writer: `exmor check` hung, and `run` outlived a SIGTERM
+    fifo = tmp_path / "room.toml"
+    os.mkfifo(fifo)
+    with pytest.raises(WorldError) as caught:
+        load_world(fifo)
+    assert caught.value.problems == (f"{fifo}: cannot read: it is a named pipe, not a file",)
+    (tmp_path / "gone.fcl").symlink_to(tmp_path / "nowhere.fcl")
+    with pytest.raises(OptionsError) as caught:
+        load_options(tmp_path / "gone.fcl")
+    assert caught.value.problems[0].endswith(
+        f"(it is a link to {tmp_path / 'nowhere.fcl'}, which is not there)")
 
 
 def test_rules_written_in_a_word_processor_are_named_as_such(tmp_path):

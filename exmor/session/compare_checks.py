@@ -9,6 +9,7 @@ the student probably handed in the wrong file.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -19,6 +20,8 @@ from exmor.rules.program import Program
 from exmor.rules.syntax import Jump
 from exmor.session.compare_exercise import Exercise
 from exmor.session.experiment import Experiment, controller_problem
+
+log = logging.getLogger(__name__)
 
 FIRST_ERRORS = 3
 """How many of a broken file's messages the table and the report show."""
@@ -125,7 +128,12 @@ def decision_tree(program: Program) -> tuple:
 
 def check_file(base: Experiment, exercise: Exercise, path: Path) -> FileCheck:
     """Compile `path` as the exercise's controller (opening nothing but the file)."""
-    problem = controller_problem(base, exercise.role, path)
+    try:
+        problem = controller_problem(base, exercise.role, path)
+    except Exception as exc:  # a fault of ours in one file costs the class nothing else
+        log.debug("checking %s failed", path, exc_info=True)  # (shown with -v)
+        problem = (f"{path}: error: ExmoR could not check this file ({type(exc).__name__}: "
+                   f"{exc}); please report it with the file")
     lines = problem.splitlines() if problem else []
     errors = tuple(sorted(lines, key=lambda line: ": error: " not in line))  # errors first
     warning = level_warning(path, exercise) if path.exists() else ""

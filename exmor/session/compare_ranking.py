@@ -30,6 +30,7 @@ class Ranking:
     mean_path: float | None
     collisions: int
     mean_distance: float | None = None  # mm to the goal at the end, over all trials
+    errors: tuple[str, ...] = ()  # the messages of its trials that ended in an error
 
     @property
     def success(self) -> float:
@@ -56,7 +57,8 @@ def rank(results: list[TrialResult],
             file, max(r.rules for r in rows), len(rows), len(ok),
             _mean([r.time for r in ok]), _mean([r.path_length for r in measured]),
             sum(r.collisions for r in rows),
-            _mean([r.distance for r in rows if r.distance is not None])))
+            _mean([r.distance for r in rows if r.distance is not None]),
+            tuple(r.error for r in rows if r.error)))
     inf = float("inf")
     if exercise.by_path:
         table.sort(key=lambda t: (-t.success, -(t.mean_path or 0.0), t.rules, t.file))
@@ -102,7 +104,8 @@ def same_program(first: str) -> str:
 
 
 def format_table(entries: list[Entry], exercise: Exercise = EXERCISES["goal"]) -> str:
-    """The ranking as text, then the notes: wrong level headers, first errors. The avoid
+    """The ranking as text, then the notes: wrong level headers, first errors, trials
+    stopped by an error. The avoid
     exercise runs to its time limit, so it shows no time: its measure is the mean path."""
     timed = not exercise.by_path
     width = max([34] + [len(e.name) + 2 for e in entries])
@@ -127,6 +130,10 @@ def format_table(entries: list[Entry], exercise: Exercise = EXERCISES["goal"]) -
                     more = len(e.check.errors) - len(e.check.first_errors)
                     notes.append(f"  … and {more} more")
             continue
+        if t.errors:  # the row's figures alone would not say why (and "no contact 0/1")
+            first = t.errors[0].splitlines()[0]
+            notes.append(f"{e.name}: {len(t.errors)} of {t.trials} trial"
+                         f"{'s' if t.trials != 1 else ''} stopped by an error: {first}")
         time = f"{t.mean_time:.2f} s" if t.mean_time is not None else "-"
         path = f"{t.mean_path:.0f} mm" if t.mean_path is not None else "-"
         lines.append(f"{e.place:>2}  {flagged:<{width}} {t.reached:>5}/{t.trials:<4} "

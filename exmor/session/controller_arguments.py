@@ -32,13 +32,15 @@ PATTERN_CHARACTERS = "*?["
 
 def controller_files(folder: Path) -> list[Path]:
     """Every .rules and .fcl file under `folder`, at any depth, sorted by their path
-    below it; names starting with a dot (files or folders) are skipped."""
+    below it; names starting with a dot (files or folders) are skipped. A hand-in that
+    cannot be read (a link to nothing, a named pipe) is listed too, and its check says
+    why: skipped, a missing hand-in went unnoticed."""
     found = []
     for path in folder.rglob("*"):
         below = path.relative_to(folder).parts
         if any(part.startswith(".") for part in below):
             continue
-        if known_language(path) is not None and path.is_file():
+        if known_language(path) is not None and not path.is_dir():
             found.append(below)
     return [folder.joinpath(*below) for below in sorted(found)]
 
@@ -62,7 +64,7 @@ def expand_argument(argument: Path, plugin_names: Sequence[str] = ()) -> list[Pa
             path = Path(match)
             if path.is_dir():
                 found += controller_files(path)
-            elif known_language(path) is not None and path.is_file():
+            elif known_language(path) is not None:
                 found.append(path)
         if not found:
             raise InputError(argument, "no .rules or .fcl file matches this pattern")

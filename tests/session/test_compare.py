@@ -90,6 +90,66 @@ def test_folders_give_every_controller_file_sorted_with_hidden_ones_skipped(hand
     assert mixed == [extra, *found]
 
 
+def test_a_hand_in_that_cannot_be_read_is_listed_not_skipped(hand_ins):
+    # a link to a file since deleted and a named pipe: skipped, a missing hand-in went
+    # unnoticed; listed, their checks say why they do not compile
+    (hand_ins / "student04").mkdir()
+    (hand_ins / "student04" / "goal.rules").symlink_to(hand_ins / "deleted.rules")
+    (hand_ins / "student05").mkdir()
+    os.mkfifo(hand_ins / "student05" / "goal.rules")
+    found = [p.relative_to(hand_ins).as_posix() for p in controller_files(hand_ins)]
+    assert found[-2:] == ["student04/goal.rules", "student05/goal.rules"]
+    assert [p.name for p in expand_arguments([hand_ins / "student0[45]/*.rules"])] == [
+        "goal.rules", "goal.rules"]
+
+
+def test_a_file_that_breaks_the_checker_is_listed_and_costs_the_class_nothing(
+        hand_ins, monkeypatch, caplog):
+    # one file that made the fuzzy checker raise (a RecursionError) left `compare` with a
+    # traceback and no ranking; a fault of ours now shows in that file's row only
+    from exmor.session import compare_checks
+    from exmor.session.compare_exercise import EXERCISES
+    from exmor.session.experiment import Experiment
+
+    def checker(base, role, path):
+        if path.parent.name == "student02":
+            raise RecursionError("maximum recursion depth exceeded")
+        return None
+
+    monkeypatch.setattr(compare_checks, "controller_problem", checker)
+    base = Experiment(level="goal")
+    checks = [compare_checks.check_file(base, EXERCISES["goal"], path)
+              for path in controller_files(hand_ins)]
+    assert [check.compiles for check in checks] == [True, False, True]
+    assert checks[1].errors == (
+        f"{hand_ins / 'student02' / 'goal.rules'}: error: ExmoR could not check this file "
+        "(RecursionError: maximum recursion depth exceeded); please report it with the file",)
+    assert "Traceback" not in caplog.text  # (only with -v, for the report)
+    caplog.set_level("DEBUG")
+    compare_checks.check_file(base, EXERCISES["goal"], hand_ins / "student02" / "goal.rules")
+    assert "RecursionError" in caplog.text and "Traceback" in caplog.text
+
+
+def test_trials_stopped_by_an_error_are_told_under_the_table(tmp_path):
+    # a controller that passed the check but stopped every run (v=inf) stood in the table
+    # as "0/1 -", or for avoid as "no contact 0/1 … collisions 0", and nothing said why
+    from exmor.session.compare_checks import FileCheck
+    from exmor.session.compare_exercise import EXERCISES
+    from exmor.session.compare_ranking import format_table, standings
+    from exmor.session.compare_trials import TrialResult
+
+    good, bad = tmp_path / "good.rules", tmp_path / "bad.fcl"
+    message = "ValueError in the control loop: a motion command needs finite numbers"
+    results = [TrialResult(str(good), "300,0", 1, True, 3.1, 302.0, 0, 2, "goal_reached"),
+               TrialResult(str(bad), "300,0", 1, False, 0.1, 0.0, 0, 9, "error", message,
+                           reason=message),
+               TrialResult(str(bad), "300,0", 2, False, 4.0, 12.0, 0, 9, "timeout")]
+    entries = standings([FileCheck(good), FileCheck(bad)], ["good.rules", "bad.fcl"],
+                        results, EXERCISES["goal"])
+    notes = format_table(entries).split("\n\n", 1)[1]
+    assert notes == f"bad.fcl: 1 of 2 trials stopped by an error: {message}"
+
+
 def test_a_pattern_no_shell_expanded_is_matched_here(hand_ins):
     # cmd and PowerShell hand `hand-ins\*\goal.rules` over as it is typed
     every = expand_arguments([hand_ins / "*" / "goal.rules"])
