@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from pathlib import Path
 from typing import Any, TextIO
@@ -70,8 +71,14 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
             _print(report, exc.diagnostics, terminal, colour, {})
             return 1
         _print(report, warnings, terminal, colour, {})
-        limits = _limits_of(args.names)
+        limits, refused = _limits_of(args.names)
+        for problem in refused:  # what `run --options` would refuse the file for
+            print(_PLACE.sub(r"\1: error: ", problem, count=1), file=report)
+        failed_options = bool(refused)
+    else:
+        failed_options = False
     files, failed = _files_to_check(args.files, report)
+    failed |= failed_options
     for path in files:
         text, problems = read_controller_text(path)
         if text is None:
@@ -126,14 +133,18 @@ def _files_to_check(arguments: list[str], report: TextIO) -> tuple[list[str], bo
     return files, failed
 
 
-def _limits_of(options_path: Path) -> OutputLimits:
+_PLACE = re.compile(r"^(.*?:\d+:\d+): (?!error: )")
+
+
+def _limits_of(options_path: Path) -> tuple[OutputLimits, tuple[str, ...]]:
     """What the wheels drive by the options file (its robot model, [motor] speed_limit and
-    [robot] wheel_base); a file with problems gives what it sets right, the defaults for
-    the rest (the options loader reports the problems)."""
+    [robot] wheel_base), and the options loader's problems with it: a file with problems
+    gives what it sets right, the defaults for the rest. (Named values right, a
+    speed_limit of 0 was "ok" here and refused by `run --options`.)"""
     try:
-        return load_options(options_path).output_limits()
-    except OptionsError:  # what the file sets right, below
-        return _partial_limits(options_path)
+        return load_options(options_path).output_limits(), ()
+    except OptionsError as exc:  # what the file sets right, below
+        return _partial_limits(options_path), tuple(exc.problems)
 
 
 def _partial_limits(options_path: Path) -> OutputLimits:

@@ -157,6 +157,17 @@ def test_a_bad_options_file_is_reported_and_fails(rules, tmp_path):
     assert out == f"{options}:2:9: error: names.ir.close: the value must be a number (in mm)\n"
 
 
+def test_an_options_file_that_run_refuses_fails_the_check_too(rules, tmp_path):
+    # its named values right, a speed_limit of 0 was "ok" here and refused by `run`
+    options = tmp_path / "options.toml"
+    options.write_text("[names.v]\ncrawl = 10\n[motor]\nspeed_limit = 0\n", encoding="utf-8")
+    path = rules("c.rules", "0: ir0<far; v=crawl\n")
+    code, out, _ = run(["--names", str(options), path])
+    assert code == 1
+    assert out == (f"{options}:4:15: error: motor.speed_limit: 0 is outside the allowed range "
+                   f"1..127 (pulses per 10 ms)\n{path}: ok, 1 rule\n")
+
+
 def test_a_missing_file_is_an_error(tmp_path):
     missing = tmp_path / "nope.rules"
     code, out, _ = run([str(missing)])
