@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from exmor.language.diagnostics import show
-from exmor.language.text import split_lines
+from exmor.language.text import keyboard_form, split_lines
 
 WORD, NUMBER, ASSIGN, COLON, SEMI, COMMA, LPAREN, RPAREN, DOTDOT, BAD, EOF = (
     "word", "number", "`:=`", "`:`", "`;`", "`,`", "`(`", "`)`", "`..`", "bad",
@@ -210,5 +210,8 @@ def _bad(text: str, pos: int, line: int, col: int) -> tuple[Token, int]:
                      problem=f"{show(written)} is not a number",
                      hint=f"write `0{written}`" if written[1:].isdigit() else None,
                      code="bad-number"), end
+    plain = keyboard_form(ch)
+    hint = _HINTS.get(ch) or (f"write the plain {show(plain)}" if plain != ch and plain.isascii()
+                              else None)  # `٢` or `ｉ`, as a keyboard layout typed them
     return Token(BAD, ch, line, col, col + 1, problem=f"unexpected character {show(ch)}",
-                 hint=_HINTS.get(ch), code="bad-character"), pos + 1
+                 hint=hint, code="bad-character"), pos + 1

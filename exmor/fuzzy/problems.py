@@ -12,6 +12,7 @@ import difflib
 from collections.abc import Collection
 
 from exmor.language.diagnostics import ERROR, WARNING, Diagnostic
+from exmor.language.text import keyboard_form
 
 FCL_CODES: dict[str, str] = {
     # reading (lexer, parser)
@@ -73,6 +74,8 @@ def warning(source: str, span: tuple[int, int, int], code: str, message: str,
 def suggest(word: str, choices: Collection[str]) -> str | None:
     """"did you mean `x`?" for the closest choice (ties go to one with the same first
     letter: `iro` is `ir0`, not `rho`), or None when nothing is close."""
+    if keyboard_form(word) in choices:
+        return f"did you mean `{keyboard_form(word)}`?"
     scored = [(difflib.SequenceMatcher(None, word, c).ratio(), c[:1] == word[:1], c)
               for c in sorted(choices)]
     close = [entry for entry in scored if entry[0] >= 0.6]

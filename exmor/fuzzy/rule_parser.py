@@ -11,8 +11,9 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from exmor.fuzzy import syntax as s
-from exmor.fuzzy.cursor import ALGORITHMS, KEYWORDS, MAX_RULE_NUMBER, Cursor
-from exmor.fuzzy.lexer import COLON, COMMA, LPAREN, NUMBER, RPAREN, SEMI, WORD
+from exmor.fuzzy.cursor import ALGORITHMS, KEYWORDS, MAX_RULE_NUMBER, Cursor, Stop
+from exmor.fuzzy.lexer import BAD, COLON, COMMA, LPAREN, NUMBER, RPAREN, SEMI, WORD
+from exmor.fuzzy.problems import error
 from exmor.language.diagnostics import show
 
 
@@ -148,6 +149,12 @@ class _Condition:
                                      "tests", "split it over several rules")
         self.tests += 1
         variable = cursor.name("a test such as `ir0 IS near`")
+        if cursor.token.kind == BAD and cursor.token.text == "=":  # not "FCL assigns with :="
+            cursor.problems.append(error(
+                cursor.source, cursor.token.span, "expected",
+                f"expected `IS` after {show(variable.text)}, found `=`",
+                f"a test reads `{variable.text} IS` and a term"))
+            raise Stop()
         cursor.expect_keyword("IS", f"`IS` after {show(variable.text)}")
         negated = cursor.at("NOT")
         if negated:

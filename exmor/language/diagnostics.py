@@ -62,8 +62,11 @@ def has_errors(diagnostics: Iterable[Diagnostic]) -> bool:
 
 
 def show(text: str, limit: int = 40) -> str:
-    """User text quoted for a message, with invisible characters spelled out as U+XXXX."""
-    shown = "".join(ch if _visible(ch) else f"U+{ord(ch):04X}" for ch in text)
+    """User text quoted for a message, with invisible characters spelled out as U+XXXX,
+    and so is a combining mark with nothing before it to sit on (an accent typed alone
+    showed as a bare backtick pair)."""
+    shown = "".join(ch if _visible(ch) and not (k == 0 and unicodedata.category(ch)[0] == "M")
+                    else f"U+{ord(ch):04X}" for k, ch in enumerate(text))
     if len(shown) > limit:
         shown = shown[: limit - 1] + "…"
     return f"`{shown}`"

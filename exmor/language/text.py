@@ -8,6 +8,7 @@ the editor, in `exmor check` and in a run log.
 from __future__ import annotations
 
 import os
+import unicodedata
 from decimal import Decimal
 
 from exmor.language.diagnostics import ERROR, Diagnostic
@@ -61,3 +62,12 @@ def decimal_comma_hint(whole: str, part: str) -> str:
     """What both languages say of a number written with a decimal comma (`5,5`), as German
     and French keyboards give it: the digits before the comma and after it."""
     return f"numbers take a decimal point: `{whole}.{part}`, not `{whole},{part}`"
+
+
+def keyboard_form(word: str) -> str:
+    """`word` with every digit of another script (`٣`, `３`) as its ASCII digit and
+    compatibility letters (full-width `ｉｒ`) as plain ones: what the student meant when a
+    keyboard layout or an input method typed the name (`ir٣` was "did you mean `ir7`?")."""
+    plain = unicodedata.normalize("NFKC", word)
+    return "".join(str(unicodedata.digit(ch)) if not ch.isascii() and unicodedata.digit(ch, None)
+                   is not None else ch for ch in plain)

@@ -22,6 +22,7 @@ from exmor.language.diagnostics import ERROR, WARNING, Diagnostic, has_errors, s
 from exmor.language.limits import DEFAULT_LIMITS, OutputLimits
 from exmor.language.name_order import name_contradictions
 from exmor.language.names import NamedValues
+from exmor.language.text import format_number, keyboard_form
 from exmor.language.syntax import NameRef, Number, Span, Value
 from exmor.language.vocabulary import (CATEGORIES, GOAL_VARIABLES, LEVELS_WITH_GOAL, OUTPUTS,
                                        SENSOR_COUNT, SENSOR_FAMILIES, VARIABLES)
@@ -44,6 +45,8 @@ def check(syntax: RulesFile, names: NamedValues, *, available: Collection[str] |
 def _suggest(word: str, candidates: Iterable[str]) -> str | None:
     """`did you mean …?` from the closest candidates, or None."""
     pool = list(dict.fromkeys(candidates))
+    if keyboard_form(word) in pool:
+        return f"did you mean `{keyboard_form(word)}`?"
     lowered = [c for c in pool if c.lower() == word.lower()]
     close = lowered or difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
     if not close:
@@ -217,6 +220,7 @@ class _Checker:
         """Warn when the wheels cannot drive what an outcome asks for."""
         command = {"v": 0.0, "phi": 0.0}
         spans: dict[str, Span] = {}
+        written = {"v": "0", "phi": "0"}  # as the file has them (99999999999999999999)
         for assignment in act.assignments:
             if assignment.output not in command:
                 return
@@ -226,6 +230,8 @@ class _Checker:
             if number is None:
                 return
             command[assignment.output] = number
+            written[assignment.output] = (value.text if isinstance(value, Number)
+                                          else format_number(number))
             end = value.span.end_col if value.span.line else assignment.output_span.end_col
             spans[assignment.output] = Span(assignment.output_span.line,
                                             assignment.output_span.col, end)
@@ -234,23 +240,28 @@ class _Checker:
         if share is None:
             return
         limits = self.limits
-        unit = limits.limit_note or f"motor.speed_limit is {limits.speed_limit} units in the options"
+        unit = (limits.limit_note
+                or f"motor.speed_limit is {limits.speed_limit} units in the options")
+        wv, wphi = written["v"], written["phi"]
+
+        def scaled(x: float) -> str:  # what the robot drives instead, whole (-0 as 0)
+            return format_number(float(round(x * share)))
+
         if phi == 0.0 and "v" in spans:
             self.problem(spans["v"], "beyond-limit",
-                         f"the wheels drive at most {limits.max_speed:.0f} mm/s, not {v:g}",
-                         f"{unit}; the robot drives at {v * share:.0f} mm/s",
-                         severity=WARNING)
+                         f"the wheels drive at most {limits.max_speed:.0f} mm/s, not {wv}",
+                         f"{unit}; the robot drives at {scaled(v)} mm/s", severity=WARNING)
         elif v == 0.0 and "phi" in spans:
             self.problem(spans["phi"], "beyond-limit",
                          f"the wheels turn the robot on the spot at most "
-                         f"{limits.max_turn:.0f} deg/s, not {phi:g}",
-                         f"{unit}; it turns at {phi * share:.0f} deg/s", severity=WARNING)
+                         f"{limits.max_turn:.0f} deg/s, not {wphi}",
+                         f"{unit}; it turns at {scaled(phi)} deg/s", severity=WARNING)
         else:
             self.problem(act.span, "beyond-limit",
-                         f"the wheels cannot drive v={v:g} and phi={phi:g} at once: the "
-                         f"outer wheel would need {limits.fastest_wheel(v, phi):.0f} units",
+                         f"the wheels cannot drive v={wv} and phi={wphi} at once: "
+                         f"the outer wheel would need {limits.fastest_wheel(v, phi):.0f} units",
                          f"{unit}; the robot drives the same curve at {share:.0%} of it, "
-                         f"v={v * share:.0f}, phi={phi * share:.0f}", severity=WARNING)
+                         f"v={scaled(v)}, phi={scaled(phi)}", severity=WARNING)
 
     def check_jump(self, rule: Rule, jump: Jump, numbers: set[int]) -> None:
         target = jump.target

@@ -44,6 +44,14 @@ def test_numbers_lie_between_minus_and_plus_1e9_and_no_nearer_0_than_1e_minus_9(
             "and 1E9, and none but 0 is nearer 0 than 1E-9)"], bad
 
 
+def test_an_equals_sign_in_a_test_asks_for_is():
+    # the lexer's hint for `=` ("FCL assigns with `:=`") was the wrong fix in a condition
+    result = compile_fcl(BASE.replace("if ir2 is near", "if ir2 = near"), "m.fcl")
+    assert [d.render() for d in result.diagnostics] == [
+        "m.fcl:7:30: error: expected `IS` after `ir2`, found `=` (a test reads `ir2 IS` and "
+        "a term)"]
+
+
 def test_comments_of_both_kinds_are_skipped_anywhere_between_tokens():
     text = BASE.replace("ir2:real;", "ir2 (* the front *) : // left\n real;")
     assert compile_fcl(text, "m.fcl").diagnostics == ()

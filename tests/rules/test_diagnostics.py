@@ -4,7 +4,9 @@ from __future__ import annotations
 
 from exmor.language import ERROR, WARNING, Diagnostic, render_all, render_for_terminal
 from exmor.language.diagnostics import show
+from exmor.fuzzy import compile_fcl
 from exmor.rules import compile_rules
+from tests.fuzzy.golden import VALID as FCL_VALID
 
 
 def test_one_line_form_with_and_without_hint():
@@ -54,6 +56,20 @@ def test_show_quotes_user_text_safely():
     assert show("ir0") == "`ir0`"
     assert show("a\u00a0b") == "`aU+00A0b`"
     assert show("x" * 100).endswith("…`") and len(show("x" * 100)) == 42
+    # an accent typed alone has nothing to sit on: it showed as an empty-looking quote
+    assert show("\u0301") == "`U+0301`" and show("e\u0301") == "`e\u0301`"
+
+
+def test_a_name_typed_in_another_scripts_digits_or_full_width_is_read_as_meant():
+    # `ir٣` (an Arabic-Indic 3, as a keyboard layout types it) was "did you mean `ir7` or
+    # `ir6` or `ir5`?"; full-width letters come from an input method
+    for written, meant in (("ir\u0663", "ir3"), ("\uff49\uff52" + "0", "ir0")):
+        (d,) = compile_rules(f"0: {written}<far; v=0\n", "t.rules").diagnostics
+        assert d.hint == f"did you mean `{meant}`?", d.render()
+    fcl = compile_fcl((FCL_VALID / "minimal.fcl").read_text(encoding="utf-8").replace(
+        "if ir2 is", "if ir\u0662 is"), "m.fcl")
+    assert [d.render() for d in fcl.diagnostics] == [  # FCL names are ASCII
+        "m.fcl:7:28: error: unexpected character `\u0662` (write the plain `2`)"]
 
 
 def test_render_all_plain_is_one_line_per_diagnostic():

@@ -76,6 +76,18 @@ def test_outcomes_beyond_the_wheels_warn_where_they_are_written():
         "-5000 (motor.speed_limit is 20 units in the options; it turns at -360 deg/s)"]
 
 
+def test_a_number_beyond_the_wheels_is_quoted_as_written_and_minus_0_is_0():
+    # 99999999999999999999 was quoted as 1e+20, and a reversing curve's scaled v as -0
+    text = ("0: ir0<far; v=99999999999999999999; #1\n1: ir1<far; v=-0.2, phi=900; #2\n"
+            "2: ir2<far; v=0\n")
+    assert _warnings(text) == [
+        "t.rules:1:13: warning: the wheels drive at most 167 mm/s, not 99999999999999999999 "
+        "(motor.speed_limit is 20 units in the options; the robot drives at 167 mm/s)",
+        "t.rules:2:13: warning: the wheels cannot drive v=-0.2 and phi=900 at once: the outer "
+        "wheel would need 50 units (motor.speed_limit is 20 units in the options; the robot "
+        "drives the same curve at 40% of it, v=0, phi=360)"]
+
+
 def test_a_higher_speed_limit_allows_faster_outcomes(rules, tmp_path):
     assert _warnings("0: ir0<far; v=300\n", limits=OutputLimits(speed_limit=40)) == []
     options = tmp_path / "options.toml"
