@@ -16,6 +16,8 @@ from exmor.commands import SUMMARIES
 from exmor.coordinate_options import ExmorArgumentParser
 
 EXIT_INTERRUPTED = 128 + signal.SIGINT  # 130, as shells report Ctrl-C
+EXIT_BROKEN_PIPE = 128 + 13  # 141, as for a process the SIGPIPE ended
+EXIT_FAILED = 1
 
 
 def build_parser(full: Collection[str] = SUMMARIES) -> argparse.ArgumentParser:
@@ -56,8 +58,16 @@ def entry() -> int:
     defaults, signals are ignored."""
     try:
         status = main()
+        sys.stdout.flush()  # here, not in the interpreter's teardown: a failure is ours to tell
     except KeyboardInterrupt:  # between the command's own handlers and here
         status = EXIT_INTERRUPTED
+    except BrokenPipeError:  # `exmor run --json | head`: the reader has gone, as with SIGPIPE
+        _quiet_stdout()
+        status = EXIT_BROKEN_PIPE
+    except OSError as exc:  # `> /dev/full`: what was printed is lost, and that is said
+        _quiet_stdout()
+        print(f"exmor: the output could not be written: {exc.strerror or exc}", file=sys.stderr)
+        status = EXIT_FAILED
 
     def exit_now(_signum: int, _frame: object) -> None:
         for stream in (sys.stdout, sys.stderr):
@@ -75,6 +85,16 @@ def entry() -> int:
         signal.signal(sig, exit_now)
     atexit.register(ignore_signals)
     return status
+
+
+def _quiet_stdout() -> None:
+    """Point stdout at the null device, so that the interpreter's last flush of what is
+    still buffered neither fails nor prints a traceback."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -117,3 +117,21 @@ def finite_number(word: str) -> float:
     if not math.isfinite(value):
         raise argparse.ArgumentTypeError(f"{word!r} is not a finite number")
     return value
+
+
+def whole_number(low: int, what: str = ""):
+    """argparse `type=` for a whole-number option at least `low` (`--seed`, `--baud`): a
+    usage error naming the option, where a negative seed failed inside the twin ("the
+    Khepera I twin cannot be opened: expected non-negative integer") and a negative baud
+    rate with a traceback."""
+    def parse(word: str) -> int:
+        try:
+            value = int(word)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{word!r} is not a whole number") from None
+        if value < low:
+            raise argparse.ArgumentTypeError(f"{word!r}: {what or 'it'} must be at least {low}")
+        return value
+
+    parse.__name__ = "whole number"  # what argparse calls it in a message
+    return parse

@@ -30,6 +30,16 @@ _LOOK_BYTES = 65536
 """How much of a file's start (and end) is read to tell its kind."""
 
 
+def holds_earlier_output(path: Path) -> bool:
+    """Whether `path` is a regular file with something in it: an earlier run's output,
+    which a run that ends before its first tick (a wrong baud rate) must leave as it was."""
+    try:
+        info = path.stat()
+    except OSError:
+        return False
+    return stat.S_ISREG(info.st_mode) and info.st_size > 0
+
+
 class OutputPlaceError(ValueError):
     """An output that cannot be written where it was asked for; the message names the
     option and the path."""

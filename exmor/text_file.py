@@ -93,9 +93,8 @@ def unread_reason(path: str | os.PathLike[str], exc: OSError) -> str:
 
 def read_text(path: str | os.PathLike[str]) -> str:
     """The text of the file at `path` (`decode_text`); OSError when it cannot be read, or
-    when it is no file but a named pipe, a device or a socket: reading one waits for a
-    writer that may never come (`exmor check` hung on a FIFO, and `run` did not stop on
-    the first SIGTERM)."""
+    when it is a device or a socket, which never end (`--world /dev/zero` filled 7 GB of
+    memory in 20 s). A named pipe is read: the shell's `--world <(make-room)` is one."""
     try:
         mode = os.stat(path).st_mode
     except OSError:
@@ -106,5 +105,5 @@ def read_text(path: str | os.PathLike[str]) -> str:
     return decode_text(Path(path).read_bytes())
 
 
-_SPECIAL_FILES = ((stat.S_ISFIFO, "a named pipe"), (stat.S_ISCHR, "a device"),
-                  (stat.S_ISBLK, "a device"), (stat.S_ISSOCK, "a socket"))
+_SPECIAL_FILES = ((stat.S_ISCHR, "a device"), (stat.S_ISBLK, "a device"),
+                  (stat.S_ISSOCK, "a socket"))

@@ -94,6 +94,14 @@ def test_a_goal_with_a_negative_first_coordinate_is_read_by_exmor_run():
             assert args.seed == 3
 
 
+@pytest.mark.parametrize("goal", ["", " "])
+def test_an_empty_goal_is_refused_not_taken_for_no_goal(goal):
+    # `--goal "$GOAL"` with GOAL never set ran the forward level, exit 0
+    out = run("run", "--goal", goal, "--max-time", "0.2")
+    assert out.returncode == 2 and out.stdout == ""
+    assert out.stderr.startswith("exmor run: --goal: a goal is \"X,Y\" or \"X,Y,HEADING\"")
+
+
 def test_a_negative_goal_survives_exmor_gui_handing_its_options_to_the_window():
     # `exmor gui` parses its options, then hands them to the window's own parser
     # (exmor.gui.app.main); --goal=-300,350 was lost on that second parse.
@@ -421,3 +429,21 @@ def test_check_says_an_empty_file_name_is_one_and_checks_the_other_files():
     assert "an empty file name" in out.stdout + out.stderr
     assert "Is a directory" not in out.stdout + out.stderr
     assert "avoid.rules: ok" in out.stdout
+
+
+def test_a_reader_gone_or_a_full_disk_on_stdout_is_no_traceback():
+    # `exmor run --json | head`, `exmor ports > /dev/full`: tracebacks (BrokenPipeError,
+    # OSError) at the interpreter's last flush, exit 1 either way
+    with open("/dev/full", "w") as full:
+        out = subprocess.run([sys.executable, "-m", "exmor", "run", "--max-time", "0.2",
+                              "--json"], stdout=full, stderr=subprocess.PIPE, text=True,
+                             cwd=ROOT, timeout=120)
+    assert out.returncode == 1
+    assert out.stderr == "exmor: the output could not be written: No space left on device\n"
+    reader = subprocess.Popen([sys.executable, "-m", "exmor", "check", *["examples/rules"] * 400],
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    reader.stdout.read(10)
+    reader.stdout.close()  # the reader goes, as `head` does (the rest is beyond any pipe)
+    assert reader.wait(timeout=120) == 141
+    assert reader.stderr.read() == b""
+    reader.stderr.close()

@@ -3,7 +3,6 @@ refused at the line and column of its first byte that is not UTF-8, by every rea
 
 from __future__ import annotations
 
-import os
 import zipfile
 
 import pytest
@@ -124,13 +123,13 @@ def test_a_world_or_options_file_saved_with_an_added_txt_says_where_it_is(tmp_pa
     assert caught.value.problems[0].endswith("(No such file or directory)")
 
 
-def test_a_named_pipe_or_a_link_to_nothing_is_refused_by_what_it_is(tmp_path):
-    # reading a FIFO waits for a writer: `exmor check` hung, and `run` outlived a SIGTERM
-    fifo = tmp_path / "room.toml"
-    os.mkfifo(fifo)
+def test_a_device_or_a_link_to_nothing_is_refused_by_what_it_is(tmp_path):
+    # reading /dev/zero never ends: `--world /dev/zero` filled 7 GB of memory in 20 s
+    zero = tmp_path / "room.toml"
+    zero.symlink_to("/dev/zero")
     with pytest.raises(WorldError) as caught:
-        load_world(fifo)
-    assert caught.value.problems == (f"{fifo}: cannot read: it is a named pipe, not a file",)
+        load_world(zero)
+    assert caught.value.problems == (f"{zero}: cannot read: it is a device, not a file",)
     (tmp_path / "gone.fcl").symlink_to(tmp_path / "nowhere.fcl")
     with pytest.raises(OptionsError) as caught:
         load_options(tmp_path / "gone.fcl")

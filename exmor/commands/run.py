@@ -14,7 +14,7 @@ from typing import Any, TextIO
 from exmor.commands import SUMMARIES
 from exmor.behaviours.levels import LEVEL_ORDER
 from exmor.behaviours.percept import Goal
-from exmor.coordinate_options import finite_number
+from exmor.coordinate_options import finite_number, whole_number
 from exmor.file_options import file_name, output_file
 from exmor.maps import METHODS, STORAGES
 from exmor.session.experiment import (DEFAULT_MAX_TIME, Experiment, ExperimentError,
@@ -24,7 +24,8 @@ from exmor.session.mapping import MapSettings
 from exmor.session.options import OptionsError, Options, default_options_path, load_options
 from exmor.file_kinds import (BUNDLE, MAPS, ROS_MAP_DESCRIPTION, RUN_LOG, RUN_LOG_SIDECAR,
                               SECTOR_LOG)
-from exmor.output_places import OutputPlace, OutputPlaceError, check_places, derived
+from exmor.output_places import (OutputPlace, OutputPlaceError, check_places, derived,
+                                 holds_earlier_output)
 from exmor.session.records import Outcome, RunResult, pose_json
 from exmor.session.robot_choice import add_robot_option, choose_robot
 from exmor.session.runlog import sectors_path, write_problem
@@ -51,7 +52,7 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                        "empty box for the others)")
     where.add_argument("--port", help="a robot's serial device, or a ksim:// URL")
     add_robot_option(p, "driven, on the twin or on the port")
-    p.add_argument("--seed", type=int, default=0, help="seed of the twin's noise (default 0)")
+    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0, help="seed of the twin's noise (default 0)")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
                    help="the level to run, with all below it (default: goal when a goal is "
@@ -114,7 +115,7 @@ def read_options(path: Path | None) -> tuple[Options, Path | None]:
 def experiment_from_args(args: argparse.Namespace) -> Experiment:
     """Raise ExperimentError (or OptionsError) with a message fit for stderr."""
     goal = None
-    if args.goal:
+    if args.goal is not None:  # (an empty one, a shell variable never set, is refused)
         try:
             goal = Goal.parse(args.goal)
         except ValueError as exc:
@@ -223,14 +224,24 @@ def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path,
         map_png = map_png_bytes(session) if getattr(args, "bundle", None) else None
     finally:
         session.close()
+    bundle = getattr(args, "bundle", None)
+    log_kept = str(experiment.log_path) in (result.extra.get("kept") or ())
+    if bundle is not None and result.ticks == 0 and (log_kept or holds_earlier_output(bundle)):
+        if holds_earlier_output(bundle):  # nothing to bundle (and the log is an earlier run's)
+            result.extra.setdefault("kept", []).append(str(bundle))
+        bundle = None
     if args.json:
         print(json.dumps(result.to_json()), file=out)
     else:
         print(summary(result), file=out)
+    kept = [path for path in result.extra.get("kept") or () if scratch not in Path(path).parents]
+    if kept:
+        print(f"exmor run: the run ended before its first tick; kept as they were: "
+              f"{', '.join(kept)}", file=err)
     failures = list(result.extra.get("write_failures") or ())
     for failure in failures:
         print(f"exmor run: {failure}", file=err)
-    if getattr(args, "bundle", None) is not None:
+    if bundle is not None:
         try:
             write_bundle(args.bundle, experiment, result, map_png=map_png)
         except (OSError, ExperimentError) as exc:

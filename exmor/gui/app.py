@@ -41,7 +41,7 @@ def give_up(window: MainWindow, text: str) -> NoReturn:
 def make_window(args: argparse.Namespace) -> MainWindow:
     """The window with its host, connected and preset as the arguments say."""
     goal = None
-    if getattr(args, "goal", None):
+    if getattr(args, "goal", None) is not None:  # an empty one is refused, not ignored
         try:
             goal = Goal.parse(args.goal)
         except ValueError as exc:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from exmor.coordinate_options import finite_number
+from exmor.coordinate_options import finite_number, whole_number
 from exmor.file_options import file_name, output_file
 from exmor.session.robot_choice import add_robot_option
 
@@ -22,7 +22,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                        help="a robot's serial device (or a ksim:// URL) instead of the twin")
     add_robot_option(parser, "driven, on the twin or on the port (the connect dialog "
                      "changes it)")
-    parser.add_argument("--baud", type=int, default=None,
+    parser.add_argument("--baud", type=whole_number(1, "a baud rate"), default=None,
                         help="the robot's baud rate (default: the options file's)")
     parser.add_argument("--options", type=file_name, default=None,
                         help="options file (default: the one in your config folder)")

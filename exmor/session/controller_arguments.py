@@ -32,17 +32,21 @@ PATTERN_CHARACTERS = "*?["
 
 def controller_files(folder: Path) -> list[Path]:
     """Every .rules and .fcl file under `folder`, at any depth, sorted by their path
-    below it; names starting with a dot (files or folders) are skipped. A hand-in that
-    cannot be read (a link to nothing, a named pipe) is listed too, and its check says
-    why: skipped, a missing hand-in went unnoticed."""
+    below it; names starting with a dot (files or folders) are skipped. A link to a file
+    since deleted is listed too, and its check says why it cannot be read: skipped, a
+    missing hand-in went unnoticed. (Pipes and devices are no hand-ins.)"""
     found = []
     for path in folder.rglob("*"):
         below = path.relative_to(folder).parts
         if any(part.startswith(".") for part in below):
             continue
-        if known_language(path) is not None and not path.is_dir():
+        if known_language(path) is not None and (path.is_file() or _dangling(path)):
             found.append(below)
     return [folder.joinpath(*below) for below in sorted(found)]
+
+
+def _dangling(path: Path) -> bool:
+    return path.is_symlink() and not path.exists()
 
 
 def expand_argument(argument: Path, plugin_names: Sequence[str] = ()) -> list[Path]:
@@ -64,7 +68,7 @@ def expand_argument(argument: Path, plugin_names: Sequence[str] = ()) -> list[Pa
             path = Path(match)
             if path.is_dir():
                 found += controller_files(path)
-            elif known_language(path) is not None:
+            elif known_language(path) is not None and (path.is_file() or _dangling(path)):
                 found.append(path)
         if not found:
             raise InputError(argument, "no .rules or .fcl file matches this pattern")

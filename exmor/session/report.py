@@ -17,6 +17,7 @@ from typing import TYPE_CHECKING
 
 from exmor.behaviours.abilities import Explores, Reports, every, has
 from exmor.behaviours.percept import goal_geometry
+from exmor.output_places import holds_earlier_output
 from exmor.session.records import Outcome, RunResult
 from exmor.session.robot_choice import robot_field
 from exmor.session.runlog import write_problem
@@ -102,7 +103,9 @@ def _finish_map(session: Session, result: RunResult) -> None:
     out = session.map_settings.out
     try:
         result.extra["map"] = session.truth.map_report(session.map_settings, sink)
-        if out is not None:
+        if out is not None and result.ticks == 0 and holds_earlier_output(out):
+            result.extra.setdefault("kept", []).append(str(out))  # an empty map over it
+        elif out is not None:
             save_map(out, sink.grid_map, sink.path_xy)
             result.extra["map"]["file"] = str(out)
     except OSError as exc:

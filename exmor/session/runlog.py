@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 from exmor.atomic import write_bytes_atomically, write_text_atomically
+from exmor.output_places import holds_earlier_output
 from exmor.session.records import RunResult, TickRecord
 
 SENSORS = range(8)
@@ -146,6 +147,22 @@ class _WholeLines:
                         + (f" ({lost} more were not written)" if lost else ""))
         raise LogWriteFailed(self.failure) from exc
 
+    def move_to(self, path: Path) -> None:
+        """Put the file written so far in `path`'s place and write on there (closed and
+        opened again around the move: Windows renames no open file)."""
+        self.flush()
+        self.close()
+        os.replace(self.path, path)
+        self.path = path
+        self._fd = os.open(path, os.O_WRONLY | os.O_APPEND)
+
+    def discard(self) -> None:
+        self.close()
+        try:
+            os.remove(self.path)
+        except OSError:
+            pass
+
     @property
     def closed(self) -> bool:
         return self._fd is None
@@ -179,14 +196,34 @@ class RunLog:
         self.result: RunResult | None = None
         self.failures: list[str] = []
         self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._file = _WholeLines(self.path, "rows")
+        # An earlier log at the path is replaced only once this run has a tick to show: a
+        # run that fails before it (a wrong baud rate) wrote a header over 4 rows, and a
+        # sidecar over theirs. Until then the rows go to a hidden file beside it.
+        self.kept_earlier = False  # the run ended with no tick, and the earlier log stays
+        self._placed = not holds_earlier_output(self.path)
+        writing = self.path if self._placed else self.path.with_name(
+            f".{self.path.name}.{os.getpid()}.part")
+        self._file = _WholeLines(writing, "rows")
         self._line = io.StringIO()
         self._csv = csv.writer(self._line)
         self._add_row(COLUMNS, counted=False)
         try:
             self._file.flush()
         except LogWriteFailed:  # not even the header: refused before the run, nothing lost
+            if not self._placed:
+                self._file.discard()
             raise self._file.error from None
+        if self._placed:
+            self._write_meta(None)
+
+    def _place(self) -> None:
+        """The first tick: the log (and its sidecar) take the earlier one's place."""
+        self._placed = True
+        try:
+            self._file.move_to(self.path)
+        except OSError as exc:
+            self.failures.append(f"{self.path}: {write_problem(exc)}")
+            raise LogWriteFailed(self.failures[-1]) from exc
         self._write_meta(None)
 
     def _add_row(self, row: list[Any], *, counted: bool = True) -> None:
@@ -199,6 +236,8 @@ class RunLog:
         """One row; LogWriteFailed when the log cannot be written any more."""
         if self._file.closed:
             return
+        if not self._placed:
+            self._place()
         p, t = record.pose, record.true_pose
         row = [record.tick, f"{record.time:.4f}"]
         row += record.raw
@@ -250,7 +289,14 @@ class RunLog:
 
     def finish(self, result: RunResult) -> None:
         """Write what is left and the sidecar with the result (and any failure in its
-        `write_failures`); never raises: what failed is in `failures`."""
+        `write_failures`); never raises: what failed is in `failures`. A run with no
+        tick leaves an earlier log and its sidecar as they were (`kept_earlier`)."""
+        self.result = result
+        if not self._placed:
+            self._file.discard()
+            self.kept_earlier = True
+            result.extra.setdefault("kept", []).append(str(self.path))
+            return
         for lines in (self._file, self._sectors):
             if lines is None:
                 continue
@@ -259,7 +305,6 @@ class RunLog:
             except LogWriteFailed:
                 pass
             lines.close()
-        self.result = result
         if self.failures:
             result.extra.setdefault("write_failures", []).extend(self.failures)
         try:
@@ -284,7 +329,7 @@ class RunLog:
                 except LogWriteFailed:
                     pass  # the copy holds the whole rows on disk; the run hears of it
         target.parent.mkdir(parents=True, exist_ok=True)
-        write_bytes_atomically(target, self.path.read_bytes())
+        write_bytes_atomically(target, self._file.path.read_bytes())
         if self._sectors is not None:
             write_bytes_atomically(sectors_path(target), self.sectors_path.read_bytes())
         data = {"log": target.name, "columns": COLUMNS, "settings": self.settings,

@@ -90,17 +90,21 @@ def test_folders_give_every_controller_file_sorted_with_hidden_ones_skipped(hand
     assert mixed == [extra, *found]
 
 
-def test_a_hand_in_that_cannot_be_read_is_listed_not_skipped(hand_ins):
-    # a link to a file since deleted and a named pipe: skipped, a missing hand-in went
-    # unnoticed; listed, their checks say why they do not compile
+def test_a_hand_in_linked_to_a_deleted_file_is_listed_not_skipped(hand_ins):
+    # skipped, a missing hand-in went unnoticed; listed, its check says why it does not
+    # compile. A named pipe is no hand-in, and stays out.
     (hand_ins / "student04").mkdir()
     (hand_ins / "student04" / "goal.rules").symlink_to(hand_ins / "deleted.rules")
     (hand_ins / "student05").mkdir()
     os.mkfifo(hand_ins / "student05" / "goal.rules")
     found = [p.relative_to(hand_ins).as_posix() for p in controller_files(hand_ins)]
-    assert found[-2:] == ["student04/goal.rules", "student05/goal.rules"]
-    assert [p.name for p in expand_arguments([hand_ins / "student0[45]/*.rules"])] == [
-        "goal.rules", "goal.rules"]
+    assert found[-1] == "student04/goal.rules" and "student05/goal.rules" not in found
+    assert [p.parent.name for p in expand_arguments([hand_ins / "student0[45]/*.rules"])] == [
+        "student04"]
+    out = exmor("check", str(hand_ins / "student04"))
+    assert out.returncode == 1 and out.stdout == (
+        f"{hand_ins / 'student04' / 'goal.rules'}: error: cannot read the file (it is a link "
+        f"to {hand_ins / 'deleted.rules'}, which is not there)\n")
 
 
 def test_a_file_that_breaks_the_checker_is_listed_and_costs_the_class_nothing(

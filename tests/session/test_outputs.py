@@ -179,6 +179,38 @@ def test_a_sidecar_that_cannot_be_written_at_the_end_is_reported_on_stderr(tmp_p
 # -- a bundle that fails after the run ---------------------------------------------------
 
 
+def test_a_run_that_ends_before_its_first_tick_replaces_no_earlier_output(tmp_path):
+    # a wrong baud rate (the twin answering at 19200 only): the log went from 4 rows to
+    # its header, and the sidecar, the map and the bundle were replaced as well
+    outputs = ("--log", str(tmp_path / "saved.csv"), "--map-out", str(tmp_path / "m.png"),
+               "--bundle", str(tmp_path / "b.zip"))
+    first = exmor("run", "--level", "forward", *QUICK, *outputs)
+    assert first.returncode == 0, first.stderr
+    saved = {path.name: path.read_bytes() for path in tmp_path.iterdir()}
+    assert sorted(saved) == ["b.zip", "m.png", "saved.csv", "saved.json"]
+    failed = exmor("run", "--level", "forward", "--port", "ksim://?robot_baud=19200", *outputs)
+    assert failed.returncode == 1 and "(0 ticks" in failed.stdout
+    assert {path.name: path.read_bytes() for path in tmp_path.iterdir()} == saved  # no .part
+    assert (f"exmor run: the run ended before its first tick; kept as they were: "
+            f"{tmp_path / 'm.png'}, {tmp_path / 'saved.csv'}, {tmp_path / 'b.zip'}"
+            ) in failed.stderr
+    # a new log still records how the run failed
+    new = exmor("run", "--port", "ksim://?robot_baud=19200", "--log", str(tmp_path / "new.csv"))
+    assert whole_rows(tmp_path / "new.csv") == []
+    result = json.loads((tmp_path / "new.json").read_text())["result"]
+    assert new.returncode == 1 and "no reply" in result["message"]
+
+
+def test_the_first_tick_puts_the_log_in_the_earlier_ones_place(tmp_path):
+    log = tmp_path / "run.csv"
+    assert exmor("run", *QUICK, "--max-time", "1", "--log", str(log)).returncode == 0
+    earlier = len(whole_rows(log))
+    out = exmor("run", *QUICK, "--log", str(log))
+    assert out.returncode == 0 and len(whole_rows(log)) > 2 * earlier
+    assert json.loads((tmp_path / "run.json").read_text())["result"]["ticks"] > 2 * earlier
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run.csv", "run.json"]
+
+
 def test_a_bundle_that_fails_after_the_run_keeps_the_result_and_the_log(tmp_path):
     free = tmp_path / "free.zip"
     first = exmor("run", "--level", "map", *QUICK, "--bundle", str(free))

@@ -58,6 +58,24 @@ def _parse_url(url: str) -> dict[str, str]:
     return options
 
 
+def _url_number(opts: dict[str, str], key: str, default: str, *, whole: bool = False,
+                low: float = 0.0, above: bool = False) -> float:
+    """The URL option `key` as a number at least `low` (or `above` it), whole if asked;
+    ValueError naming the option and what it takes (`delay=nan` gave three chained
+    tracebacks, `seed=abc` "invalid literal for int() with base 10")."""
+    text = opts.get(key, default)
+    try:
+        value = int(text) if whole else float(text)
+    except ValueError:
+        value = math.nan
+    if not (value > low if above else value >= low) or not math.isfinite(value):
+        kind = "a whole number" if whole else "a number"
+        bound = f"above {low:g}" if above else f"at least {low:g}"
+        what = URL_OPTIONS[key].split(" (default")[0]
+        raise ValueError(f"{key}={text!r}: expected {kind} {bound} ({what})")
+    return value
+
+
 class TwinPort(SerialBase):
     """A pyserial port whose far end is the kinematic twin."""
 
@@ -81,11 +99,12 @@ class TwinPort(SerialBase):
         opts = _parse_url(self._port)
         try:
             self._build(opts)
+            if "disconnect" in opts:
+                self.faults.disconnect_after(int(_url_number(opts, "disconnect", "0",
+                                                             whole=True)))
         except (OSError, ValueError) as exc:
             raise SerialException(str(exc)) from exc
         self.is_open = True
-        if "disconnect" in opts:
-            self.faults.disconnect_after(int(opts["disconnect"]))
         if opts.get("banner", "0") == "1":
             self._pending.put(self.device.banner_output(self.clock.now()))
 
@@ -94,18 +113,21 @@ class TwinPort(SerialBase):
         from exmor.khepera.twin.factory import empty_box, make_twin
         from exmor.khepera.twin.world_file import load_world
 
-        seed = int(opts.get("seed", "0"))
+        seed = int(_url_number(opts, "seed", "0", whole=True))
+        if opts.get("world") == "":
+            raise ValueError("world=: expected the path of a world TOML file")
         if self.clock is None:
             kind = opts.get("clock", "sim")
             if kind == "sim":
                 self.clock = SimClock()
             elif kind == "wall":
-                self.clock = WallClock(float(opts.get("rate", "1")))
+                self.clock = WallClock(_url_number(opts, "rate", "1", above=True))
             else:
                 raise ValueError(f"clock must be 'sim' or 'wall', got {kind!r}")
         if self.robot is None:
             noise = opts.get("noise", "1") != "0"
-            wheel_noise = float(opts["wheel_noise"]) if noise and "wheel_noise" in opts else None
+            wheel_noise = (_url_number(opts, "wheel_noise", "0") if noise and "wheel_noise" in opts
+                           else None)
             world = load_world(Path(opts["world"])) if "world" in opts else empty_box()
             profile = robot_profile(opts.get("robot", DEFAULT_ROBOT))
             self.robot = make_twin(world, seed=seed, noise=noise, wheel_noise=wheel_noise,
@@ -114,12 +136,12 @@ class TwinPort(SerialBase):
         profile = self.robot.profile
         # Over Bluetooth or USB (an e-puck) the robot's rate is its own, not the port's.
         own_rate = self._baudrate if profile.host_baud_matters else profile.default_baud
-        robot_baud = int(opts.get("robot_baud", str(own_rate)))
+        robot_baud = int(_url_number(opts, "robot_baud", str(own_rate), whole=True, above=True))
         error = opts["error"].encode("ascii") if "error" in opts else None
         self.device = TwinDevice(
             self.robot,
             baud=robot_baud,
-            processing_delay=float(opts.get("delay", "1")) / 1000.0,
+            processing_delay=_url_number(opts, "delay", "1") / 1000.0,
             error_reply=error,
             faults=self.faults,
             seed=seed,
