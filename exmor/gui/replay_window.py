@@ -237,7 +237,11 @@ def replay_main(log: Path, *, screenshot: Path | None = None, at: float | None =
         print(f"exmor replay: {problem}", file=sys.stderr)
         return 1
     app = QApplication.instance() or QApplication(sys.argv[:1])
-    window = ReplayWindow(recording)
+    try:
+        window = ReplayWindow(recording)  # (its map settings are read here)
+    except ReplayError as exc:
+        print(f"exmor replay: {exc}", file=sys.stderr)
+        return 2
     window.show()
     if screenshot is not None:
         index = len(recording.records) - 1 if at is None else recording.index_at(at)

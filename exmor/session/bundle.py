@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import tempfile
 import zipfile
 from pathlib import Path
@@ -110,6 +111,8 @@ def read_bundle(path: str | Path, folder: Path) -> Experiment:
     """Unpack a bundle into `folder` and return its experiment (files pointing there).
     ExperimentError, naming the bundle, when it is not one."""
     source = Path(path)
+    if source.exists() and not source.is_file():  # /dev/zero was read without end
+        raise ExperimentError(f"{source}: not a bundle file")
     try:
         with zipfile.ZipFile(source) as archive:
             names = set(archive.namelist())
@@ -123,19 +126,31 @@ def read_bundle(path: str | Path, folder: Path) -> Experiment:
         raise ExperimentError(f"{source}: cannot read the bundle: {exc}") from None
     try:
         described = json.loads((folder / "experiment.json").read_text(encoding="utf-8"))
+        if not isinstance(described, dict):
+            raise ExperimentError(f"{source}: a damaged bundle: its experiment.json is no "
+                                  "object")
         if described.get("format") != FORMAT:
             raise ExperimentError(f"{source}: bundle format {described.get('format')!r}, "
                                   f"this ExmoR reads format {FORMAT}")
         options_path = folder / "options.toml"
         options = load_options(options_path)
-        controllers = {level: folder / name
+        controllers = {level: _inside(source, folder, name)
                        for level, name in described.get("controllers", {}).items()}
         goal = described.get("goal")
         mapped = described.get("map")
+        seed, max_time = described["seed"], described.get("max_time")
+        if type(seed) is not int or seed < 0:
+            raise ExperimentError(f"{source}: a damaged bundle: the seed {seed!r} is no "
+                                  "whole number of at least 0")
+        if max_time is not None and (type(max_time) not in (int, float)
+                                     or not 0 < max_time < math.inf):
+            raise ExperimentError(f"{source}: a damaged bundle: the time limit {max_time!r} "
+                                  "is no positive number of seconds")
         return Experiment(
-            level=described["level"], seed=int(described["seed"]),
+            level=described["level"], seed=seed,
             ideal=bool(described["ideal"]),
-            world=folder / described["world"] if described.get("world") else None,
+            world=_inside(source, folder, described["world"]) if described.get("world")
+            else None,
             port=described.get("port") if not described.get("world") else None,
             avoid_file=controllers.get("avoid"), forward_file=controllers.get("forward"),
             goal_file=controllers.get("goal"),
@@ -147,8 +162,26 @@ def read_bundle(path: str | Path, folder: Path) -> Experiment:
             options=options, options_path=options_path)
     except ExperimentError:
         raise
-    except (OSError, ValueError, KeyError, TypeError) as exc:
+    except RecursionError:
+        raise ExperimentError(f"{source}: a damaged bundle: its experiment.json is nested "
+                              "too deep") from None
+    except KeyError as exc:
+        raise ExperimentError(f"{source}: a damaged bundle: its experiment.json lacks "
+                              f"{exc}") from None
+    except (OSError, ValueError, TypeError, AttributeError) as exc:
         raise ExperimentError(f"{source}: a damaged bundle: {exc}") from None
+
+
+def _inside(source: Path, folder: Path, name: object) -> Path:
+    """`folder / name` for a file the bundle names, which must be one of its own: a name
+    leading out of it (`../../etc/passwd`, `/etc/hostname`) was followed and read."""
+    if not isinstance(name, str):
+        raise ExperimentError(f"{source}: a damaged bundle: the file name {name!r} is no text")
+    path = (folder / name).resolve()
+    if folder.resolve() not in path.parents:
+        raise ExperimentError(f"{source}: a damaged bundle: it names {name!r}, a file "
+                              "outside it")
+    return path
 
 
 def _twin_light(exp: Experiment, world_text: str | None = None) -> str | None:

@@ -27,6 +27,10 @@ class ReplayError(ValueError):
     """A log that cannot be replayed: "FILE:LINE:COL: ..." for a field, "FILE: ..." else."""
 
 
+FARTHEST_MM = 1e7
+"""No robot's run gets 10 km from its start, nor turns 10 million degrees of odometry."""
+
+
 class _Row:
     """One CSV row's fields by column name, each failure naming its line and column."""
 
@@ -57,6 +61,9 @@ class _Row:
         return value
 
     def pose(self, x: str, y: str, heading: str) -> Pose:
+        for name in (x, y, heading):  # a position of 1e308 broke the replayed map
+            if abs(self.number(name)) > FARTHEST_MM:
+                raise self.fail(name, f"a number within ±{FARTHEST_MM:g} (mm or degrees)")
         return Pose(self.number(x), self.number(y), math.radians(self.number(heading)))
 
     def goal(self) -> Goal | None:
@@ -135,6 +142,8 @@ def read_sidecar(path: Path) -> dict[str, Any]:
     except json.JSONDecodeError as exc:
         raise ReplayError(f"{path}:{exc.lineno}:{exc.colno}: not valid JSON: {exc.msg}") \
             from None
+    except RecursionError:
+        raise ReplayError(f"{path}: not a run's sidecar: its JSON is nested too deep") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise ReplayError(f"{path}: cannot read: {getattr(exc, 'strerror', None) or exc}") \
             from None
@@ -159,6 +168,9 @@ def read_sector_log(path: Path) -> tuple[tuple[float, ExplorePicture], ...]:
                 except json.JSONDecodeError as exc:
                     raise ReplayError(f"{path}:{line}:{exc.colno}: not valid JSON: {exc.msg}") \
                         from None
+                except RecursionError:
+                    raise ReplayError(f"{path}:{line}:1: not a picture: its JSON is nested "
+                                      "too deep") from None
                 t = data.get("t") if isinstance(data, dict) else None
                 if isinstance(t, bool) or not isinstance(t, (int, float)) \
                         or not math.isfinite(t):

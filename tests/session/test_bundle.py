@@ -111,3 +111,49 @@ def test_a_bundle_keeps_the_calibration_of_its_worlds_light(tmp_path):
     code, again, err = run("--from", str(bundle), "--json")
     assert code == 0, err
     assert json.loads(again)["pose"] == json.loads(out)["pose"]
+
+
+@pytest.fixture(scope="module")
+def good_bundle(tmp_path_factory) -> bytes:
+    bundle = tmp_path_factory.mktemp("good") / "good.zip"
+    code, _, err = run("--max-time", "0.3", "--bundle", str(bundle))
+    assert code == 0, err
+    return bundle.read_bytes()
+
+
+def _with_experiment(data: bytes, change) -> bytes:
+    """The bundle `data` with its experiment.json changed by `change(dict)`: an object to
+    write as JSON, or text to write as it is."""
+    source, out = zipfile.ZipFile(io.BytesIO(data)), io.BytesIO()
+    with zipfile.ZipFile(out, "w") as target:
+        for name in source.namelist():
+            content = source.read(name)
+            if name == "experiment.json":
+                changed = change(json.loads(content))
+                content = (changed if isinstance(changed, str) else json.dumps(changed)).encode()
+            target.writestr(name, content)
+    return out.getvalue()
+
+
+@pytest.mark.parametrize(("change", "message"), [
+    (lambda e: [], "its experiment.json is no object"),  # AttributeError before
+    (lambda e: {**e, "max_time": "x"}, "the time limit 'x' is no positive number"),  # ran on
+    (lambda e: {**e, "max_time": -1}, "the time limit -1 is no positive number"),
+    (lambda e: {**e, "seed": -1}, "the seed -1 is no whole number of at least 0"),
+    (lambda e: {**e, "world": "../../../../etc/passwd"}, "a file outside it"),  # read it
+    (lambda e: {**e, "controllers": {"avoid": "/etc/hostname"}}, "a file outside it"),
+    (lambda e: {k: v for k, v in e.items() if k != "level"}, "lacks 'level'"),
+    (lambda e: "[" * 100_000 + "]" * 100_000, "nested too deep"),  # RecursionError
+])
+def test_an_experiment_json_that_is_wrong_is_refused_before_the_run(
+        good_bundle, tmp_path, change, message):
+    bundle = tmp_path / "bad.zip"
+    bundle.write_bytes(_with_experiment(good_bundle, change))
+    code, out, err = run("--from", str(bundle))
+    assert code == 2 and out == "", err
+    assert err.startswith(f"exmor run: {bundle}: a damaged bundle: ") and message in err, err
+
+
+def test_a_device_is_no_bundle():
+    code, _, err = run("--from", "/dev/zero")  # read without end before
+    assert code == 2 and err == "exmor run: /dev/zero: not a bundle file\n"

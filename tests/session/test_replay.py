@@ -3,8 +3,11 @@
 from __future__ import annotations
 
 import math
+import os
 import re
 import shutil
+import subprocess
+import sys
 from dataclasses import replace
 
 import numpy as np
@@ -147,6 +150,38 @@ def damaged(mapped, tmp_path, edit):
     with pytest.raises(ReplayError) as info:
         Recording.load(log)
     return log, str(info.value)
+
+
+def test_a_position_beyond_any_run_is_refused_at_its_place(mapped, tmp_path):
+    # every x 1e308: the replayed map failed deep in the Elfes update (IndexError)
+    def far(lines):
+        fields = lines[3].split(",")
+        fields[COLUMNS.index("x")] = "1e308"
+        lines[3] = ",".join(fields)
+        return lines
+
+    log, message = damaged(mapped, tmp_path, far)
+    assert message == (f"{log}:4:{COLUMNS.index('x') + 1}: x should be a number within ±1e+07 "
+                       "(mm or degrees), got '1e308'")
+
+
+def test_a_sidecar_nested_too_deep_or_naming_no_map_is_a_message(mapped, tmp_path):
+    log = tmp_path / "run.csv"
+    shutil.copy(mapped[0], log)
+    log.with_suffix(".json").write_text("[" * 100_000 + "]" * 100_000)  # RecursionError
+    with pytest.raises(ReplayError, match="its JSON is nested too deep"):
+        Recording.load(log)
+    sidecar = mapped[0].with_suffix(".json").read_text().replace('"cell": 5.0', '"cell": 0')
+    assert '"cell": 0' in sidecar
+    log.with_suffix(".json").write_text(sidecar)
+    recording = Recording.load(log)
+    with pytest.raises(ReplayError, match="make no map: the cell size must be"):
+        MapReplay(recording)  # (the window made it: `exmor replay` ended in a traceback)
+    out = subprocess.run([sys.executable, "-m", "exmor", "replay", str(log), "--screenshot",
+                          str(tmp_path / "x.png")], capture_output=True, text=True, cwd=ROOT,
+                         timeout=120, env={**os.environ, "QT_QPA_PLATFORM": "offscreen"})
+    assert out.returncode == 2 and "Traceback" not in out.stderr
+    assert out.stderr.startswith("exmor replay: ") and "make no map" in out.stderr
 
 
 def test_a_bad_number_is_reported_by_line_and_column(mapped, tmp_path):
