@@ -152,15 +152,17 @@ def damaged(mapped, tmp_path, edit):
     return log, str(info.value)
 
 
+def with_field(lines: list[str], index: int, column: str, value: str) -> list[str]:
+    """`lines` with `column` of line `index` (0: the header) set to `value`."""
+    fields = lines[index].split(",")
+    fields[COLUMNS.index(column)] = value
+    lines[index] = ",".join(fields)
+    return lines
+
+
 def test_a_position_beyond_any_run_is_refused_at_its_place(mapped, tmp_path):
     # every x 1e308: the replayed map failed deep in the Elfes update (IndexError)
-    def far(lines):
-        fields = lines[3].split(",")
-        fields[COLUMNS.index("x")] = "1e308"
-        lines[3] = ",".join(fields)
-        return lines
-
-    log, message = damaged(mapped, tmp_path, far)
+    log, message = damaged(mapped, tmp_path, lambda lines: with_field(lines, 3, "x", "1e308"))
     assert message == (f"{log}:4:{COLUMNS.index('x') + 1}: x should be a number within ±1e+07 "
                        "(mm or degrees), got '1e308'")
 
@@ -185,13 +187,7 @@ def test_a_sidecar_nested_too_deep_or_naming_no_map_is_a_message(mapped, tmp_pat
 
 
 def test_a_bad_number_is_reported_by_line_and_column(mapped, tmp_path):
-    def bad_ir3(lines):
-        fields = lines[4].split(",")
-        fields[COLUMNS.index("ir3")] = "near"
-        lines[4] = ",".join(fields)
-        return lines
-
-    log, message = damaged(mapped, tmp_path, bad_ir3)
+    log, message = damaged(mapped, tmp_path, lambda lines: with_field(lines, 4, "ir3", "near"))
     assert message.startswith(f"{log}:5:{COLUMNS.index('ir3') + 1}: ir3 ")
     assert "'near'" in message
 
