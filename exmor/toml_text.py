@@ -33,7 +33,7 @@ def toml_string(text: str) -> str:
 def toml_key(key: str) -> str:
     """A key as a segment of a dotted path (quoted unless bare)."""
     bare = key and key.isascii() and all(c.isalnum() or c in "_-" for c in key)
-    return key if bare else json.dumps(key)
+    return key if bare else toml_string(key)  # `"wïdth"`, as the file has it, not "w\u00efdth"
 
 
 def show(value: Any, limit: int | None = SHOWN_LENGTH) -> str:

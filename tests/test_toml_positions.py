@@ -1,5 +1,7 @@
 """Finding the line and column where a TOML key is set."""
 
+import pytest
+
 from exmor.toml_positions import locate, with_position
 
 TEXT = """\
@@ -69,3 +71,18 @@ def test_an_unknown_key_inside_an_inline_table():
 def test_a_quoted_key():
     text = '[names.v]\nv = 1\n"very fast" = 200\n'
     assert locate(text, 'names.v."very fast"') == (3, 15)
+
+
+def test_a_quoted_key_with_a_letter_beyond_ascii_is_found_and_shown_as_written(tmp_path):
+    # `"wïdth" = 3` was put at 1:1 as "w\u00efdth", and in an options file at its table
+    from exmor.khepera.twin.world_file import WorldError, load_world
+    from exmor.toml_text import toml_key
+
+    assert toml_key("wïdth") == '"wïdth"' and toml_key("width") == "width"
+    text = 'name = "t"\nwidth = 600\nheight = 450\n"wïdth" = 3\n'
+    assert locate(text, toml_key("wïdth"), at_key=True) == (4, 1)
+    world = tmp_path / "room.toml"
+    world.write_text(text, encoding="utf-8")
+    with pytest.raises(WorldError) as caught:
+        load_world(world)
+    assert caught.value.problems[0].startswith(f'{world}:4:1: "wïdth": unknown key')

@@ -143,6 +143,10 @@ def experiment_from_args(args: argparse.Namespace) -> Experiment:
             except ValueError:
                 raise ExperimentError(f"--map-sensors: expected sensor numbers like 0,1,2, "
                                       f"got {args.map_sensors!r}") from None
+        if sensors is not None and not all(0 <= s <= 7 for s in sensors):
+            raise ExperimentError(f"--map-sensors: the sensors are 0..7, got {args.map_sensors}")
+        if args.cell is not None and not 0.5 <= args.cell <= 100:
+            raise ExperimentError(f"--cell: the cell size must be 0.5..100 mm, got {args.cell:g}")
         try:
             map_settings = MapSettings.from_options(
                 options.map, method=args.map, storage=args.map_storage, cell=args.cell,

@@ -307,6 +307,15 @@ def test_map_options_for_a_run_that_builds_no_map_are_refused_and_explore_takes_
     assert json.loads(explored.stdout)["map"]["cell"] == 10
 
 
+@pytest.mark.parametrize(("option", "value", "message"), [
+    ("--cell", "0", "--cell: the cell size must be 0.5..100 mm, got 0"),
+    ("--map-sensors", "0,8", "--map-sensors: the sensors are 0..7, got 0,8")])
+def test_a_map_option_out_of_range_is_refused_naming_it(option, value, message):
+    # "the cell size must be 0.5..100 mm, got 0" named no option
+    out = exmor("run", "--map", "elfes", option, value, "--max-time", "0.1")
+    assert out.returncode == 2 and out.stderr == f"exmor run: {message}\n"
+
+
 def test_calibration_distances_that_are_not_numbers_are_named(tmp_path):
     done = exmor("calibrate", "--out", str(tmp_path / "p.toml"), "--distances", "10,20mm,30")
     assert done.returncode == 2 and not (tmp_path / "p.toml").exists()
