@@ -312,6 +312,19 @@ def test_calibrate_refuses_an_out_place_under_a_file_before_measuring(tmp_path):
     assert "Press Enter" not in out.stdout
 
 
+@pytest.mark.parametrize(("distances", "reason"), [
+    ("10,100000", "the calibration arena is 695 mm deep; give distances within the sensors' "
+                  "reach"),  # said "the body would touch it", and exit 1 after measuring
+    ("1,2", "the body would touch it; start the distances farther out")])
+def test_calibrate_refuses_distances_the_twin_cannot_take_before_measuring(
+        tmp_path, distances, reason):
+    out = run("calibrate", "--distances", distances, "--out", str(tmp_path / "p.toml"))
+    assert out.returncode == 2 and not (tmp_path / "p.toml").exists()
+    far = distances.split(",")[0 if distances == "1,2" else 1]
+    assert out.stderr == (f"exmor calibrate: --distances: sensor 0 cannot get {far} mm from "
+                          f"the wall: {reason}\n")
+
+
 def test_calibrate_creates_a_missing_out_folder_as_every_output_does(tmp_path):
     target = tmp_path / "profiles" / "new" / "p.toml"
     out = run("calibrate", "--out", str(target), "--samples", "1", "--distances", "10,40")

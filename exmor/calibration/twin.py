@@ -130,9 +130,14 @@ def twin_placer(robot: SimRobot, body: Body | None = None):
     body = robot.body if body is None else body
 
     def place(sensor: int, distance: float) -> None:
+        pose = facing_pose(sensor, distance, body)
         try:
-            robot.place(*facing_pose(sensor, distance, body))
+            robot.place(*pose)
         except ValueError:
+            if pose[1] < body.radius:  # behind the arena's far wall, not into the near one
+                raise ValueError(f"sensor {sensor} cannot get {distance:g} mm from the wall: "
+                                 f"the calibration arena is {WALL_FACE_Y:g} mm deep; give "
+                                 "distances within the sensors' reach") from None
             raise ValueError(f"sensor {sensor} cannot get {distance:g} mm from the wall: "
                              "the body would touch it; start the distances farther out"
                              ) from None

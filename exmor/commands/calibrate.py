@@ -95,6 +95,15 @@ def calibrate_command(args: argparse.Namespace, out: TextIO | None = None,
             place = twin_placer(robot, robot_model.body)
             clear = (lambda: robot.place(*FAR_AWAY))
             how = f"on the {robot_model.title} twin"
+            try:  # every point tried before the measurement: a bad one is bad input
+                for sensor in range(len(robot_model.body.sensors)):
+                    for distance in distances:
+                        place(sensor, distance)
+                clear()
+            except ValueError as exc:
+                driver.close()
+                print(f"exmor calibrate: --distances: {exc}", file=err)
+                return EXIT_BAD_INPUT
         else:
             light = light or "darkness"
             port = ports.open_port(twin_url(args.port, robot_model),
