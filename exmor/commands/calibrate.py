@@ -50,7 +50,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    help="mm, increasing, comma-separated (default 5..70 in steps of 5, from "
                         "the first the robot's body allows: 10 on a Khepera II)")
     p.add_argument("--samples", type=int, default=20, help="readings averaged per point")
-    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0, help="the twin's noise seed")
+    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0,
+                   help="the twin's noise seed")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--baud", type=whole_number(1, "a baud rate"), default=None,
                    help="a real robot's baud rate (default: the robot's usual one, 9600 on a "

@@ -84,7 +84,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                    default=list(DEFAULT_GOALS),
                    help=f"goals relative to the start (default: {' '.join(DEFAULT_GOALS)})")
     add_robot_option(p, "every trial drives, on the twin")
-    p.add_argument("--seeds", type=whole_number(1, "the number of seeds"), default=3, help="seeds 0..N-1 per goal (default 3)")
+    p.add_argument("--seeds", type=whole_number(1, "the number of seeds"), default=3,
+                   help="seeds 0..N-1 per goal (default 3)")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--max-time", type=finite_number, default=None,
                    help="simulated seconds per trial (default 60; 120 for follow-wall)")

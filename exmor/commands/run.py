@@ -52,7 +52,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
                        "empty box for the others)")
     where.add_argument("--port", help="a robot's serial device, or a ksim:// URL")
     add_robot_option(p, "driven, on the twin or on the port")
-    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0, help="seed of the twin's noise (default 0)")
+    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0,
+                   help="seed of the twin's noise (default 0)")
     p.add_argument("--ideal", action="store_true", help="switch the twin's noise off")
     p.add_argument("--level", choices=LEVEL_ORDER, default=None,
                    help="the level to run, with all below it (default: goal when a goal is "

@@ -22,7 +22,8 @@ def add_parser(subparsers: argparse._SubParsersAction) -> None:
     p.add_argument("--robot", choices=tuple(PROFILES), default=DEFAULT_ROBOT,
                    help="the robot the twin is: khepera1 (default), khepera2 or epuck; its "
                         "commands, units, body and sensors (docs/robots.md)")
-    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0, help="seed of all randomness (default 0)")
+    p.add_argument("--seed", type=whole_number(0, "a seed"), default=0,
+                   help="seed of all randomness (default 0)")
     p.add_argument("--baud", type=whole_number(1, "a baud rate"), default=None,
                    help="emulated cable rate for reply timing; 0 answers at once (default: "
                         "the robot's, 9600 on a Khepera, 115200 on an e-puck)")
