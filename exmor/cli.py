@@ -10,6 +10,7 @@ import os
 import signal
 import sys
 from collections.abc import Collection, Sequence
+from typing import Any, TextIO
 
 from exmor import __version__
 from exmor.commands import SUMMARIES
@@ -56,18 +57,14 @@ def entry() -> int:
     the command's status and what was printed flushed; and once the interpreter's own
     teardown begins (after `atexit`), which puts Python's handlers back to the system's
     defaults, signals are ignored."""
+    sys.stdout = _Stdout(sys.stdout)
     try:
         status = main()
-        sys.stdout.flush()  # here, not in the interpreter's teardown: a failure is ours to tell
+        sys.stdout.flush()  # here, not in the interpreter's teardown: ours to tell
     except KeyboardInterrupt:  # between the command's own handlers and here
         status = EXIT_INTERRUPTED
-    except BrokenPipeError:  # `exmor run --json | head`: the reader has gone, as with SIGPIPE
-        _quiet_stdout()
-        status = EXIT_BROKEN_PIPE
-    except OSError as exc:  # `> /dev/full`: what was printed is lost, and that is said
-        _quiet_stdout()
-        print(f"exmor: the output could not be written: {exc.strerror or exc}", file=sys.stderr)
-        status = EXIT_FAILED
+    except OutputLost as lost:
+        status = _output_lost(lost.failure)
 
     def exit_now(_signum: int, _frame: object) -> None:
         for stream in (sys.stdout, sys.stderr):
@@ -87,14 +84,60 @@ def entry() -> int:
     return status
 
 
+class OutputLost(Exception):
+    """What was printed could not reach stdout (`failure`, the OSError): no command's
+    own file handling may take it for its files' error."""
+
+    def __init__(self, failure: OSError) -> None:
+        super().__init__(str(failure))
+        self.failure = failure
+
+
+class _Stdout:
+    """stdout, whose write failures are `OutputLost`: told from any other OSError."""
+
+    def __init__(self, stream: TextIO) -> None:
+        self._stream = stream
+
+    def write(self, text: str) -> int:
+        try:
+            return self._stream.write(text)
+        except OSError as exc:
+            raise OutputLost(exc) from exc
+
+    def flush(self) -> None:
+        try:
+            self._stream.flush()
+        except OSError as exc:
+            raise OutputLost(exc) from exc
+
+    def __getattr__(self, name: str) -> Any:  # isatty, fileno, encoding, …
+        return getattr(self._stream, name)
+
+
+def _output_lost(exc: OSError) -> int:
+    """The status when stdout failed: a reader gone (`| head`) quietly, as with SIGPIPE;
+    a full disk (`> /dev/full`) said on stderr."""
+    _quiet_stdout()
+    if isinstance(exc, BrokenPipeError):
+        return EXIT_BROKEN_PIPE
+    print(f"exmor: the output could not be written: {exc.strerror or exc}", file=sys.stderr)
+    return EXIT_FAILED
+
+
 def _quiet_stdout() -> None:
     """Point stdout at the null device, so that the interpreter's last flush of what is
     still buffered neither fails nor prints a traceback."""
+    if isinstance(sys.stdout, _Stdout):
+        sys.stdout = sys.stdout._stream
     try:
         devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())
+        try:
+            os.dup2(devnull, sys.stdout.fileno())
+        finally:
+            os.close(devnull)
     except (OSError, ValueError):
-        pass
+        pass  # no stdout to quiet: nothing is left to flush into it either
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -453,6 +453,11 @@ def test_a_reader_gone_or_a_full_disk_on_stdout_is_no_traceback():
                              cwd=ROOT, timeout=120)
     assert out.returncode == 1
     assert out.stderr == "exmor: the output could not be written: No space left on device\n"
+    with open("/dev/full", "w") as full:  # (a print that fails at once, inside the command)
+        out = subprocess.run([sys.executable, "-m", "exmor", "ports"], stdout=full,
+                             stderr=subprocess.PIPE, text=True, cwd=ROOT, timeout=120)
+    assert out.returncode == 1
+    assert out.stderr == "exmor: the output could not be written: No space left on device\n"
     reader = subprocess.Popen([sys.executable, "-m", "exmor", "check", *["examples/rules"] * 400],
                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
     reader.stdout.read(10)

@@ -63,7 +63,7 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
     report = err if args.format else out
     terminal = _isatty(report)
     colour = terminal and not os.environ.get("NO_COLOR")
-    names, limits = DEFAULT_NAMES, DEFAULT_LIMITS
+    names, limits, refused = DEFAULT_NAMES, DEFAULT_LIMITS, ()
     if args.names:
         try:
             names, warnings = load_names_with_warnings(args.names)
@@ -74,11 +74,8 @@ def run_check(args: argparse.Namespace, *, out: TextIO | None = None,
         limits, refused = _limits_of(args.names)
         for problem in refused:  # what `run --options` would refuse the file for
             print(_PLACE.sub(r"\1: error: ", problem, count=1), file=report)
-        failed_options = bool(refused)
-    else:
-        failed_options = False
     files, failed = _files_to_check(args.files, report)
-    failed |= failed_options
+    failed |= bool(refused)
     for path in files:
         text, problems = read_controller_text(path)
         if text is None:

@@ -230,11 +230,12 @@ def _run(args: argparse.Namespace, out: TextIO, err: TextIO, scratch: Path,
     finally:
         session.close()
     bundle = getattr(args, "bundle", None)
-    log_kept = str(experiment.log_path) in (result.extra.get("kept") or ())
-    if bundle is not None and result.ticks == 0 and (log_kept or holds_earlier_output(bundle)):
-        if holds_earlier_output(bundle):  # nothing to bundle (and the log is an earlier run's)
+    if bundle is not None and result.ticks == 0:  # nothing to bundle
+        if holds_earlier_output(bundle):
             result.extra.setdefault("kept", []).append(str(bundle))
-        bundle = None
+            bundle = None
+        elif str(experiment.log_path) in (result.extra.get("kept") or ()):
+            bundle = None  # its log would be an earlier run's
     if args.json:
         print(json.dumps(result.to_json()), file=out)
     else:

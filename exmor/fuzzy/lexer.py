@@ -188,7 +188,8 @@ def _number(text: str, found: re.Match[str], line: int, col: int) -> tuple[Token
                      code="bad-number"), end
     value = float(written)
     too_large = not abs(value) <= LARGEST_NUMBER  # (infinite too)
-    too_small = abs(value) < 1 / LARGEST_NUMBER and written.lower().partition("e")[0].strip("+-0.")
+    too_small = abs(value) < 1 / LARGEST_NUMBER and bool(
+        written.lower().partition("e")[0].strip("+-0."))  # a nought read as 0 is none
     if too_large or too_small:
         return Token(BAD, written, line, col, col + len(written),
                      problem=f"the number {show(written)} is too "

@@ -74,8 +74,9 @@ def warning(source: str, span: tuple[int, int, int], code: str, message: str,
 def suggest(word: str, choices: Collection[str]) -> str | None:
     """"did you mean `x`?" for the closest choice (ties go to one with the same first
     letter: `iro` is `ir0`, not `rho`), or None when nothing is close."""
-    if keyboard_form(word) in choices:
-        return f"did you mean `{keyboard_form(word)}`?"
+    meant = keyboard_form(word)
+    if meant in choices:
+        return f"did you mean `{meant}`?"
     scored = [(difflib.SequenceMatcher(None, word, c).ratio(), c[:1] == word[:1], c)
               for c in sorted(choices)]
     close = [entry for entry in scored if entry[0] >= 0.6]

@@ -45,8 +45,9 @@ def check(syntax: RulesFile, names: NamedValues, *, available: Collection[str] |
 def _suggest(word: str, candidates: Iterable[str]) -> str | None:
     """`did you mean …?` from the closest candidates, or None."""
     pool = list(dict.fromkeys(candidates))
-    if keyboard_form(word) in pool:
-        return f"did you mean `{keyboard_form(word)}`?"
+    meant = keyboard_form(word)
+    if meant in pool:
+        return f"did you mean `{meant}`?"
     lowered = [c for c in pool if c.lower() == word.lower()]
     close = lowered or difflib.get_close_matches(word, pool, n=3, cutoff=0.6)
     if not close:

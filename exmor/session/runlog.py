@@ -221,10 +221,14 @@ class RunLog:
         self._placed = True
         try:
             self._file.move_to(self.path)
-        except OSError as exc:
+            self._write_meta(None)
+        except OSError as exc:  # the earlier log stays, or the new one in its place
+            if self._file.path != self.path:
+                self._file.discard()  # not moved: the hidden file goes, the earlier log stays
+            else:
+                self._file.close()
             self.failures.append(f"{self.path}: {write_problem(exc)}")
             raise LogWriteFailed(self.failures[-1]) from exc
-        self._write_meta(None)
 
     def _add_row(self, row: list[Any], *, counted: bool = True) -> None:
         self._line.seek(0)
